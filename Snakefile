@@ -1,0 +1,20 @@
+# Disentangling VAEs on robot-arm trajectories: the whole study as one DAG.
+#   snakemake --cores 2                                   the default study
+#   snakemake --cores 2 --configfile configs/paper.yaml   the reference scale
+#   snakemake -n                                          what would run, and why
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+configfile: os.path.join(workflow.basedir, "config.yaml")
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/dataset.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        dataset_outputs(),

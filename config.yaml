@@ -1,0 +1,32 @@
+# Default scale: the full grid on both variants, sized so that `snakemake --cores 2` finishes the
+# whole study on a 2-core laptop in about 20 minutes. The other scales (configs/paper.yaml,
+# configs/smoke.yaml) override only what differs: `snakemake --cores 2 --configfile configs/paper.yaml`.
+# Every key is documented in workflow/schemas/config.schema.yaml, which the Snakefile validates.
+name: default
+results: results
+variants: [2d, 3d]
+
+dataset:
+  n_trajectories: 20000      # per variant; split 70/30 into train and test
+  train_fraction: 0.7
+  timesteps: 100             # T
+  link_lengths: [0.5, 0.5]   # l1, l2 in metres
+  seed: 0                    # the same seed gives 2d and 3d the same motions
+
+training:
+  epochs: 20
+  batch_size: 256
+  learning_rate: 1.0e-3
+  seeds: [0]
+
+# study.md §2: each family is the product of its beta and gamma lists; a (beta, gamma) pair that
+# several families share is trained once. The AE baseline is always trained besides.
+families:
+  VAE:             {beta: [1], gamma: [0]}
+  beta-VAE:        {beta: [1, 5, 10, 50, 100], gamma: [0]}
+  Decorr VAE:      {beta: [1], gamma: [0, 0.01, 0.1, 1, 5, 10, 50, 100]}
+  beta-Decorr VAE: {beta: [0.1, 5, 10, 50, 100], gamma: [0.01, 0.1, 1, 5, 10, 50, 100]}
+
+figures:
+  seed: 0          # picks the trajectories drawn in figure 1
+  examples: 10     # trajectories per split in figure 1

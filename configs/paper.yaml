@@ -1,0 +1,10 @@
+# Reference scale of the published study (study.md §5): N = 1,000,000 per variant, 100 epochs.
+# GPU or cluster work: about an hour of a CPU core per training run.
+#   snakemake --cores 2 --configfile configs/paper.yaml
+# Keys not named here keep their values from config.yaml (Snakemake merges the two).
+name: paper
+results: results/paper
+dataset:
+  n_trajectories: 1000000
+training:
+  epochs: 100

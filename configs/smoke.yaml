@@ -1,0 +1,16 @@
+# Tiny scale for the tests: a handful of configurations, tiny N, one epoch, in a few seconds a job.
+#   snakemake --cores 2 --configfile configs/smoke.yaml
+name: smoke
+results: results/smoke
+dataset:
+  n_trajectories: 400
+training:
+  epochs: 1
+  batch_size: 64
+families:
+  VAE:             {beta: [1], gamma: [0]}
+  beta-VAE:        {beta: [1, 5], gamma: [0]}
+  Decorr VAE:      {beta: [1], gamma: [0, 1]}
+  beta-Decorr VAE: {beta: [5], gamma: [1]}
+figures:
+  examples: 3

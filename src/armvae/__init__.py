@@ -1,0 +1,1 @@
+"""Disentangling VAEs on robot-arm trajectories: the library shared by the workflow and notebooks."""

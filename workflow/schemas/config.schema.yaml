@@ -1,0 +1,71 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  The study's configuration (config.yaml, or a scale under configs/ given with --configfile).
+  Validated in the Snakefile before any job starts; every key is required and no other is allowed,
+  so a typo fails loudly instead of being ignored.
+type: object
+additionalProperties: false
+required: [name, results, variants, dataset, training, families, figures]
+properties:
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9_.-]+$"
+    description: Name of this configuration, recorded in every output it produces.
+  results:
+    type: string
+    minLength: 1
+    description: Folder (relative to the working directory) that all outputs go under.
+  variants:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: ["2d", "3d"]}
+    description: Which trajectory variants to build and train on.
+  dataset:
+    type: object
+    additionalProperties: false
+    required: [n_trajectories, train_fraction, timesteps, link_lengths, seed]
+    properties:
+      n_trajectories: {type: integer, minimum: 10, description: Trajectories per variant (train + test).}
+      train_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      timesteps: {type: integer, minimum: 2, description: T, samples per trajectory.}
+      link_lengths:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 2
+        maxItems: 2
+        description: Link lengths l1, l2 in metres.
+      seed: {type: integer, minimum: 0}
+  training:
+    type: object
+    additionalProperties: false
+    required: [epochs, batch_size, learning_rate, seeds]
+    properties:
+      epochs: {type: integer, minimum: 1}
+      batch_size: {type: integer, minimum: 1}
+      learning_rate: {type: number, exclusiveMinimum: 0}
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+  families:
+    type: object
+    minProperties: 1
+    description: >
+      VAE families: name -> the beta and gamma lists whose product is the family's sweep.
+      The AE baseline is always trained besides.
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [beta, gamma]
+      properties:
+        beta: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
+        gamma: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
+  figures:
+    type: object
+    additionalProperties: false
+    required: [seed, examples]
+    properties:
+      seed: {type: integer, minimum: 0, description: Seed that picks the trajectories drawn.}
+      examples: {type: integer, minimum: 1, description: Trajectories drawn per split in figure 1.}
