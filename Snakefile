@@ -12,9 +12,11 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
+include: "workflow/rules/training.smk"
 
 
 rule all:
     default_target: True
     input:
         dataset_outputs(),
+        training_outputs(),

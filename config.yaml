@@ -13,11 +13,16 @@ dataset:
   link_lengths: [0.5, 0.5]   # l1, l2 in metres
   seed: 0                    # the same seed gives 2d and 3d the same motions
 
+model:                       # study.md §2; the decoder mirrors the encoder
+  hidden: [512, 256, 128, 128] # encoder FC sizes (Linear, BatchNorm1d, ReLU each)
+  latent_dim: 15
+
 training:
-  epochs: 20
+  epochs: 15
   batch_size: 256
-  learning_rate: 1.0e-3
-  seeds: [0]
+  learning_rate: 1.0e-3      # Adam
+  seeds: [0]                 # several seeds per configuration: [0, 1, 2]
+  threads: 1                 # per training job: two 1-thread jobs use 2 cores best
 
 # study.md §2: each family is the product of its beta and gamma lists; a (beta, gamma) pair that
 # several families share is trained once. The AE baseline is always trained besides.

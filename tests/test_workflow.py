@@ -32,6 +32,18 @@ def planned_jobs(result: subprocess.CompletedProcess) -> dict:
 def test_default_dry_run_shows_the_dag(tmp_path):
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == 2 and jobs["dataset_notebook"] == 2 and jobs["all"] == 1
+    assert jobs["train"] == 2 * 48  # one job per unique run of both variants
+
+
+def test_one_run_is_trained_alone_when_targeted(tmp_path):
+    jobs = planned_jobs(snakemake(tmp_path, "-n", "results/runs/3d/vae_beta5_gamma0/seed0/model.pt"))
+    assert jobs == {"dataset": 1, "train": 1}
+
+
+def test_a_run_outside_the_grid_is_refused_by_name(tmp_path):
+    result = snakemake(tmp_path, "-n", "results/runs/3d/vae_beta7_gamma0/seed0/model.pt")
+    assert result.returncode != 0
+    assert "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
 
 
 @pytest.fixture(scope="module")
@@ -71,6 +83,32 @@ def test_smoke_run_keeps_executed_notebooks(smoke_run):
         assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
         injected = [c for c in code if "injected-parameters" in c["metadata"].get("tags", [])]
         assert f"data/{variant}" in "".join(injected[0]["source"])
+
+
+@pytest.mark.workflow
+def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
+    for variant in ("2d", "3d"):
+        models = sorted(p.name for p in (smoke_run / "runs" / variant).iterdir())
+        assert models == ["ae", "vae_beta1_gamma0", "vae_beta1_gamma1", "vae_beta5_gamma0",
+                          "vae_beta5_gamma1"]
+        for model in models:
+            folder = smoke_run / "runs" / variant / model / "seed0"
+            summary = json.loads((folder / "run.json").read_text())
+            assert summary["status"] == "completed" and summary["config"] == "smoke"
+            assert (folder / "model.pt").is_file() and (folder / "history.csv").is_file()
+            assert not (folder / "resume.pt").exists()
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("extension, new_runs", [
+    ("families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}", 2),  # one beta value, both variants
+    ("training: {seeds: [0, 1]}", 10),  # a second seed of every run
+])
+def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text(extension + "\n")
+    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
+    assert planned_jobs(result) == {"train": new_runs, "all": 1}
 
 
 @pytest.mark.workflow

@@ -43,3 +43,51 @@ def dataset_outputs():
         [f"{dataset_dir('{variant}')}/meta.json", f"{RESULTS}/notebooks/dataset_{{variant}}.ipynb"],
         variant=config["variants"],
     )
+
+
+# --- training runs: the grid expanded once (armvae.study), keyed by (variant, model, seed) ---
+from armvae.study import expand_runs
+
+RUNS = {run.key: run for run in expand_runs(config)}
+
+
+wildcard_constraints:
+    model=r"ae|vae_beta[^/_]+_gamma[^/_]+",
+    seed=r"\d+",
+
+
+def run_dir(variant, model, seed):
+    return f"{RESULTS}/runs/{variant}/{model}/seed{seed}"
+
+
+def grid_run(wildcards):
+    key = (wildcards.variant, wildcards.model, int(wildcards.seed))
+    if key not in RUNS:
+        raise ValueError(
+            f"{run_dir(*key)} is not a run of config {config['name']!r}: add its beta/gamma to "
+            f"a family under 'families' (or its seed to training.seeds) in the config"
+        )
+    return RUNS[key]
+
+
+def run_params(wildcards):
+    """One run's own parameters: what it trains with, and nothing else (so that a change to
+    another run, or to a later stage, re-trains nothing)."""
+    run = grid_run(wildcards)
+    t = config["training"]
+    return {
+        "variant": run.variant,
+        "model": run.model,
+        "beta": run.beta,
+        "gamma": run.gamma,
+        "seed": run.seed,
+        "epochs": t["epochs"],
+        "batch_size": t["batch_size"],
+        "learning_rate": t["learning_rate"],
+        "hidden": list(config["model"]["hidden"]),
+        "latent_dim": config["model"]["latent_dim"],
+    }
+
+
+def training_outputs():
+    return [f"{run_dir(*key)}/model.pt" for key in RUNS]

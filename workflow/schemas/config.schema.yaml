@@ -5,7 +5,7 @@ description: >
   so a typo fails loudly instead of being ignored.
 type: object
 additionalProperties: false
-required: [name, results, variants, dataset, training, families, figures]
+required: [name, results, variants, dataset, model, training, families, figures]
 properties:
   name:
     type: string
@@ -36,11 +36,23 @@ properties:
         maxItems: 2
         description: Link lengths l1, l2 in metres.
       seed: {type: integer, minimum: 0}
+  model:
+    type: object
+    additionalProperties: false
+    required: [hidden, latent_dim]
+    properties:
+      hidden:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 1}
+        description: Encoder hidden layer sizes; the decoder mirrors them.
+      latent_dim: {type: integer, minimum: 1}
   training:
     type: object
     additionalProperties: false
-    required: [epochs, batch_size, learning_rate, seeds]
+    required: [epochs, batch_size, learning_rate, seeds, threads]
     properties:
+      threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
       batch_size: {type: integer, minimum: 1}
       learning_rate: {type: number, exclusiveMinimum: 0}

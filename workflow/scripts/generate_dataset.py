@@ -5,7 +5,7 @@ from pathlib import Path
 from armvae.dataset import DatasetSpec, generate
 from armvae.workflow import logged
 
-with logged(snakemake.log[0]):  # noqa: F821 (snakemake is injected by Snakemake)
+with logged(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     params = snakemake.params.spec  # noqa: F821
     spec = DatasetSpec(**{**params, "link_lengths": tuple(params["link_lengths"])})
     meta = generate(Path(snakemake.output.meta).parent, spec,  # noqa: F821

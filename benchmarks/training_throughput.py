@@ -1,0 +1,132 @@
+"""Benchmark: training throughput per core against the matmul-only ceiling, and two jobs side by side.
+
+Prints, measured in this one run on this machine:
+  1. the ceiling: samples/s if a training step did nothing but its sgemm calls (forward and
+     backward at the model's own layer shapes, batch 256, one thread);
+  2. the real training loop (armvae.training.train_epoch, one thread) in samples/s, and its ratio
+     to the ceiling (goal: >= 0.65), the two measured in alternation so that both see the same
+     machine (its speed drifts by 10 % or more from minute to minute);
+  3. two 1-thread training processes at once against one alone (goal: >= 1.9 x one job).
+
+    python benchmarks/training_throughput.py [--variant 3d] [--seconds 20]
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # as Snakemake sets it for a 1-thread job
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+
+import torch  # noqa: E402
+
+from armvae.dataset import CHANNELS  # noqa: E402
+from armvae.models import ENCODER_HIDDEN, TrajectoryAutoencoder  # noqa: E402
+from armvae.training import make_optimizer, train_epoch  # noqa: E402
+
+BATCH, LATENT, TIMESTEPS = 256, 15, 100
+
+
+def layer_shapes(input_dim: int) -> list[tuple[int, int]]:
+    """(fan_in, fan_out) of every Linear layer of the VAE, both latent heads included."""
+    enc = [input_dim, *ENCODER_HIDDEN]
+    dec = [LATENT, *ENCODER_HIDDEN[::-1], input_dim]
+    pairs = list(zip(enc[:-1], enc[1:])) + [(ENCODER_HIDDEN[-1], LATENT)] * 2
+    return pairs + list(zip(dec[:-1], dec[1:]))
+
+
+def matmul_ops(input_dim: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    """The step's matmuls: forward y = x W^T, backward dW = dy^T x and dx = dy W (none for the
+    first layer, whose input needs no gradient)."""
+    ops = []
+    for i, (fan_in, fan_out) in enumerate(layer_shapes(input_dim)):
+        x, w, dy = torch.randn(BATCH, fan_in), torch.randn(fan_out, fan_in), torch.randn(BATCH, fan_out)
+        ops += [(x, w.T), (dy.T, x)] + ([(dy, w)] if i else [])
+    return ops
+
+
+def ceiling_rate(ops, seconds: float) -> float:
+    """Samples/s if a step were nothing but ``ops``."""
+    steps, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        for a, b in ops:
+            torch.mm(a, b)
+        steps += 1
+    return steps * BATCH / (time.perf_counter() - start)
+
+
+def training_setup(input_dim: int):
+    """The real training loop (a VAE with beta = gamma = 1) on random data: a callable that runs
+    one epoch and returns its samples/s."""
+    torch.manual_seed(0)
+    x = torch.randn(BATCH * 40, input_dim)
+    model = TrajectoryAutoencoder(input_dim)
+    optimizer = make_optimizer(model, 1e-3)
+
+    def epoch() -> float:
+        start = time.perf_counter()
+        train_epoch(model, optimizer, x, BATCH, torch.randperm(len(x)), 1.0, 1.0)
+        return len(x) / (time.perf_counter() - start)
+
+    epoch()  # warm-up
+    return epoch
+
+
+def interleaved(input_dim: int, seconds: float) -> tuple[list[float], list[float]]:
+    """Alternate one epoch of training with as long a burst of the matmuls alone, so that both
+    see the same machine; returns the per-round rates of each."""
+    ops, epoch = matmul_ops(input_dim), training_setup(input_dim)
+    ceiling, train, start = [], [], time.perf_counter()
+    while time.perf_counter() - start < seconds or len(train) < 5:
+        train.append(epoch())
+        ceiling.append(ceiling_rate(ops, BATCH * 40 / train[-1]))
+    return ceiling, train
+
+
+def training_throughput(input_dim: int, seconds: float) -> float:
+    epoch, rates, start = training_setup(input_dim), [], time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        rates.append(epoch())
+    return statistics.median(rates)
+
+
+def side_by_side(variant: str, seconds: float, jobs: int) -> float:
+    """Total samples/s of ``jobs`` 1-thread training processes started together."""
+    cmd = [sys.executable, __file__, "--variant", variant, "--seconds", str(seconds), "--worker"]
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(jobs)]
+    return sum(json.loads(p.communicate()[0])["samples_per_second"] for p in procs)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--variant", choices=sorted(CHANNELS), default="3d")
+    parser.add_argument("--seconds", type=float, default=20.0, help="per measurement")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    input_dim = TIMESTEPS * len(CHANNELS[args.variant])
+    if args.worker:
+        print(json.dumps({"samples_per_second": training_throughput(input_dim, args.seconds)}))
+        return
+
+    ceilings, trains = interleaved(input_dim, 2 * args.seconds)
+    ceiling, train = statistics.median(ceilings), statistics.median(trains)
+    ratios = [t / c for t, c in zip(trains, ceilings)]
+    one = side_by_side(args.variant, args.seconds, 1)
+    two = side_by_side(args.variant, args.seconds, 2)
+    print(f"{args.variant} (input {input_dim}), batch {BATCH}, torch {torch.__version__}; medians of "
+          f"{len(trains)} interleaved rounds")
+    print(f"matmul-only ceiling, 1 thread   {ceiling:9,.0f} samples/s")
+    print(f"training loop, 1 thread         {train:9,.0f} samples/s  = {statistics.median(ratios):.2f} "
+          f"x ceiling (rounds {min(ratios):.2f} to {max(ratios):.2f}; goal >= 0.65)")
+    print(f"one 1-thread job alone          {one:9,.0f} samples/s")
+    print(f"two 1-thread jobs side by side  {two:9,.0f} samples/s  = {two / one:.2f} x one job"
+          " (goal >= 1.9)")
+
+
+if __name__ == "__main__":
+    main()

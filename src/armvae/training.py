@@ -1,0 +1,203 @@
+"""Training one run (study.md §2): an in-memory loop with a seeded permutation per epoch.
+
+The whole training split is normalised into one tensor and batches are gathered from a seeded
+permutation each epoch (no per-sample DataLoader). After every epoch a resume checkpoint is saved
+atomically; a killed job started again continues from it and ends with the same weights as an
+uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged``.
+"""
+
+import json
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import torch
+from tqdm import tqdm
+
+from .dataset import Dataset
+from .models import TrajectoryAutoencoder, loss_terms
+
+TERMS = ("total", "recon", "kl", "decov")
+EVAL_BATCH = 4096
+
+
+def pick_device() -> torch.device:
+    return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+
+
+def make_optimizer(model: torch.nn.Module, learning_rate: float) -> torch.optim.Optimizer:
+    """Adam, fused (one kernel for all parameters) where this torch build supports it."""
+    try:
+        return torch.optim.Adam(model.parameters(), lr=learning_rate, fused=True)
+    except (RuntimeError, TypeError):
+        return torch.optim.Adam(model.parameters(), lr=learning_rate)
+
+
+def model_kwargs(run: dict, input_dim: int) -> dict:
+    return {"input_dim": input_dim, "latent_dim": run["latent_dim"], "hidden": list(run["hidden"]),
+            "variational": run["beta"] is not None}
+
+
+def loss_weights(run: dict) -> tuple[float, float]:
+    """(beta, gamma); the AE trains on reconstruction alone."""
+    return (0.0, 0.0) if run["beta"] is None else (run["beta"], run["gamma"])
+
+
+def flat_normalised(data: Dataset, split: str, device: torch.device) -> torch.Tensor:
+    """One split as a (n, T*D) float32 tensor of normalised values, in memory on ``device``."""
+    x = data.normalise(np.asarray(getattr(data, split))).astype(np.float32)
+    return torch.from_numpy(x.reshape(len(x), -1)).to(device)
+
+
+def train_epoch(model, optimizer, x: torch.Tensor, batch_size: int, order: torch.Tensor,
+                beta: float, gamma: float) -> torch.Tensor:
+    """One pass over ``x`` in the given order (the last partial batch is dropped, so BatchNorm
+    never sees a tiny batch); returns the mean of each loss term."""
+    model.train()
+    n_batches = len(x) // batch_size
+    sums = torch.zeros(len(TERMS), device=x.device)
+    for i in range(n_batches):
+        batch = torch.index_select(x, 0, order[i * batch_size : (i + 1) * batch_size])
+        terms = loss_terms(batch, model(batch), beta, gamma)
+        optimizer.zero_grad(set_to_none=True)
+        terms["total"].backward()
+        optimizer.step()
+        with torch.no_grad():
+            sums += torch.stack([terms[t] for t in TERMS])
+    return sums / n_batches
+
+
+@torch.no_grad()
+def evaluate_loss(model, x: torch.Tensor, beta: float, gamma: float) -> torch.Tensor:
+    """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled."""
+    model.eval()
+    sums = torch.zeros(len(TERMS), device=x.device)
+    for start in range(0, len(x), EVAL_BATCH):
+        batch = x[start : start + EVAL_BATCH]
+        terms = loss_terms(batch, model(batch), beta, gamma)
+        sums += torch.stack([terms[t] for t in TERMS]) * len(batch)
+    return sums / len(x)
+
+
+def save_atomic(obj, path: Path) -> None:
+    """torch.save to a temporary name, then rename: a kill never leaves a half-written file."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def load_resume(path: Path, run: dict) -> dict | None:
+    """The resume checkpoint of this exact run, or None (missing, unreadable, or another run's)."""
+    if not path.is_file():
+        return None
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as err:  # a corrupt checkpoint only costs the epochs it held
+        print(f"ignoring unreadable resume checkpoint {path}: {err}")
+        return None
+    if state.get("run") != run:
+        print(f"ignoring resume checkpoint {path}: it belongs to other run parameters")
+        return None
+    return state
+
+
+def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_name: str,
+          threads: int = 1, device: torch.device | None = None, progress: bool = True) -> dict:
+    """Train one run and write ``outputs`` (model, history, summary); return the summary.
+
+    ``run`` holds the run's own parameters: variant, model, beta, gamma (None for the AE), seed,
+    epochs, batch_size, learning_rate, hidden, latent_dim.
+    """
+    torch.set_num_threads(threads)
+    device = device or pick_device()
+    resume_path = Path(resume_path)
+    x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
+    beta, gamma = loss_weights(run)
+
+    torch.manual_seed(run["seed"])  # initial weights and the reparameterisation noise
+    order_rng = torch.Generator().manual_seed(run["seed"])  # the batch order of every epoch
+    model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
+    optimizer = make_optimizer(model, run["learning_rate"])
+    history, first_epoch, seconds = [], 1, 0.0
+
+    state = load_resume(resume_path, run)
+    if state is not None:
+        model.load_state_dict(state["model"])
+        optimizer.load_state_dict(state["optimizer"])
+        order_rng.set_state(state["order_rng"])
+        torch.set_rng_state(state["torch_rng"])
+        if device.type == "cuda":
+            torch.cuda.set_rng_state(state["cuda_rng"])
+        history, first_epoch, seconds = state["history"], state["epoch"] + 1, state["seconds"]
+        print(f"resuming {run['variant']}/{run['model']} seed {run['seed']} after epoch "
+              f"{state['epoch']}")
+
+    status, diverged_epoch = "completed", None
+    bar = tqdm(range(first_epoch, run["epochs"] + 1), initial=first_epoch - 1, total=run["epochs"],
+               desc=f"{run['variant']}/{run['model']}/seed{run['seed']}", unit="epoch",
+               disable=not progress, mininterval=2.0, ascii=True)
+    for epoch in bar:
+        start = time.perf_counter()
+        order = torch.randperm(len(x_train), generator=order_rng).to(device)
+        train_terms = train_epoch(model, optimizer, x_train, run["batch_size"], order, beta, gamma)
+        test_terms = evaluate_loss(model, x_test, beta, gamma)
+        seconds += time.perf_counter() - start
+        row = {"epoch": epoch, **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist())},
+               **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist())}, "seconds": seconds}
+        if not all(math.isfinite(v) for v in row.values()):
+            status, diverged_epoch = "diverged", epoch
+            print(f"diverged at epoch {epoch}: non-finite loss {row}")
+            break
+        history.append(row)
+        bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
+        save_atomic({"run": run, "epoch": epoch, "model": model.state_dict(),
+                     "optimizer": optimizer.state_dict(), "order_rng": order_rng.get_state(),
+                     "torch_rng": torch.get_rng_state(), "history": history, "seconds": seconds,
+                     "cuda_rng": torch.cuda.get_rng_state() if device.type == "cuda" else None},
+                    resume_path)
+    bar.close()
+    # a diverged run keeps the weights of its last finite epoch (None if it never had one)
+    last_good = load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}
+
+    n_trained = len(history) * (len(x_train) // run["batch_size"]) * run["batch_size"]
+    summary = {
+        "config": config_name, "run": run, "status": status, "diverged_epoch": diverged_epoch,
+        "epochs_completed": len(history), "device": device.type, "threads": threads,
+        "train_seconds": seconds, "samples_per_second": n_trained / seconds if seconds else None,
+        "final": history[-1] if history else None,
+    }
+    checkpoint = {
+        **summary, "model_kwargs": model_kwargs(run, x_train.shape[1]),
+        "state_dict": None if last_good is None else {k: v.cpu() for k, v in last_good["model"].items()},
+        "dataset": {k: data.meta[k] for k in ("config", "variant", "channels", "units", "timesteps",
+                                              "link_lengths", "seed", "n_trajectories", "mean", "std")},
+    }
+    write_outputs(outputs, checkpoint, history, summary)
+    resume_path.unlink(missing_ok=True)
+    return summary
+
+
+def write_outputs(outputs: dict, checkpoint: dict, history: list, summary: dict) -> None:
+    """Write the model, history and summary under temporary names, then rename all three."""
+    paths = {name: Path(outputs[name]) for name in ("model", "history", "summary")}
+    tmp = {name: p.with_name(f".{p.name}.tmp") for name, p in paths.items()}
+    torch.save(checkpoint, tmp["model"])
+    columns = ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds"]
+    pd.DataFrame(history, columns=columns).to_csv(tmp["history"], index=False)
+    tmp["summary"].write_text(json.dumps(summary, indent=2) + "\n")
+    for name in paths:
+        os.replace(tmp[name], paths[name])
+
+
+def load_trained(path) -> tuple[TrajectoryAutoencoder | None, dict]:
+    """A trained model (eval mode, on the CPU) and its checkpoint; the model is None if the run
+    diverged before its first epoch finished."""
+    checkpoint = torch.load(path, map_location="cpu", weights_only=False)
+    if checkpoint["state_dict"] is None:
+        return None, checkpoint
+    model = TrajectoryAutoencoder(**checkpoint["model_kwargs"])
+    model.load_state_dict(checkpoint["state_dict"])
+    return model.eval(), checkpoint

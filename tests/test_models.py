@@ -1,0 +1,79 @@
+import itertools
+
+import pytest
+import torch
+from torch.distributions import Normal, kl_divergence
+
+from armvae.models import TrajectoryAutoencoder, decov, kl_standard_normal, loss_terms
+
+torch.manual_seed(0)
+
+
+def test_kl_matches_torch_distributions():
+    mu, logvar = torch.randn(64, 15), torch.randn(64, 15)
+    expected = kl_divergence(Normal(mu, torch.exp(0.5 * logvar)), Normal(0.0, 1.0)).sum(-1)
+    torch.testing.assert_close(kl_standard_normal(mu, logvar), expected)
+
+
+def test_kl_is_zero_for_the_standard_normal():
+    assert kl_standard_normal(torch.zeros(3, 15), torch.zeros(3, 15)).abs().max() == 0
+
+
+def test_decov_matches_an_explicit_double_loop_over_latent_pairs():
+    z = torch.randn(200, 6, dtype=torch.float64) @ torch.randn(6, 6, dtype=torch.float64)
+    n, d = z.shape
+    mean = [sum(z[k, i] for k in range(n)) / n for i in range(d)]
+    cov = [[sum((z[k, i] - mean[i]) * (z[k, j] - mean[j]) for k in range(n)) / n
+            for j in range(d)] for i in range(d)]
+    expected = 0.5 * sum(cov[i][j] ** 2 for i, j in itertools.product(range(d), repeat=2) if i != j)
+    torch.testing.assert_close(decov(z), torch.as_tensor(expected, dtype=torch.float64))
+
+
+def test_decov_is_zero_for_uncorrelated_latents():
+    z = torch.tensor([[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]])
+    assert decov(z) == 0
+
+
+@pytest.mark.parametrize("input_dim", [500, 600])  # the 2d and 3d variants, T = 100
+def test_shapes_for_both_variants(input_dim):
+    x = torch.randn(32, input_dim)
+    for variational in (True, False):
+        out = TrajectoryAutoencoder(input_dim, variational=variational)(x)
+        assert out.reconstruction.shape == (32, input_dim)
+        assert out.mu.shape == out.z.shape == (32, 15)
+        assert (out.logvar is None) != variational
+
+
+def test_architecture_matches_the_study():
+    model = TrajectoryAutoencoder(600)
+    linears = [m for m in model.modules() if isinstance(m, torch.nn.Linear)]
+    sizes = [(m.in_features, m.out_features) for m in linears]
+    assert sizes == [(600, 512), (512, 256), (256, 128), (128, 128), (128, 30),
+                     (15, 128), (128, 128), (128, 256), (256, 512), (512, 600)]
+    norms = [m.num_features for m in model.modules() if isinstance(m, torch.nn.BatchNorm1d)]
+    assert norms == [512, 256, 128, 128, 128, 128, 256, 512]
+
+
+def test_ae_has_no_sampling_and_no_kl():
+    model = TrajectoryAutoencoder(600, variational=False).eval()
+    x = torch.randn(16, 600)
+    first, second = model(x), model(x)
+    assert first.logvar is None and torch.equal(first.z, first.mu)
+    torch.testing.assert_close(first.reconstruction, second.reconstruction, rtol=0, atol=0)
+    terms = loss_terms(x, first, beta=1.0, gamma=0.0)
+    assert terms["kl"] == 0 and terms["total"] == terms["recon"]
+
+
+def test_vae_samples_z_around_mu():
+    model = TrajectoryAutoencoder(600).eval()
+    out = model(torch.randn(16, 600))
+    assert not torch.equal(out.z, out.mu)
+
+
+def test_loss_is_summed_over_elements_and_averaged_over_the_batch():
+    x = torch.zeros(4, 10)
+    out = TrajectoryAutoencoder(10, latent_dim=2, hidden=(8,), variational=False)(x)
+    out = out._replace(reconstruction=torch.ones(4, 10))
+    terms = loss_terms(x, out, beta=0.0, gamma=2.0)
+    assert terms["recon"] == 10.0
+    torch.testing.assert_close(terms["total"], 10.0 + 2.0 * terms["decov"])

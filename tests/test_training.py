@@ -1,0 +1,130 @@
+"""The training job: determinism, resume after a real kill, divergence."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import torch
+
+from armvae.dataset import DatasetSpec, generate, load
+from armvae.training import TERMS, load_trained, train
+
+RUN = {"variant": "3d", "model": "vae_beta1_gamma1", "beta": 1.0, "gamma": 1.0, "seed": 7,
+       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15}
+
+
+@pytest.fixture(scope="module")
+def data_dir(tmp_path_factory) -> Path:
+    directory = tmp_path_factory.mktemp("data") / "3d"
+    generate(directory, DatasetSpec("3d", 8000, 0.7, 100, (0.5, 0.5), 0), config_name="test")
+    return directory
+
+
+def outputs(folder: Path) -> dict:
+    folder.mkdir(parents=True, exist_ok=True)
+    return {"model": folder / "model.pt", "history": folder / "history.csv",
+            "summary": folder / "run.json"}
+
+
+def run_in_process(data_dir, folder, run=RUN):
+    return train(run, load(data_dir), outputs(folder), folder / "resume.pt", config_name="test",
+                 progress=False)
+
+
+def assert_same_weights(a: Path, b: Path):
+    wa, wb = torch.load(a, weights_only=False)["state_dict"], torch.load(b, weights_only=False)["state_dict"]
+    assert wa.keys() == wb.keys()
+    for key in wa:
+        assert torch.equal(wa[key], wb[key]), key
+
+
+def test_outputs_hold_history_weights_config_and_normalisation(data_dir, tmp_path):
+    summary = run_in_process(data_dir, tmp_path)
+    assert summary["status"] == "completed" and summary["epochs_completed"] == 2
+    history = pd.read_csv(tmp_path / "history.csv")
+    assert list(history["epoch"]) == [1, 2]
+    assert {f"{s}_{t}" for s in ("train", "test") for t in TERMS} <= set(history.columns)
+    assert history["train_recon"].iloc[1] < history["train_recon"].iloc[0]
+    model, checkpoint = load_trained(tmp_path / "model.pt")
+    assert checkpoint["run"] == RUN and checkpoint["config"] == "test"
+    assert checkpoint["dataset"]["mean"] == load(data_dir).meta["mean"]
+    assert model(torch.zeros(3, 600)).reconstruction.shape == (3, 600)
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "completed"
+    assert not (tmp_path / "resume.pt").exists()
+
+
+def test_same_run_twice_gives_identical_weights(data_dir, tmp_path):
+    run_in_process(data_dir, tmp_path / "a")
+    run_in_process(data_dir, tmp_path / "b")
+    assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
+
+
+def test_another_seed_gives_other_weights(data_dir, tmp_path):
+    run_in_process(data_dir, tmp_path / "a")
+    run_in_process(data_dir, tmp_path / "b", {**RUN, "seed": 8})
+    with pytest.raises(AssertionError):
+        assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
+
+
+TRAIN_SCRIPT = """
+import json, sys
+from pathlib import Path
+from armvae.dataset import load
+from armvae.training import train
+data_dir, folder, run = sys.argv[1], Path(sys.argv[2]), json.loads(sys.argv[3])
+outputs = {"model": folder / "model.pt", "history": folder / "history.csv", "summary": folder / "run.json"}
+train(run, load(data_dir), outputs, folder / "resume.pt", config_name="test", progress=False)
+"""
+
+
+def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path):
+    run = {**RUN, "epochs": 6}
+    run_in_process(data_dir, tmp_path / "uninterrupted", run)
+
+    folder = tmp_path / "killed"
+    folder.mkdir()
+    cmd = [sys.executable, "-c", TRAIN_SCRIPT, str(data_dir), str(folder), json.dumps(run)]
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.monotonic() + 120
+    while not (folder / "resume.pt").exists():  # the first epoch checkpoint
+        assert proc.poll() is None and time.monotonic() < deadline, "training ended before the kill"
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
+    done = torch.load(folder / "resume.pt", weights_only=False)["epoch"]
+    assert 1 <= done < run["epochs"]
+
+    restarted = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    assert restarted.returncode == 0, restarted.stderr
+    assert f"after epoch {done}" in restarted.stdout
+    assert_same_weights(tmp_path / "uninterrupted" / "model.pt", folder / "model.pt")
+    history = pd.read_csv(folder / "history.csv")
+    assert list(history["epoch"]) == list(range(1, 7))
+    assert not (folder / "resume.pt").exists()
+
+
+def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path):
+    (tmp_path / "b").mkdir()
+    torch.save({"run": {**RUN, "beta": 9.0}, "epoch": 1}, tmp_path / "b" / "resume.pt")
+    summary = run_in_process(data_dir, tmp_path / "b", {**RUN, "epochs": 1})
+    assert summary["epochs_completed"] == 1
+    run_in_process(data_dir, tmp_path / "c", {**RUN, "epochs": 1})
+    assert_same_weights(tmp_path / "b" / "model.pt", tmp_path / "c" / "model.pt")
+
+
+def test_divergence_stops_the_run_cleanly(data_dir, tmp_path):
+    summary = run_in_process(data_dir, tmp_path, {**RUN, "epochs": 5, "learning_rate": 1e12})
+    assert summary["status"] == "diverged" and 1 <= summary["diverged_epoch"] <= 5
+    assert summary["epochs_completed"] == summary["diverged_epoch"] - 1
+    assert len(pd.read_csv(tmp_path / "history.csv")) == summary["epochs_completed"]
+    _, checkpoint = load_trained(tmp_path / "model.pt")
+    assert checkpoint["status"] == "diverged"
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "diverged"
