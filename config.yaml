@@ -18,7 +18,7 @@ model:                       # study.md §2; the decoder mirrors the encoder
   latent_dim: 15
 
 training:
-  epochs: 15
+  epochs: 12
   batch_size: 256
   learning_rate: 1.0e-3      # Adam
   seeds: [0]                 # several seeds per configuration: [0, 1, 2]
@@ -31,6 +31,15 @@ families:
   beta-VAE:        {beta: [1, 5, 10, 50, 100], gamma: [0]}
   Decorr VAE:      {beta: [1], gamma: [0, 0.01, 0.1, 1, 5, 10, 50, 100]}
   beta-Decorr VAE: {beta: [0.1, 5, 10, 50, 100], gamma: [0.01, 0.1, 1, 5, 10, 50, 100]}
+
+evaluation:                  # study.md §3, on each variant's test split
+  seed: 0                    # subsamples, prior draws
+  metric_samples: 4000       # subsample for MIG and DCI, whose cost grows faster than linearly
+  mig_bins: 20               # histogram bins per factor and latent for MIG
+  dci_trees: 20              # extra-trees regressor per factor for DCI
+  prior_samples: 1000        # z ~ N(0, I) decodings for the kinematic error of the prior
+  traversal_values: 10       # latent traversals (figure 5): values in [-range, range]
+  traversal_range: 3.0
 
 figures:
   seed: 0          # picks the trajectories drawn in figure 1

@@ -12,5 +12,9 @@ families:
   beta-VAE:        {beta: [1, 5], gamma: [0]}
   Decorr VAE:      {beta: [1], gamma: [0, 1]}
   beta-Decorr VAE: {beta: [5], gamma: [1]}
+evaluation:
+  metric_samples: 100
+  dci_trees: 5
+  prior_samples: 50
 figures:
   examples: 3

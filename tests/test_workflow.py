@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from conftest import ROOT
@@ -32,7 +33,8 @@ def planned_jobs(result: subprocess.CompletedProcess) -> dict:
 def test_default_dry_run_shows_the_dag(tmp_path):
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == 2 and jobs["dataset_notebook"] == 2 and jobs["all"] == 1
-    assert jobs["train"] == 2 * 48  # one job per unique run of both variants
+    assert jobs["train"] == jobs["evaluate"] == 2 * 48  # one job per unique run of both variants
+    assert jobs["aggregate"] == 1
 
 
 def test_one_run_is_trained_alone_when_targeted(tmp_path):
@@ -100,6 +102,23 @@ def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
 
 
 @pytest.mark.workflow
+def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
+    table = pd.read_csv(smoke_run / "metrics.csv")
+    assert len(table) == 10 and set(table["variant"]) == {"2d", "3d"}
+    assert (table["status"] == "completed").all() and (table["config"] == "smoke").all()
+    assert table.loc[table["model"] == "ae", "kl_latent"].isna().all()
+    assert table.loc[table["model"] != "ae", "kl_latent"].notna().all()
+    for metric in ("recon_mae", "kl_aggregate", "mean_corr", "mig", "sap", "dci_disentanglement",
+                   "kinematic_error_recon", "kinematic_error_prior"):
+        assert table[metric].notna().all(), metric
+    shared = table[(table["model"] == "vae_beta1_gamma0")]
+    assert (shared["families"] == "VAE;beta-VAE;Decorr VAE").all()
+    for row in table.itertuples():
+        metrics = json.loads((smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json").read_text())
+        assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15
+
+
+@pytest.mark.workflow
 @pytest.mark.parametrize("extension, new_runs", [
     ("families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}", 2),  # one beta value, both variants
     ("training: {seeds: [0, 1]}", 10),  # a second seed of every run
@@ -108,7 +127,7 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
     extra = tmp_path / "extra.yaml"
     extra.write_text(extension + "\n")
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
-    assert planned_jobs(result) == {"train": new_runs, "all": 1}
+    assert planned_jobs(result) == {"train": new_runs, "evaluate": new_runs, "aggregate": 1, "all": 1}
 
 
 @pytest.mark.workflow

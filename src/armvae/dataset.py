@@ -10,6 +10,7 @@ Both variants draw the same factors for the same seed: ``2d`` and ``3d`` see the
 differ only in whether ``z`` is observed.
 """
 
+import contextlib
 import functools
 import json
 import os
@@ -20,6 +21,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from .files import replacing
 from .kinematics import FACTOR_NAMES, FACTOR_RANGE, N_FACTORS, forward_kinematics, joint_angles
 
 CHANNELS = {"2d": ("x", "y", "q1", "q2", "q3"), "3d": ("x", "y", "z", "q1", "q2", "q3")}
@@ -130,7 +132,7 @@ def write_trajectories(path: Path, factors: np.ndarray, spec: DatasetSpec, chunk
         with ThreadPoolExecutor(max(1, workers)) as pool:
             starts = range(0, len(factors), chunk_size)
             chunks = list(tqdm(pool.map(write_chunk, starts), total=len(starts), unit="chunk",
-                               desc=path.name.removesuffix(".tmp"), disable=not progress))
+                               desc=path.name.strip(".").removesuffix(".tmp"), disable=not progress))
     return functools.reduce(ChannelMoments.merge, chunks)
 
 
@@ -138,13 +140,13 @@ def generate(directory: Path, spec: DatasetSpec, *, config_name: str, chunk_size
              workers: int = 1, progress: bool = False) -> dict:
     """Write a whole dataset into ``directory`` atomically; return its metadata.
 
-    Every file is first written under a ``.tmp`` name and renamed only when all are complete,
+    Every file is first written under a temporary name and renamed only when all are complete,
     ``meta.json`` last, so an interrupted run never leaves a dataset that looks finished.
     """
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    tmp = {name: directory / f"{name}.tmp" for name in FILES}
-    try:
+    with contextlib.ExitStack() as stack:
+        # entered meta.json first, so that it is renamed last: a folder with meta.json is complete
+        tmp = {name: stack.enter_context(replacing(directory / name)) for name in reversed(FILES)}
         train_factors, test_factors = split_factors(spec)
         moments = write_trajectories(tmp["train.npy"], train_factors, spec, chunk_size, workers,
                                      progress)
@@ -166,11 +168,6 @@ def generate(directory: Path, spec: DatasetSpec, *, config_name: str, chunk_size
             "std": moments.std.tolist(),
         }
         tmp["meta.json"].write_text(json.dumps(meta, indent=2) + "\n")
-        for name in FILES:
-            os.replace(tmp[name], directory / name)
-    finally:
-        for path in tmp.values():
-            path.unlink(missing_ok=True)
     return meta
 
 

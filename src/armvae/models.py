@@ -42,6 +42,7 @@ class TrajectoryAutoencoder(nn.Module):
         super().__init__()
         hidden = tuple(hidden)
         self.variational = variational
+        self.latent_dim = latent_dim
         self.encoder = mlp((input_dim, *hidden))
         # the latent layer: a mean head, and for the VAE a log-variance head, as one Linear
         self.latent = nn.Linear(hidden[-1], latent_dim * (2 if variational else 1))

@@ -1,12 +1,12 @@
 """Figures of the study, shared by the notebooks: each function returns a matplotlib Figure."""
 
-import os
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import seaborn as sns
 
+from .files import replacing
 from .kinematics import joint_positions
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
@@ -17,14 +17,10 @@ sns.set_theme(context="paper", style="whitegrid")
 
 def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed."""
-    paths = []
-    for fmt in formats:
-        path = Path(f"{stem}.{fmt}")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.tmp")
-        fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
-        os.replace(tmp, path)
-        paths.append(path)
+    paths = [Path(f"{stem}.{fmt}") for fmt in formats]
+    for path, fmt in zip(paths, formats):
+        with replacing(path) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
     return paths
 
 

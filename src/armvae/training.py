@@ -6,9 +6,7 @@ atomically; a killed job started again continues from it and ends with the same 
 uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged``.
 """
 
-import json
 import math
-import os
 import time
 from pathlib import Path
 
@@ -18,6 +16,7 @@ import torch
 from tqdm import tqdm
 
 from .dataset import Dataset
+from .files import replacing, write_json
 from .models import TrajectoryAutoencoder, loss_terms
 
 TERMS = ("total", "recon", "kl", "decov")
@@ -80,13 +79,6 @@ def evaluate_loss(model, x: torch.Tensor, beta: float, gamma: float) -> torch.Te
         terms = loss_terms(batch, model(batch), beta, gamma)
         sums += torch.stack([terms[t] for t in TERMS]) * len(batch)
     return sums / len(x)
-
-
-def save_atomic(obj, path: Path) -> None:
-    """torch.save to a temporary name, then rename: a kill never leaves a half-written file."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
 
 
 def load_resume(path: Path, run: dict) -> dict | None:
@@ -153,11 +145,12 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
             break
         history.append(row)
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
-        save_atomic({"run": run, "epoch": epoch, "model": model.state_dict(),
-                     "optimizer": optimizer.state_dict(), "order_rng": order_rng.get_state(),
-                     "torch_rng": torch.get_rng_state(), "history": history, "seconds": seconds,
-                     "cuda_rng": torch.cuda.get_rng_state() if device.type == "cuda" else None},
-                    resume_path)
+        with replacing(resume_path) as tmp:
+            torch.save({"run": run, "epoch": epoch, "model": model.state_dict(),
+                        "optimizer": optimizer.state_dict(), "order_rng": order_rng.get_state(),
+                        "torch_rng": torch.get_rng_state(), "history": history, "seconds": seconds,
+                        "cuda_rng": torch.cuda.get_rng_state() if device.type == "cuda" else None},
+                       tmp)
     bar.close()
     # a diverged run keeps the weights of its last finite epoch (None if it never had one)
     last_good = load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}
@@ -181,23 +174,25 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
 
 
 def write_outputs(outputs: dict, checkpoint: dict, history: list, summary: dict) -> None:
-    """Write the model, history and summary under temporary names, then rename all three."""
-    paths = {name: Path(outputs[name]) for name in ("model", "history", "summary")}
-    tmp = {name: p.with_name(f".{p.name}.tmp") for name, p in paths.items()}
-    torch.save(checkpoint, tmp["model"])
+    """Write the model, history and summary, each under a temporary name until all are done."""
     columns = ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds"]
-    pd.DataFrame(history, columns=columns).to_csv(tmp["history"], index=False)
-    tmp["summary"].write_text(json.dumps(summary, indent=2) + "\n")
-    for name in paths:
-        os.replace(tmp[name], paths[name])
+    with replacing(outputs["model"]) as model_tmp, replacing(outputs["history"]) as history_tmp:
+        torch.save(checkpoint, model_tmp)
+        pd.DataFrame(history, columns=columns).to_csv(history_tmp, index=False)
+        write_json(summary, outputs["summary"])
 
 
 def load_trained(path) -> tuple[TrajectoryAutoencoder | None, dict]:
     """A trained model (eval mode, on the CPU) and its checkpoint; the model is None if the run
     diverged before its first epoch finished."""
-    checkpoint = torch.load(path, map_location="cpu", weights_only=False)
-    if checkpoint["state_dict"] is None:
-        return None, checkpoint
-    model = TrajectoryAutoencoder(**checkpoint["model_kwargs"])
-    model.load_state_dict(checkpoint["state_dict"])
+    try:
+        checkpoint = torch.load(path, map_location="cpu", weights_only=False)
+        if checkpoint["state_dict"] is None:
+            return None, checkpoint
+        model = TrajectoryAutoencoder(**checkpoint["model_kwargs"])
+        model.load_state_dict(checkpoint["state_dict"])
+    except Exception as err:
+        raise ValueError(f"{path} is not a readable model checkpoint of this version of armvae "
+                         f"({type(err).__name__}: {err}); re-train it, e.g. `snakemake --cores 2 "
+                         f"--forcerun {path}`") from err
     return model.eval(), checkpoint

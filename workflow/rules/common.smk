@@ -89,5 +89,13 @@ def run_params(wildcards):
     }
 
 
-def training_outputs():
-    return [f"{run_dir(*key)}/model.pt" for key in RUNS]
+def evaluation_params(wildcards):
+    """What a run's metrics depend on besides its model: its families and the metric settings."""
+    return {"families": list(grid_run(wildcards).families), "settings": dict(config["evaluation"])}
+
+
+def metrics_files():
+    return [f"{run_dir(*key)}/metrics.json" for key in RUNS]
+
+
+METRICS_TABLE = f"{RESULTS}/metrics.csv"

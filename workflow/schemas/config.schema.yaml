@@ -5,7 +5,7 @@ description: >
   so a typo fails loudly instead of being ignored.
 type: object
 additionalProperties: false
-required: [name, results, variants, dataset, model, training, families, figures]
+required: [name, results, variants, dataset, model, training, families, evaluation, figures]
 properties:
   name:
     type: string
@@ -74,6 +74,19 @@ properties:
       properties:
         beta: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
         gamma: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
+  evaluation:
+    type: object
+    additionalProperties: false
+    required: [seed, metric_samples, mig_bins, dci_trees, prior_samples, traversal_values,
+               traversal_range]
+    properties:
+      seed: {type: integer, minimum: 0}
+      metric_samples: {type: integer, minimum: 10, description: Subsample size for MIG and DCI.}
+      mig_bins: {type: integer, minimum: 2}
+      dci_trees: {type: integer, minimum: 1}
+      prior_samples: {type: integer, minimum: 1}
+      traversal_values: {type: integer, minimum: 2}
+      traversal_range: {type: number, exclusiveMinimum: 0}
   figures:
     type: object
     additionalProperties: false

@@ -1,0 +1,123 @@
+"""Evaluate one trained run on its variant's test split (study.md §3) and gather all runs.
+
+The latent code of a trajectory is the encoder's mean ``mu``; reconstructions decode ``mu``.
+Metrics whose cost grows faster than linearly (MIG, DCI) use seeded subsamples whose sizes are
+in the config (``evaluation``).
+"""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import torch
+
+from . import metrics
+from .dataset import Dataset
+from .models import decov, kl_standard_normal
+from .plots import spatial_channels
+from .training import EVAL_BATCH, flat_normalised, load_trained
+
+RUN_FIELDS = ("config", "variant", "model", "families", "beta", "gamma", "seed", "status",
+              "epochs_completed", "diverged_epoch")
+
+
+@torch.no_grad()
+def encode(model, x: torch.Tensor) -> tuple[np.ndarray, np.ndarray | None]:
+    """Latent means (and log-variances, None for the AE) of ``x``, as float64 arrays."""
+    parts = [model.encode(x[i : i + EVAL_BATCH]) for i in range(0, len(x), EVAL_BATCH)]
+    mu = torch.cat([p[0] for p in parts]).double().numpy()
+    logvar = None if parts[0][1] is None else torch.cat([p[1] for p in parts]).double().numpy()
+    return mu, logvar
+
+
+@torch.no_grad()
+def decode(model, z: np.ndarray, data: Dataset) -> np.ndarray:
+    """Decode latents to trajectories (n, T, D) in physical units."""
+    flat = torch.cat([model.decode(torch.as_tensor(z[i : i + EVAL_BATCH], dtype=torch.float32))
+                      for i in range(0, len(z), EVAL_BATCH)]).numpy()
+    return data.denormalise(flat.reshape(len(z), data.meta["timesteps"], -1))
+
+
+def traversal_paths(model, data: Dataset, latent: int, values: np.ndarray) -> np.ndarray:
+    """End-effector paths (V, T, C) decoded with every latent 0 except ``latent`` = each value."""
+    z = np.zeros((len(values), model.latent_dim))
+    z[:, latent] = values
+    return decode(model, z, data)[..., spatial_channels(data.meta["channels"])]
+
+
+def traversal_values(settings: dict) -> np.ndarray:
+    return np.linspace(-settings["traversal_range"], settings["traversal_range"],
+                       settings["traversal_values"])
+
+
+def subsample(n: int, size: int, rng: np.random.Generator) -> np.ndarray:
+    return np.sort(rng.choice(n, size=min(n, size), replace=False))
+
+
+def finite_or_none(value):
+    """JSON-safe scalar: a Python float, or None where it is not finite."""
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
+    """Every metric of one run; a run that did not complete gets its status and null metrics."""
+    model, checkpoint = load_trained(model_path)
+    run = checkpoint["run"]
+    result = {"config": checkpoint["config"], **{k: run[k] for k in ("variant", "model", "beta",
+              "gamma", "seed")}, "families": list(families),
+              **{k: checkpoint[k] for k in ("status", "epochs_completed", "diverged_epoch")}}
+    if checkpoint["status"] != "completed":
+        return result
+    if data.meta["variant"] != run["variant"]:
+        raise ValueError(f"{model_path} is a {run['variant']} run but {data.directory} holds "
+                         f"{data.meta['variant']} data")
+
+    channels, link_lengths = data.meta["channels"], data.meta["link_lengths"]
+    x = flat_normalised(data, "test", torch.device("cpu"))
+    mu, logvar = encode(model, x)
+    reconstruction = decode(model, mu, data)
+    rng = np.random.default_rng(settings["seed"])
+    physical_error = np.abs(reconstruction - np.asarray(data.test)).mean(axis=(0, 1))
+    corr = metrics.abs_correlation(data.test_factors, mu)
+
+    pick = subsample(len(mu), settings["metric_samples"], rng)
+    train_pick = subsample(len(data.train), settings["metric_samples"], rng)
+    train_mu, _ = encode(model, flat_normalised(data, "train", torch.device("cpu"))[train_pick])
+    factors = np.asarray(data.test_factors, dtype=np.float64)
+    prior = decode(model, rng.standard_normal((settings["prior_samples"], mu.shape[1])), data)
+    values = traversal_values(settings)
+
+    result.update({
+        "recon_mae": float(np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean()),
+        **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error)},
+        "kl_latent": None if logvar is None else float(kl_standard_normal(
+            torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
+        "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
+        "decorrelation": float(decov(torch.from_numpy(mu))),
+        "mean_corr": metrics.mean_corr(corr),
+        "mean_corr_max": metrics.mean_corr_max(corr),
+        "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
+        "sap": metrics.sap(factors, mu),
+        **metrics.dci(np.asarray(data.train_factors, dtype=np.float64)[train_pick], train_mu,
+                      factors[pick], mu[pick], trees=settings["dci_trees"], seed=settings["seed"]),
+        "kinematic_error_recon": metrics.kinematic_error(reconstruction, channels, link_lengths),
+        "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
+        "corr_matrix": corr.tolist(),
+        "traversal_scores": [metrics.traversal_score(traversal_paths(model, data, i, values))
+                             for i in range(mu.shape[1])],
+    })
+    return result
+
+
+def aggregate(paths) -> pd.DataFrame:
+    """One row per run: its identity, status and every scalar metric (lists are left out)."""
+    rows = []
+    for path in paths:
+        result = json.loads(Path(path).read_text())
+        result["families"] = ";".join(result["families"])
+        rows.append({k: v for k, v in result.items() if not isinstance(v, list)})
+    table = pd.DataFrame(rows)
+    return table[[*RUN_FIELDS, *(c for c in table.columns if c not in RUN_FIELDS)]]

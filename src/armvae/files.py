@@ -1,0 +1,25 @@
+"""Writing outputs so that an interrupted job never leaves a half-written file under a final name."""
+
+import contextlib
+import json
+import os
+from pathlib import Path
+
+
+@contextlib.contextmanager
+def replacing(path):
+    """Yield a temporary path beside ``path``; rename it to ``path`` if the block succeeds, delete
+    it if the block fails. Nested blocks rename in reverse order of entry."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def write_json(obj, path) -> None:
+    with replacing(path) as tmp:
+        tmp.write_text(json.dumps(obj, indent=2) + "\n")

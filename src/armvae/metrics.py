@@ -1,0 +1,131 @@
+"""Metrics of study.md §3 as pure numpy functions of factors, codes and trajectories.
+
+Conventions: ``factors`` is (n, K) ground truth, ``codes`` is (n, D) latent means; matrices are
+indexed [factor, latent]. Scores follow their papers' direction (see the README's metric table).
+"""
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from sklearn.ensemble import ExtraTreesRegressor
+from sklearn.metrics import mutual_info_score, r2_score
+
+from .kinematics import forward_kinematics
+
+
+def gaussian_kl_to_standard(mean: np.ndarray, cov: np.ndarray) -> float:
+    """KL(N(mean, cov) || N(0, I)) in closed form; inf if cov is singular."""
+    sign, logdet = np.linalg.slogdet(cov)
+    if sign <= 0:
+        return float("inf")
+    return float(0.5 * (np.trace(cov) + mean @ mean - len(mean) - logdet))
+
+
+def kl_aggregate(codes: np.ndarray) -> float:
+    """KL of the Gaussian fitted to the codes (empirical mean, full covariance) to N(0, I)."""
+    codes = np.asarray(codes, dtype=np.float64)
+    return gaussian_kl_to_standard(codes.mean(axis=0), np.cov(codes, rowvar=False, bias=True))
+
+
+def abs_correlation(factors: np.ndarray, codes: np.ndarray) -> np.ndarray:
+    """|Pearson correlation| of every factor (rows) with every latent (columns).
+
+    A constant latent (a collapsed dimension) correlates with nothing: its column is 0.
+    """
+    f = np.asarray(factors, dtype=np.float64)
+    z = np.asarray(codes, dtype=np.float64)
+    f = (f - f.mean(0)) / f.std(0)
+    z_std = z.std(0)
+    z = np.divide(z - z.mean(0), z_std, out=np.zeros_like(z), where=z_std > 0)
+    return np.abs(f.T @ z / len(f))
+
+
+def mean_corr(corr: np.ndarray) -> float:
+    """Mean matched |correlation| under the optimal one-to-one factor-latent assignment (MCC)."""
+    rows, cols = linear_sum_assignment(corr, maximize=True)
+    return float(corr[rows, cols].mean())
+
+
+def mean_corr_max(corr: np.ndarray) -> float:
+    """Mean over factors of the best |correlation| any latent reaches (latents may repeat)."""
+    return float(corr.max(axis=1).mean())
+
+
+def discretize(x: np.ndarray, bins: int) -> np.ndarray:
+    """Each column into ``bins`` equal-width bins over its own range (as disentanglement_lib)."""
+    out = np.zeros(x.shape, dtype=np.int64)
+    for j, column in enumerate(np.asarray(x).T):
+        edges = np.histogram_bin_edges(column, bins)
+        out[:, j] = np.digitize(column, edges[1:-1])
+    return out
+
+
+def mig(factors: np.ndarray, codes: np.ndarray, bins: int = 20) -> float:
+    """Mutual information gap: per factor, the gap between the two latents that inform it most,
+    over the factor's entropy; averaged over factors (both sides histogram-binned)."""
+    f, z = discretize(factors, bins), discretize(codes, bins)
+    mi = np.array([[mutual_info_score(f[:, k], z[:, j]) for j in range(z.shape[1])]
+                   for k in range(f.shape[1])])
+    entropy = np.array([mutual_info_score(f[:, k], f[:, k]) for k in range(f.shape[1])])
+    top = np.sort(mi, axis=1)[:, ::-1]
+    return float(np.mean((top[:, 0] - top[:, 1]) / entropy))
+
+
+def sap(factors: np.ndarray, codes: np.ndarray) -> float:
+    """Separated attribute predictability, continuous form: per factor, the gap between the two
+    largest squared correlations with a latent; averaged over factors."""
+    top = np.sort(abs_correlation(factors, codes) ** 2, axis=1)[:, ::-1]
+    return float(np.mean(top[:, 0] - top[:, 1]))
+
+
+def _entropy_weights(p: np.ndarray, axis: int) -> np.ndarray:
+    """1 - entropy (base = number of outcomes) of ``p`` normalised along ``axis``."""
+    p = p / np.clip(p.sum(axis=axis, keepdims=True), 1e-12, None)
+    logs = np.log(np.where(p > 0, p, 1.0)) / np.log(p.shape[axis])
+    return 1.0 + (p * logs).sum(axis=axis)
+
+
+def dci(train_factors, train_codes, test_factors, test_codes, trees: int = 50, seed: int = 0) -> dict:
+    """DCI (Eastwood & Williams 2018) with an extra-trees regressor per factor.
+
+    The importance matrix R[latent, factor] comes from the regressors' feature importances.
+    Disentanglement: 1 - entropy of each latent's importance over factors, weighted by the latent's
+    share of the total importance. Completeness: 1 - entropy of each factor's importance over
+    latents, averaged. Informativeness: mean R^2 of the regressors on held-out codes (1 is perfect).
+    """
+    importance = np.zeros((train_codes.shape[1], train_factors.shape[1]))
+    r2 = []
+    for k in range(train_factors.shape[1]):
+        model = ExtraTreesRegressor(n_estimators=trees, max_depth=8, random_state=seed)
+        model.fit(train_codes, train_factors[:, k])
+        importance[:, k] = model.feature_importances_
+        r2.append(r2_score(test_factors[:, k], model.predict(test_codes)))
+    weights = importance.sum(axis=1) / importance.sum()
+    return {
+        "dci_disentanglement": float((_entropy_weights(importance, axis=1) * weights).sum()),
+        "dci_completeness": float(_entropy_weights(importance, axis=0).mean()),
+        "dci_informativeness": float(np.mean(r2)),
+    }
+
+
+def kinematic_error(trajectories: np.ndarray, channels, link_lengths) -> float:
+    """Mean distance (metres) between the decoded end-effector position and forward kinematics of
+    the decoded joint angles, over trajectories and timesteps; 0 for real data.
+
+    ``trajectories`` (..., T, D) are in physical units; only the observed coordinates are compared
+    (x and y in the 2d variant).
+    """
+    channels = list(channels)
+    column = {name: trajectories[..., channels.index(name)] for name in channels}
+    fk = dict(zip("xyz", forward_kinematics(column["q1"], column["q2"], column["q3"], link_lengths)))
+    gaps = [column[c] - fk[c] for c in "xyz" if c in column]
+    return float(np.sqrt(sum(g.astype(np.float64) ** 2 for g in gaps)).mean())
+
+
+def traversal_score(paths: np.ndarray) -> float:
+    """Score s = std / max of one latent's traversal (study.md §4).
+
+    ``paths`` (V, T, C) are the end-effector paths decoded at the V traversal values, in metres:
+    the spread across the values (std over V, averaged over timesteps and coordinates) divided by
+    the largest absolute coordinate of any of the paths. A latent that moves nothing scores 0.
+    """
+    return float(paths.std(axis=0).mean() / np.abs(paths).max())

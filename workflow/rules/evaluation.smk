@@ -1,0 +1,31 @@
+# Stage 3 (study.md §3): the metrics of every run on its test split, then one table of all runs.
+
+
+rule evaluate:
+    """All metrics of one run; a diverged run gets a file that says so."""
+    input:
+        **dataset_files("{variant}"),
+        model=rules.train.output.model,
+    output:
+        metrics=f"{run_dir('{variant}', '{model}', '{seed}')}/metrics.json",
+    params:
+        evaluation=evaluation_params,
+    log:
+        f"{RESULTS}/logs/evaluate/{{variant}}/{{model}}/seed{{seed}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/evaluate/{{variant}}/{{model}}/seed{{seed}}.tsv"
+    threads: 1
+    script:
+        "../scripts/evaluate.py"
+
+
+rule aggregate:
+    """Gather every run's metrics into one table: pandas.read_csv(METRICS_TABLE)."""
+    input:
+        metrics_files(),
+    output:
+        METRICS_TABLE,
+    log:
+        f"{RESULTS}/logs/aggregate.log",
+    script:
+        "../scripts/aggregate.py"

@@ -1,0 +1,17 @@
+"""Rule `evaluate`: every metric of one run on its variant's test split."""
+
+from pathlib import Path
+
+from armvae.dataset import load
+from armvae.evaluation import evaluate
+from armvae.files import write_json
+from armvae.workflow import logged
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with logged(sm.log[0]):
+    params = sm.params.evaluation
+    result = evaluate(sm.input.model, load(Path(sm.input.meta).parent), params["settings"],
+                      params["families"])
+    write_json(result, sm.output.metrics)
+    print(f"{result['variant']}/{result['model']}/seed{result['seed']}: {result['status']}, "
+          f"mean_corr {result.get('mean_corr')}, recon_mae {result.get('recon_mae')}")
