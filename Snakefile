@@ -14,10 +14,19 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/training.smk"
 include: "workflow/rules/evaluation.smk"
+include: "workflow/rules/results.smk"
 
 
 rule all:
     default_target: True
     input:
-        dataset_outputs(),
-        METRICS_TABLE,
+        final_outputs(),
+
+
+onsuccess:
+    tables = ", ".join(table1(v, "md") for v in config["variants"])
+    print(
+        f"\nThe study is complete. Table 1: {tables} (also .csv and .tex); figures in "
+        f"{RESULTS}/figures/, executed notebooks in {RESULTS}/notebooks/. "
+        f"Report: snakemake --report {RESULTS}/report.html"
+    )

@@ -18,7 +18,7 @@ model:                       # study.md §2; the decoder mirrors the encoder
   latent_dim: 15
 
 training:
-  epochs: 12
+  epochs: 10
   batch_size: 256
   learning_rate: 1.0e-3      # Adam
   seeds: [0]                 # several seeds per configuration: [0, 1, 2]
@@ -34,9 +34,9 @@ families:
 
 evaluation:                  # study.md §3, on each variant's test split
   seed: 0                    # subsamples, prior draws
-  metric_samples: 4000       # subsample for MIG and DCI, whose cost grows faster than linearly
+  metric_samples: 3000       # subsample for MIG and DCI, whose cost grows faster than linearly
   mig_bins: 20               # histogram bins per factor and latent for MIG
-  dci_trees: 20              # extra-trees regressor per factor for DCI
+  dci_trees: 10              # extra-trees regressor per factor for DCI
   prior_samples: 1000        # z ~ N(0, I) decodings for the kinematic error of the prior
   traversal_values: 10       # latent traversals (figure 5): values in [-range, range]
   traversal_range: 3.0
@@ -44,3 +44,6 @@ evaluation:                  # study.md §3, on each variant's test split
 figures:
   seed: 0          # picks the trajectories drawn in figure 1
   examples: 10     # trajectories per split in figure 1
+  # [beta, gamma] of the models drawn in figure 5 and the training curves (study.md §4's defaults:
+  # VAE; beta-VAE beta 5, 100; Decorr VAE gamma 0.1, 5, 100; beta-Decorr VAE (5, 5), (100, 10), (0.1, 5))
+  selected: [[1, 0], [5, 0], [100, 0], [1, 0.1], [1, 5], [1, 100], [5, 5], [100, 10], [0.1, 5]]

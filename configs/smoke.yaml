@@ -18,3 +18,4 @@ evaluation:
   prior_samples: 50
 figures:
   examples: 3
+  selected: [[1, 0], [5, 1]]

@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from armvae.dataset import DatasetSpec, generate, load
-from armvae.evaluation import aggregate, evaluate
+from armvae.evaluation import aggregate, evaluate, scalar_table
 from armvae.files import write_json
 from armvae.training import train
 
@@ -77,7 +77,9 @@ def test_aggregate_has_one_row_per_run(runs, tmp_path):
     for name, families in (("vae", ["VAE", "beta-VAE"]), ("ae", ["AE"]), ("diverged", ["VAE"])):
         files.append(tmp_path / f"{name}.json")
         write_json(evaluate(paths[name], data, SETTINGS, families), files[-1])
-    table = aggregate(files)
+    results = aggregate(files)
+    assert [r["model"] for r in results] == ["vae_beta1_gamma0", "ae", "vae_beta1_gamma0"]
+    table = scalar_table(results)
     table.to_csv(tmp_path / "metrics.csv", index=False)
     read = pd.read_csv(tmp_path / "metrics.csv")
     assert len(read) == 3 and list(read.columns[:8]) == ["config", "variant", "model", "families",

@@ -34,7 +34,8 @@ def test_default_dry_run_shows_the_dag(tmp_path):
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == 2 and jobs["dataset_notebook"] == 2 and jobs["all"] == 1
     assert jobs["train"] == jobs["evaluate"] == 2 * 48  # one job per unique run of both variants
-    assert jobs["aggregate"] == 1
+    assert jobs["aggregate"] == 1 and jobs["results_notebook"] == jobs["training_curves_notebook"] == 2
+    assert jobs["trajectories_notebook"] == 9  # study.md's nine selected models
 
 
 def test_one_run_is_trained_alone_when_targeted(tmp_path):
@@ -46,6 +47,14 @@ def test_a_run_outside_the_grid_is_refused_by_name(tmp_path):
     result = snakemake(tmp_path, "-n", "results/runs/3d/vae_beta7_gamma0/seed0/model.pt")
     assert result.returncode != 0
     assert "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
+
+
+def test_a_selected_model_outside_the_grid_is_refused_by_name(tmp_path):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text("figures: {selected: [[1, 0], [7, 7]]}\n")
+    result = snakemake(tmp_path, "-n", "--configfile", str(extra))
+    assert result.returncode != 0
+    assert "figures.selected names models that are not in the grid: vae_beta7_gamma7" in result.stdout + result.stderr
 
 
 @pytest.fixture(scope="module")
@@ -66,25 +75,55 @@ def test_smoke_run_builds_both_datasets(smoke_run):
         assert (smoke_run / "benchmarks" / "dataset" / f"{variant}.tsv").is_file()
 
 
-@pytest.mark.workflow
-def test_smoke_run_draws_figures_1_and_2_as_real_images(smoke_run):
-    for variant in ("2d", "3d"):
-        for stem in (f"fig1_trajectories_{variant}", f"fig2_arm_{variant}"):
-            png = (smoke_run / "figures" / f"{stem}.png").read_bytes()
-            pdf = (smoke_run / "figures" / f"{stem}.pdf").read_bytes()
-            assert png.startswith(PNG_MAGIC) and len(png) > 10_000
-            assert pdf.startswith(PDF_MAGIC) and len(pdf) > 5_000
+FIGURES = [f"fig1_trajectories_{v}" for v in ("2d", "3d")] + [f"fig2_arm_{v}" for v in ("2d", "3d")] \
+    + [f"fig3_correlations_{v}" for v in ("2d", "3d")] + [f"fig4_sweeps_{v}" for v in ("2d", "3d")] \
+    + [f"fig5_traversals_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")] \
+    + [f"training_curves_{v}" for v in ("2d", "3d")]
+NOTEBOOKS = [f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in ("2d", "3d")] \
+    + [f"trajectories_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")]
 
 
 @pytest.mark.workflow
-def test_smoke_run_keeps_executed_notebooks(smoke_run):
+@pytest.mark.parametrize("stem", FIGURES)
+def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
+    png = (smoke_run / "figures" / f"{stem}.png").read_bytes()
+    pdf = (smoke_run / "figures" / f"{stem}.pdf").read_bytes()
+    assert png.startswith(PNG_MAGIC) and len(png) > 10_000
+    assert pdf.startswith(PDF_MAGIC) and len(pdf) > 5_000
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_smoke_run_executes_every_notebook_without_error(smoke_run, name):
+    notebook = json.loads((smoke_run / "notebooks" / f"{name}.ipynb").read_text())
+    code = [c for c in notebook["cells"] if c["cell_type"] == "code"]
+    assert all(c["execution_count"] for c in code)
+    assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
+    injected = [c for c in code if "injected-parameters" in c["metadata"].get("tags", [])]
+    assert len(injected) == 1 and "results/smoke/" in "".join(injected[0]["source"])
+
+
+@pytest.mark.workflow
+def test_smoke_run_writes_table1_per_variant(smoke_run):
     for variant in ("2d", "3d"):
-        notebook = json.loads((smoke_run / "notebooks" / f"dataset_{variant}.ipynb").read_text())
-        code = [c for c in notebook["cells"] if c["cell_type"] == "code"]
-        assert all(c["execution_count"] for c in code)
-        assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
-        injected = [c for c in code if "injected-parameters" in c["metadata"].get("tags", [])]
-        assert f"data/{variant}" in "".join(injected[0]["source"])
+        table = pd.read_csv(smoke_run / "tables" / f"table1_{variant}.csv")
+        assert list(table["model"]) == ["AE", "VAE"] + ["beta-VAE", "Decorr VAE", "beta-Decorr VAE"] * 3
+        assert list(table["selection"][:3]) == ["baseline", "baseline", "best mean corr."]
+        assert {"config", "beta", "gamma", "recon_mae", "kl_latent", "mean_corr"} <= set(table.columns)
+        assert (table["config"] == "smoke").all() and table["mean_corr"].notna().all()
+        markdown = (smoke_run / "tables" / f"table1_{variant}.md").read_text()
+        assert markdown.count("**") == 6  # the best of each of the three criteria
+        assert "\\toprule" in (smoke_run / "tables" / f"table1_{variant}.tex").read_text()
+
+
+@pytest.mark.workflow
+def test_report_gathers_tables_and_figures(smoke_run):
+    report = smoke_run / "report.html"
+    result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
+    assert result.returncode == 0, result.stderr
+    html = report.read_text(errors="replace")
+    for name in ("Figure 1", "Figure 3", "Figure 5", "Table 1", "fig4_sweeps_3d.png", "table1_2d.csv"):
+        assert name in html, name
 
 
 @pytest.mark.workflow
@@ -127,7 +166,8 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
     extra = tmp_path / "extra.yaml"
     extra.write_text(extension + "\n")
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
-    assert planned_jobs(result) == {"train": new_runs, "evaluate": new_runs, "aggregate": 1, "all": 1}
+    assert planned_jobs(result) == {"train": new_runs, "evaluate": new_runs, "aggregate": 1,
+                                    "results_notebook": 2, "all": 1}
 
 
 @pytest.mark.workflow

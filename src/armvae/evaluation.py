@@ -112,12 +112,14 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     return result
 
 
-def aggregate(paths) -> pd.DataFrame:
-    """One row per run: its identity, status and every scalar metric (lists are left out)."""
-    rows = []
-    for path in paths:
-        result = json.loads(Path(path).read_text())
-        result["families"] = ";".join(result["families"])
-        rows.append({k: v for k, v in result.items() if not isinstance(v, list)})
-    table = pd.DataFrame(rows)
+def aggregate(paths) -> list[dict]:
+    """Every run's metrics in one list, in the order of ``paths``."""
+    return [json.loads(Path(path).read_text()) for path in paths]
+
+
+def scalar_table(results: list[dict]) -> pd.DataFrame:
+    """One row per run: its identity, status and every scalar metric (list-valued ones left out);
+    families joined by ``;``."""
+    table = pd.DataFrame([{k: v for k, v in r.items() if not isinstance(v, list)} for r in results])
+    table.insert(RUN_FIELDS.index("families"), "families", [";".join(r["families"]) for r in results])
     return table[[*RUN_FIELDS, *(c for c in table.columns if c not in RUN_FIELDS)]]

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+from matplotlib.ticker import NullFormatter
 import numpy as np
 import seaborn as sns
 
@@ -79,4 +80,111 @@ def arm_pose(q, link_lengths):
            xlabel="rho = sqrt(x² + y²) [m]", ylabel="z [m]", title="vertical plane of the arm")
     fig.suptitle(f"3-DoF arm at q = ({q[0]:.2f}, {q[1]:.2f}, {q[2]:.2f}) rad, "
                  f"l1 = {link_lengths[0]} m, l2 = {link_lengths[1]} m")
+    return fig
+
+
+def correlation_matrices(matrices: dict, factor_names):
+    """Figure 3: |correlation| matrices (factors x latents), one panel each, one colour scale."""
+    fig, axes = plt.subplots(1, len(matrices), figsize=(3.3 * len(matrices) + 0.8, 4.0),
+                             squeeze=False, layout="constrained")
+    for i, (ax, (title, matrix)) in enumerate(zip(axes[0], matrices.items())):
+        sns.heatmap(matrix, ax=ax, vmin=0, vmax=1, cmap="viridis", square=True,
+                    cbar=i == len(matrices) - 1, cbar_kws={"label": "|Pearson r|", "shrink": 0.8},
+                    xticklabels=[str(j + 1) for j in range(matrix.shape[1])],
+                    yticklabels=list(factor_names) if i == 0 else False)
+        ax.set_title(title, fontsize=8)
+        ax.set_xlabel("latent")
+        ax.tick_params(labelsize=5)
+    return fig
+
+
+def _hyper_axis(ax, axis: str, values) -> None:
+    """Log scale for a hyper-parameter; symmetric-log when it includes 0 (e.g. gamma = 0)."""
+    values = np.asarray(values, dtype=float)
+    positive = values[values > 0]
+    setter = ax.set_xscale if axis == "x" else ax.set_yscale
+    if (values == 0).any() and positive.size:
+        setter("symlog", linthresh=positive.min())
+        (ax.set_xlim if axis == "x" else ax.set_ylim)(-0.5 * positive.min(), None)
+    elif positive.size:
+        setter("log")
+    (ax.xaxis if axis == "x" else ax.yaxis).set_minor_formatter(NullFormatter())
+
+
+SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_corr", "kl_latent"))
+HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
+
+
+def sweep_scatter(summary, families):
+    """Figure 4: per family (a row each) its sweep: MAE vs mean corr, MAE vs KL, mean corr vs KL,
+    then each hyper-parameter that varies in the family (log axis) against KL, MAE, decorrelation."""
+    rows = []
+    for family in families:
+        data = summary[summary["families"].str.split(";").apply(lambda f: family in f)]
+        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
+        rows.append((family, data, varying))
+    columns = len(SWEEP_PAIRS) + len(HYPER_TARGETS) * max(len(v) for _, _, v in rows)
+    fig, axes = plt.subplots(len(rows), columns, figsize=(2.4 * columns, 2.4 * len(rows)),
+                             squeeze=False, layout="constrained")
+    for ax_row, (family, data, varying) in zip(axes, rows):
+        hue = varying[-1] if varying else None
+        if hue:  # a categorical colour per value: the values are log-spaced
+            order = [f"{v:g}" for v in sorted(data[hue].unique())]
+            data = data.assign(**{f"{hue} ": data[hue].map("{:g}".format)})
+        panels = [(x, y, False) for x, y in SWEEP_PAIRS]
+        panels += [(h, target, True) for h in varying for target in HYPER_TARGETS]
+        for ax, (x, y, hyper) in zip(ax_row, panels):
+            colour = {"hue": f"{hue} ", "hue_order": order, "palette": "viridis"} if hue and not hyper else {}
+            sns.scatterplot(data=data, x=x, y=y, ax=ax, s=25, legend=bool(colour) and ax is ax_row[0],
+                            **colour)
+            if hyper:
+                _hyper_axis(ax, "x", data[x])
+            ax.tick_params(labelsize=6)
+        for ax in ax_row[len(panels):]:
+            ax.axis("off")
+        ax_row[0].set_title(family, loc="left", fontsize=9, fontweight="bold")
+    return fig
+
+
+def traversals(blocks: dict, values):
+    """Figure 5: one block per variant; in it a row per latent with its decoded end-effector paths
+    at each value (left to right), start green and end red.
+
+    ``blocks[title] = (paths, scores)`` with ``paths[latent]`` (V, T, C) in metres and
+    ``scores[latent]`` that latent's traversal score.
+    """
+    rows = sum(len(paths) for paths, _ in blocks.values())
+    fig = plt.figure(figsize=(1.7 * len(values), 1.9 * rows + 0.4 * len(blocks)), layout="constrained")
+    subfigs = np.atleast_1d(fig.subfigures(len(blocks), 1, height_ratios=[len(p) for p, _ in blocks.values()]))
+    for subfig, (title, (paths, scores)) in zip(subfigs, blocks.items()):
+        dims = next(iter(paths.values())).shape[-1]
+        axes = subfig.subplots(len(paths), len(values), squeeze=False,
+                               subplot_kw={"projection": "3d" if dims == 3 else None})
+        lo = min(p.min() for p in paths.values())
+        hi = max(p.max() for p in paths.values())
+        for row, (latent, latent_paths) in zip(axes, paths.items()):
+            for ax, value, path in zip(row, values, latent_paths):
+                draw_path(ax, path, size=2.0)
+                ax.set(xlim=(lo, hi), ylim=(lo, hi), **({"zlim": (lo, hi)} if dims == 3 else {}))
+                ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6)
+                ax.tick_params(labelsize=4)
+            row[0].annotate(f"latent {latent + 1}\ns = {scores[latent]:.3f}", xy=(0, 0.5),
+                            xycoords="axes fraction", xytext=(-30, 0), textcoords="offset points",
+                            ha="right", va="center", fontsize=7)
+        subfig.suptitle(title, fontsize=9)
+    return fig
+
+
+def training_curves(histories: dict):
+    """Loss terms per epoch of several runs: train solid, test dashed; one panel per term."""
+    terms = ("total", "recon", "kl", "decov")
+    fig, axes = plt.subplots(1, len(terms), figsize=(3.4 * len(terms), 3.2), layout="constrained")
+    palette = sns.color_palette("tab10", len(histories))
+    for color, (label, history) in zip(palette, histories.items()):
+        for ax, term in zip(axes, terms):
+            ax.plot(history["epoch"], history[f"train_{term}"], color=color, label=label)
+            ax.plot(history["epoch"], history[f"test_{term}"], color=color, linestyle="--")
+    for ax, term in zip(axes, terms):
+        ax.set(title=term, xlabel="epoch", yscale="symlog" if term != "total" else "log")
+    axes[0].legend(fontsize=6, title="solid: train, dashed: test", title_fontsize=6)
     return fig

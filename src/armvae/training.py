@@ -96,6 +96,29 @@ def load_resume(path: Path, run: dict) -> dict | None:
     return state
 
 
+def save_resume(path: Path, run: dict, epoch: int, model, optimizer, order_rng, history: list,
+                seconds: float) -> None:
+    """Everything needed to continue after ``epoch`` exactly as if never stopped."""
+    cuda = next(model.parameters()).is_cuda
+    with replacing(path) as tmp:
+        torch.save({"run": run, "epoch": epoch, "model": model.state_dict(),
+                    "optimizer": optimizer.state_dict(), "order_rng": order_rng.get_state(),
+                    "torch_rng": torch.get_rng_state(),
+                    "cuda_rng": torch.cuda.get_rng_state() if cuda else None,
+                    "history": history, "seconds": seconds}, tmp)
+
+
+def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float]:
+    """Load a resume checkpoint into the run; return its history, next epoch and seconds."""
+    model.load_state_dict(state["model"])
+    optimizer.load_state_dict(state["optimizer"])
+    order_rng.set_state(state["order_rng"])
+    torch.set_rng_state(state["torch_rng"])
+    if state["cuda_rng"] is not None:
+        torch.cuda.set_rng_state(state["cuda_rng"])
+    return state["history"], state["epoch"] + 1, state["seconds"]
+
+
 def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_name: str,
           threads: int = 1, device: torch.device | None = None, progress: bool = True) -> dict:
     """Train one run and write ``outputs`` (model, history, summary); return the summary.
@@ -117,13 +140,7 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
 
     state = load_resume(resume_path, run)
     if state is not None:
-        model.load_state_dict(state["model"])
-        optimizer.load_state_dict(state["optimizer"])
-        order_rng.set_state(state["order_rng"])
-        torch.set_rng_state(state["torch_rng"])
-        if device.type == "cuda":
-            torch.cuda.set_rng_state(state["cuda_rng"])
-        history, first_epoch, seconds = state["history"], state["epoch"] + 1, state["seconds"]
+        history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
         print(f"resuming {run['variant']}/{run['model']} seed {run['seed']} after epoch "
               f"{state['epoch']}")
 
@@ -145,12 +162,7 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
             break
         history.append(row)
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
-        with replacing(resume_path) as tmp:
-            torch.save({"run": run, "epoch": epoch, "model": model.state_dict(),
-                        "optimizer": optimizer.state_dict(), "order_rng": order_rng.get_state(),
-                        "torch_rng": torch.get_rng_state(), "history": history, "seconds": seconds,
-                        "cuda_rng": torch.cuda.get_rng_state() if device.type == "cuda" else None},
-                       tmp)
+        save_resume(resume_path, run, epoch, model, optimizer, order_rng, history, seconds)
     bar.close()
     # a diverged run keeps the weights of its last finite epoch (None if it never had one)
     last_good = load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}

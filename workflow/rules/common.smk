@@ -1,7 +1,12 @@
 # One definition of every output path and of each job's own parameters.
+import json
+import shlex
 from pathlib import Path
 
+from snakemake.exceptions import WorkflowError
+
 from armvae.dataset import FILES as DATASET_FILES
+from armvae.study import expand_runs, model_name
 
 RESULTS = config["results"]
 NOTEBOOKS = os.path.join(workflow.basedir, "notebooks")
@@ -34,20 +39,33 @@ def dataset_params(variant):
     }
 
 
-def figure_stem(name):
-    return f"{RESULTS}/figures/{name}"
+def figure(name, ext="png"):
+    return f"{RESULTS}/figures/{name}.{ext}"
 
 
-def dataset_outputs():
-    return expand(
-        [f"{dataset_dir('{variant}')}/meta.json", f"{RESULTS}/notebooks/dataset_{{variant}}.ipynb"],
-        variant=config["variants"],
-    )
+def stem(path):
+    """A figure's path without its extension: notebooks write every format of it."""
+    return str(Path(path).with_suffix(""))
+
+
+# Every notebook rule runs this; each passes its own parameters (only its own, so that a notebook
+# re-runs only when what it draws changes).
+PAPERMILL = (
+    "papermill {input.notebook} {output.notebook} -k python3 --no-progress-bar"
+    " {params.parameters} > {log} 2>&1"
+)
+
+
+def notebook_parameters(**values):
+    """Notebook parameters as papermill's -y YAML (JSON is YAML), quoted for the shell."""
+    return f"-y {shlex.quote(json.dumps(values))}"
+
+
+def executed_notebook(name):
+    return f"{RESULTS}/notebooks/{name}.ipynb"
 
 
 # --- training runs: the grid expanded once (armvae.study), keyed by (variant, model, seed) ---
-from armvae.study import expand_runs
-
 RUNS = {run.key: run for run in expand_runs(config)}
 
 
@@ -98,4 +116,43 @@ def metrics_files():
     return [f"{run_dir(*key)}/metrics.json" for key in RUNS]
 
 
-METRICS_TABLE = f"{RESULTS}/metrics.csv"
+METRICS_TABLE = f"{RESULTS}/metrics.csv"  # one row per run, scalar metrics
+METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
+
+
+# --- results (study.md §4) ---
+TABLE_FORMATS = ("csv", "md", "tex")
+FIRST_SEED = config["training"]["seeds"][0]
+SELECTED = [model_name(float(b), float(g)) for b, g in config["figures"]["selected"]]
+_outside = [m for m in SELECTED if (config["variants"][0], m, FIRST_SEED) not in RUNS]
+if _outside:
+    raise WorkflowError(
+        f"figures.selected names models that are not in the grid: {', '.join(_outside)}; "
+        "each [beta, gamma] must belong to a family under 'families'"
+    )
+
+
+def table1(variant, ext):
+    return f"{RESULTS}/tables/table1_{variant}.{ext}"
+
+
+def selected_files(model, name):
+    """One file of a selected model's first-seed run, for every variant."""
+    return [f"{run_dir(v, model, FIRST_SEED)}/{name}" for v in config["variants"]]
+
+
+def selected_label(model):
+    run = RUNS[(config["variants"][0], model, FIRST_SEED)]
+    return model if run.beta is None else f"{'/'.join(run.families)} ({run.beta:g}, {run.gamma:g})"
+
+
+def final_outputs():
+    """Everything the study produces: rule all's input."""
+    variants = config["variants"]
+    return [
+        *[executed_notebook(f"dataset_{v}") for v in variants],
+        METRICS_TABLE,
+        *[executed_notebook(f"results_{v}") for v in variants],
+        *[executed_notebook(f"trajectories_{m}") for m in SELECTED],
+        *[executed_notebook(f"training_curves_{v}") for v in variants],
+    ]

@@ -23,31 +23,22 @@ rule dataset_notebook:
         **dataset_files("{variant}"),
         notebook=f"{NOTEBOOKS}/dataset.ipynb",
     output:
-        notebook=f"{RESULTS}/notebooks/dataset_{{variant}}.ipynb",
-        fig1=report(
-            figure_stem("fig1_trajectories_{variant}") + ".png",
-            caption="../report/fig1.rst",
-            category="Dataset",
-            labels={"figure": "1", "variant": "{variant}"},
-        ),
-        fig1_pdf=figure_stem("fig1_trajectories_{variant}") + ".pdf",
-        fig2=report(
-            figure_stem("fig2_arm_{variant}") + ".png",
-            caption="../report/fig2.rst",
-            category="Dataset",
-            labels={"figure": "2", "variant": "{variant}"},
-        ),
-        fig2_pdf=figure_stem("fig2_arm_{variant}") + ".pdf",
+        notebook=executed_notebook("dataset_{variant}"),
+        fig1=report(figure("fig1_trajectories_{variant}"), caption="../report/fig1.rst",
+                    category="Figure 1", labels={"variant": "{variant}"}),
+        fig1_pdf=figure("fig1_trajectories_{variant}", "pdf"),
+        fig2=report(figure("fig2_arm_{variant}"), caption="../report/fig2.rst",
+                    category="Figure 2", labels={"variant": "{variant}"}),
+        fig2_pdf=figure("fig2_arm_{variant}", "pdf"),
     params:
-        dataset_dir=lambda wildcards: dataset_dir(wildcards.variant),
-        fig1=figure_stem("fig1_trajectories_{variant}"),
-        fig2=figure_stem("fig2_arm_{variant}"),
-        seed=config["figures"]["seed"],
-        examples=config["figures"]["examples"],
+        parameters=lambda wildcards, output: notebook_parameters(
+            dataset_dir=dataset_dir(wildcards.variant),
+            trajectories_figure=stem(output.fig1),
+            arm_figure=stem(output.fig2),
+            seed=config["figures"]["seed"],
+            examples=config["figures"]["examples"],
+        ),
     log:
         f"{RESULTS}/logs/notebooks/dataset_{{variant}}.log",
     shell:
-        "papermill {input.notebook} {output.notebook} -k python3 --no-progress-bar"
-        " -p dataset_dir {params.dataset_dir:q} -p trajectories_figure {params.fig1:q}"
-        " -p arm_figure {params.fig2:q} -p seed {params.seed} -p examples {params.examples}"
-        " > {log} 2>&1"
+        PAPERMILL

@@ -20,11 +20,12 @@ rule evaluate:
 
 
 rule aggregate:
-    """Gather every run's metrics into one table: pandas.read_csv(METRICS_TABLE)."""
+    """Gather every run's metrics: all of them as JSON, the scalars as one CSV table."""
     input:
         metrics_files(),
     output:
-        METRICS_TABLE,
+        table=METRICS_TABLE,
+        runs=METRICS_JSON,
     log:
         f"{RESULTS}/logs/aggregate.log",
     script:

@@ -90,7 +90,12 @@ properties:
   figures:
     type: object
     additionalProperties: false
-    required: [seed, examples]
+    required: [seed, examples, selected]
     properties:
+      selected:
+        type: array
+        minItems: 1
+        items: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
+        description: "[beta, gamma] of the models drawn in figure 5 and the training curves."
       seed: {type: integer, minimum: 0, description: Seed that picks the trajectories drawn.}
       examples: {type: integer, minimum: 1, description: Trajectories drawn per split in figure 1.}

@@ -1,0 +1,137 @@
+"""Table 1 and the selections behind figures 3 to 5 (study.md §4), from the aggregated metrics.
+
+Runs are first summarised over seeds (mean and standard deviation of each metric per
+configuration); selections use the mean. Diverged runs never enter a selection.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+BASELINES = ("AE", "VAE")
+# Table 1's selection criteria: metric -> which end is best
+CRITERIA = {"mean_corr": "max", "kl_latent": "min", "recon_mae": "min"}
+TABLE_METRICS = ("recon_mae", "kl_latent", "mean_corr")
+LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr."}
+SELECTIONS = {"mean_corr": "best mean corr.", "kl_latent": "best latent KL", "recon_mae": "best recon. MAE"}
+CONFIG_KEYS = ["variant", "model", "families", "beta", "gamma"]
+
+
+def load_runs(path) -> pd.DataFrame:
+    """Every run's full metrics (``results/metrics.json``), families joined by ``;``."""
+    runs = pd.DataFrame(json.loads(Path(path).read_text()))
+    runs["families"] = runs["families"].str.join(";")
+    return runs
+
+
+def scalars(runs: pd.DataFrame) -> pd.DataFrame:
+    """The runs without their list-valued metrics (the matrix and the traversal scores)."""
+    return runs.drop(columns=[c for c in runs.columns if runs[c].map(lambda v: isinstance(v, list)).any()])
+
+
+def completed(table: pd.DataFrame) -> pd.DataFrame:
+    return table[table["status"] == "completed"]
+
+
+def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
+    """Completed runs summarised over seeds: ``<metric>`` (mean), ``<metric>_std``, ``seeds``."""
+    runs = scalars(completed(table))
+    metrics = [c for c in runs.columns if c not in CONFIG_KEYS + ["config", "seed", "status",
+                                                                  "epochs_completed", "diverged_epoch"]]
+    grouped = runs.groupby(CONFIG_KEYS, dropna=False, sort=False)
+    summary = grouped[metrics].mean()
+    spread = grouped[metrics].std(ddof=1).add_suffix("_std")
+    return pd.concat([summary, spread, grouped.size().rename("seeds")], axis=1).reset_index()
+
+
+def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:
+    """The configurations that belong to ``family``."""
+    return summary[summary["families"].str.split(";").apply(lambda names: family in names)]
+
+
+def best(summary: pd.DataFrame, family: str, criterion: str) -> pd.Series | None:
+    """The family's best configuration by the criterion's mean, or None if it has none completed."""
+    rows = members(summary, family).dropna(subset=[criterion])
+    if rows.empty:
+        return None
+    pick = rows[criterion].idxmax() if CRITERIA[criterion] == "max" else rows[criterion].idxmin()
+    return rows.loc[pick]
+
+
+def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
+    """Table 1 of one variant: the baselines, then each family's best under each criterion."""
+    summary = by_configuration(table[table["variant"] == variant])
+    families = [f for f in dict.fromkeys(";".join(table["families"]).split(";")) if f not in BASELINES]
+    picks = [("baseline", f, best(summary, f, "mean_corr")) for f in BASELINES]
+    picks += [(SELECTIONS[criterion], f, best(summary, f, criterion))
+              for criterion in CRITERIA for f in families]
+    rows = []
+    for selection, family, row in picks:
+        entry = {"selection": selection, "model": family}
+        if row is None:
+            rows.append({**entry, "note": "no completed run"})
+            continue
+        entry.update({"beta": row["beta"], "gamma": row["gamma"], "seeds": int(row["seeds"])})
+        for metric in TABLE_METRICS:
+            entry[metric], entry[f"{metric}_std"] = row[metric], row[f"{metric}_std"]
+        rows.append(entry)
+    columns = ["selection", "model", "beta", "gamma", *[f"{m}{s}" for m in TABLE_METRICS for s in ("", "_std")],
+               "seeds", "note"]
+    return pd.DataFrame(rows).reindex(columns=columns)
+
+
+def best_cells(t1: pd.DataFrame) -> dict[str, int]:
+    """Row index of the best value of each criterion column (the cells to highlight)."""
+    return {m: (t1[m].idxmax() if CRITERIA[m] == "max" else t1[m].idxmin())
+            for m in TABLE_METRICS if t1[m].notna().any()}
+
+
+def _missing(latex: bool) -> str:
+    return "--" if latex else "–"
+
+
+def _cell(value, spread, bold: bool, latex: bool) -> str:
+    if pd.isna(value):
+        return _missing(latex)
+    text = f"{value:.3f}" if pd.isna(spread) else (f"{value:.3f} $\\pm$ {spread:.3f}" if latex
+                                                     else f"{value:.3f} ± {spread:.3f}")
+    return (f"\\textbf{{{text}}}" if latex else f"**{text}**") if bold else text
+
+
+def _number(x, latex: bool) -> str:
+    return _missing(latex) if pd.isna(x) else f"{x:g}"
+
+
+def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
+    """Table 1 as strings: mean ± std over seeds, the best value of each criterion in bold."""
+    highlight = best_cells(t1)
+    out = pd.DataFrame({"Selection": t1["selection"], "Model": t1["model"],
+                        "beta": [_number(b, latex) for b in t1["beta"]],
+                        "gamma": [_number(g, latex) for g in t1["gamma"]]})
+    for metric in TABLE_METRICS:
+        out[LABELS[metric]] = [_cell(v, s, highlight.get(metric) == i, latex)
+                               for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"])]
+    return out
+
+
+def to_markdown(t1: pd.DataFrame) -> str:
+    text = formatted(t1)
+    lines = ["| " + " | ".join(text.columns) + " |", "|" + "---|" * len(text.columns)]
+    lines += ["| " + " | ".join(row) + " |" for row in text.astype(str).itertuples(index=False)]
+    return "\n".join(lines) + "\n"
+
+
+def to_latex(t1: pd.DataFrame, caption: str) -> str:
+    """A booktabs table (``\\usepackage{booktabs}``)."""
+    text = formatted(t1, latex=True).rename(columns={"beta": "$\\beta$", "gamma": "$\\gamma$"})
+    return text.to_latex(index=False, escape=False, caption=caption, column_format="ll" + "r" * 5,
+                         label="tab:results")
+
+
+def mean_matrix(runs: pd.DataFrame, config: pd.Series) -> np.ndarray:
+    """The correlation matrix of a configuration, averaged over its completed seeds."""
+    rows = completed(runs)
+    rows = rows[(rows["variant"] == config["variant"]) & (rows["model"] == config["model"])]
+    return np.mean([np.asarray(m) for m in rows["corr_matrix"]], axis=0)

@@ -1,0 +1,85 @@
+# Stage 4 (study.md §4): Table 1, figures 3 to 5 and the training curves, by papermill notebooks.
+
+
+rule results_notebook:
+    """Table 1 (CSV, Markdown, LaTeX), figure 3 and figure 4 of one variant."""
+    input:
+        runs=METRICS_JSON,
+        notebook=f"{NOTEBOOKS}/results.ipynb",
+    output:
+        notebook=executed_notebook("results_{variant}"),
+        table=report(table1("{variant}", "csv"), caption="../report/table1.rst",
+                     category="Table 1", labels={"variant": "{variant}", "format": "csv"}),
+        table_md=table1("{variant}", "md"),
+        table_tex=table1("{variant}", "tex"),
+        fig3=report(figure("fig3_correlations_{variant}"), caption="../report/fig3.rst",
+                    category="Figure 3", labels={"variant": "{variant}"}),
+        fig3_pdf=figure("fig3_correlations_{variant}", "pdf"),
+        fig4=report(figure("fig4_sweeps_{variant}"), caption="../report/fig4.rst",
+                    category="Figure 4", labels={"variant": "{variant}"}),
+        fig4_pdf=figure("fig4_sweeps_{variant}", "pdf"),
+    params:
+        parameters=lambda wildcards, input, output: notebook_parameters(
+            metrics_json=input.runs,
+            variant=wildcards.variant,
+            table_stem=stem(output.table),
+            correlations_figure=stem(output.fig3),
+            sweeps_figure=stem(output.fig4),
+        ),
+    log:
+        f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
+    shell:
+        PAPERMILL
+
+
+rule trajectories_notebook:
+    """Figure 5 for one selected model: traversals of its three highest-scoring latents, per variant."""
+    input:
+        models=lambda wildcards: selected_files(wildcards.model, "model.pt"),
+        metrics=lambda wildcards: selected_files(wildcards.model, "metrics.json"),
+        datasets=[dataset_files(v)["meta"] for v in config["variants"]],
+        notebook=f"{NOTEBOOKS}/trajectories.ipynb",
+    output:
+        notebook=executed_notebook("trajectories_{model}"),
+        fig5=report(figure("fig5_traversals_{model}"), caption="../report/fig5.rst",
+                    category="Figure 5", labels={"model": "{model}"}),
+        fig5_pdf=figure("fig5_traversals_{model}", "pdf"),
+    params:
+        parameters=lambda wildcards, input, output: notebook_parameters(
+            runs={
+                v: {"model": m, "metrics": j, "dataset": dataset_dir(v)}
+                for v, m, j in zip(config["variants"], input.models, input.metrics)
+            },
+            traversals_figure=stem(output.fig5),
+            top_latents=3,
+            traversal_values=config["evaluation"]["traversal_values"],
+            traversal_range=config["evaluation"]["traversal_range"],
+        ),
+    log:
+        f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
+    shell:
+        PAPERMILL
+
+
+rule training_curves_notebook:
+    """The loss terms per epoch of the selected models of one variant."""
+    input:
+        histories=lambda wildcards: [
+            f"{run_dir(wildcards.variant, m, FIRST_SEED)}/history.csv" for m in SELECTED
+        ],
+        notebook=f"{NOTEBOOKS}/training_curves.ipynb",
+    output:
+        notebook=executed_notebook("training_curves_{variant}"),
+        curves=report(figure("training_curves_{variant}"), caption="../report/curves.rst",
+                      category="Training curves", labels={"variant": "{variant}"}),
+        curves_pdf=figure("training_curves_{variant}", "pdf"),
+    params:
+        parameters=lambda wildcards, input, output: notebook_parameters(
+            histories={selected_label(m): h for m, h in zip(SELECTED, input.histories)},
+            curves_figure=stem(output.curves),
+            title=f"{wildcards.variant}, config {config['name']}, seed {FIRST_SEED}",
+        ),
+    log:
+        f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
+    shell:
+        PAPERMILL
