@@ -18,7 +18,7 @@ model:                       # study.md §2; the decoder mirrors the encoder
   latent_dim: 15
 
 training:
-  epochs: 10
+  epochs: 8
   batch_size: 256
   learning_rate: 1.0e-3      # Adam
   seeds: [0]                 # several seeds per configuration: [0, 1, 2]

@@ -8,3 +8,6 @@ dataset:
   n_trajectories: 1000000
 training:
   epochs: 100
+evaluation:
+  metric_samples: 10000
+  dci_trees: 50

@@ -27,10 +27,16 @@ from .kinematics import FACTOR_NAMES, FACTOR_RANGE, N_FACTORS, forward_kinematic
 CHANNELS = {"2d": ("x", "y", "q1", "q2", "q3"), "3d": ("x", "y", "z", "q1", "q2", "q3")}
 UNITS = {"x": "m", "y": "m", "z": "m", "q1": "rad", "q2": "rad", "q3": "rad"}
 VARIANTS = tuple(CHANNELS)
+SPATIAL = ("x", "y", "z")  # the end-effector coordinates; the rest are joint angles
 ARRAYS = ("train", "test", "train_factors", "test_factors")
 FILES = tuple(f"{name}.npy" for name in ARRAYS) + ("meta.json",)
 DTYPE = np.float32
 CHUNK_SIZE = 2048  # trajectories per chunk: ~5 MB at T = 100, D = 6, so that it stays in cache
+
+
+def spatial_channels(channels) -> list[int]:
+    """Indices of the end-effector coordinates among a variant's channels."""
+    return [list(channels).index(c) for c in SPATIAL if c in channels]
 
 
 @dataclass(frozen=True)

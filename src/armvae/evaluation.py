@@ -14,9 +14,8 @@ import pandas as pd
 import torch
 
 from . import metrics
-from .dataset import Dataset
+from .dataset import Dataset, spatial_channels
 from .models import decov, kl_standard_normal
-from .plots import spatial_channels
 from .training import EVAL_BATCH, flat_normalised, load_trained
 
 RUN_FIELDS = ("config", "variant", "model", "families", "beta", "gamma", "seed", "status",
@@ -85,7 +84,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
 
     pick = subsample(len(mu), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
-    train_mu, _ = encode(model, flat_normalised(data, "train", torch.device("cpu"))[train_pick])
+    train_mu, _ = encode(model, flat_normalised(data, "train", torch.device("cpu"), train_pick))
     factors = np.asarray(data.test_factors, dtype=np.float64)
     prior = decode(model, rng.standard_normal((settings["prior_samples"], mu.shape[1])), data)
     values = traversal_values(settings)

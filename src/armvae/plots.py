@@ -7,11 +7,11 @@ from matplotlib.ticker import NullFormatter
 import numpy as np
 import seaborn as sns
 
+from .dataset import spatial_channels
 from .files import replacing
 from .kinematics import joint_positions
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
-SPATIAL = ("x", "y", "z")
 
 sns.set_theme(context="paper", style="whitegrid")
 
@@ -23,11 +23,6 @@ def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
         with replacing(path) as tmp:
             fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
     return paths
-
-
-def spatial_channels(channels) -> list[int]:
-    """Indices of the end-effector coordinates among a variant's channels."""
-    return [channels.index(c) for c in SPATIAL if c in channels]
 
 
 def draw_path(ax, path: np.ndarray, size: float = 4.0) -> None:

@@ -45,9 +45,13 @@ def loss_weights(run: dict) -> tuple[float, float]:
     return (0.0, 0.0) if run["beta"] is None else (run["beta"], run["gamma"])
 
 
-def flat_normalised(data: Dataset, split: str, device: torch.device) -> torch.Tensor:
-    """One split as a (n, T*D) float32 tensor of normalised values, in memory on ``device``."""
-    x = data.normalise(np.asarray(getattr(data, split))).astype(np.float32)
+def flat_normalised(data: Dataset, split: str, device: torch.device, rows=None) -> torch.Tensor:
+    """One split (or the given rows of it) as a (n, T*D) float32 tensor of normalised values, in
+    memory on ``device``."""
+    array = getattr(data, split)
+    x = np.array(array if rows is None else array[rows], dtype=np.float32)  # the one copy
+    x -= data.mean
+    x /= data.std
     return torch.from_numpy(x.reshape(len(x), -1)).to(device)
 
 
