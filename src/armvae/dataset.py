@@ -26,7 +26,6 @@ from .kinematics import FACTOR_NAMES, FACTOR_RANGE, N_FACTORS, forward_kinematic
 
 CHANNELS = {"2d": ("x", "y", "q1", "q2", "q3"), "3d": ("x", "y", "z", "q1", "q2", "q3")}
 UNITS = {"x": "m", "y": "m", "z": "m", "q1": "rad", "q2": "rad", "q3": "rad"}
-VARIANTS = tuple(CHANNELS)
 SPATIAL = ("x", "y", "z")  # the end-effector coordinates; the rest are joint angles
 ARRAYS = ("train", "test", "train_factors", "test_factors")
 FILES = tuple(f"{name}.npy" for name in ARRAYS) + ("meta.json",)

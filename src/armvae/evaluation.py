@@ -46,9 +46,9 @@ def traversal_paths(model, data: Dataset, latent: int, values: np.ndarray) -> np
     return decode(model, z, data)[..., spatial_channels(data.meta["channels"])]
 
 
-def traversal_values(settings: dict) -> np.ndarray:
-    return np.linspace(-settings["traversal_range"], settings["traversal_range"],
-                       settings["traversal_values"])
+def traversal_values(count: int, limit: float) -> np.ndarray:
+    """The latent values of a traversal: ``count`` equally spaced in [-limit, limit]."""
+    return np.linspace(-limit, limit, count)
 
 
 def subsample(n: int, size: int, rng: np.random.Generator) -> np.ndarray:
@@ -87,7 +87,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     train_mu, _ = encode(model, flat_normalised(data, "train", torch.device("cpu"), train_pick))
     factors = np.asarray(data.test_factors, dtype=np.float64)
     prior = decode(model, rng.standard_normal((settings["prior_samples"], mu.shape[1])), data)
-    values = traversal_values(settings)
+    values = traversal_values(settings["traversal_values"], settings["traversal_range"])
 
     result.update({
         "recon_mae": float(np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean()),
