@@ -110,14 +110,12 @@ SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_co
 HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
 
 
-def sweep_scatter(summary, families):
-    """Figure 4: per family (a row each) its sweep: MAE vs mean corr, MAE vs KL, mean corr vs KL,
-    then each hyper-parameter that varies in the family (log axis) against KL, MAE, decorrelation."""
-    rows = []
-    for family in families:
-        data = summary[summary["families"].str.split(";").apply(lambda f: family in f)]
-        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
-        rows.append((family, data, varying))
+def sweep_scatter(sweeps: dict):
+    """Figure 4: per family (a row each; ``sweeps[family]`` its configurations) its sweep: MAE vs
+    mean corr, MAE vs KL, mean corr vs KL, then each hyper-parameter that varies in the family
+    (log axis) against KL, MAE and decorrelation."""
+    rows = [(family, data, [h for h in ("beta", "gamma") if data[h].nunique() > 1])
+            for family, data in sweeps.items()]
     columns = len(SWEEP_PAIRS) + len(HYPER_TARGETS) * max(len(v) for _, _, v in rows)
     fig, axes = plt.subplots(len(rows), columns, figsize=(2.4 * columns, 2.4 * len(rows)),
                              squeeze=False, layout="constrained")

@@ -46,6 +46,11 @@ def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
     return pd.concat([summary, spread, grouped.size().rename("seeds")], axis=1).reset_index()
 
 
+def family_names(table: pd.DataFrame) -> list[str]:
+    """Every family named in the table, in order of first appearance."""
+    return list(dict.fromkeys(";".join(table["families"]).split(";")))
+
+
 def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:
     """The configurations that belong to ``family``."""
     return summary[summary["families"].str.split(";").apply(lambda names: family in names)]
@@ -63,7 +68,7 @@ def best(summary: pd.DataFrame, family: str, criterion: str) -> pd.Series | None
 def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
     """Table 1 of one variant: the baselines, then each family's best under each criterion."""
     summary = by_configuration(table[table["variant"] == variant])
-    families = [f for f in dict.fromkeys(";".join(table["families"]).split(";")) if f not in BASELINES]
+    families = [f for f in family_names(table) if f not in BASELINES]
     picks = [("baseline", f, best(summary, f, "mean_corr")) for f in BASELINES]
     picks += [(SELECTIONS[criterion], f, best(summary, f, criterion))
               for criterion in CRITERIA for f in families]

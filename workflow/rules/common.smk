@@ -10,7 +10,6 @@ from armvae.study import expand_runs, model_name
 
 RESULTS = config["results"]
 NOTEBOOKS = os.path.join(workflow.basedir, "notebooks")
-FIGURE_FORMATS = ("png", "pdf")
 
 
 wildcard_constraints:
@@ -121,7 +120,6 @@ METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
 
 
 # --- results (study.md §4) ---
-TABLE_FORMATS = ("csv", "md", "tex")
 FIRST_SEED = config["training"]["seeds"][0]
 SELECTED = [model_name(float(b), float(g)) for b, g in config["figures"]["selected"]]
 _outside = [m for m in SELECTED if (config["variants"][0], m, FIRST_SEED) not in RUNS]
