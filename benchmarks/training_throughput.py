@@ -4,9 +4,10 @@ Prints, measured in this one run on this machine:
   1. the ceiling: samples/s if a training step did nothing but its sgemm calls (forward and
      backward at the model's own layer shapes, batch 256, one thread);
   2. the real training loop (armvae.training.train_epoch, one thread) in samples/s, and its ratio
-     to the ceiling (goal: >= 0.65), the two measured in alternation so that both see the same
+     to the ceiling (goal: >= 0.65), eager (the default) and compiled (``training.compile``, as
+     configs/paper.yaml trains), all three measured in alternation so that they see the same
      machine (its speed drifts by 10 % or more from minute to minute);
-  3. two 1-thread training processes at once against one alone (goal: >= 1.9 x one job).
+  3. two 1-thread (eager) training processes at once against one alone (goal: >= 1.9 x one job).
 
     python benchmarks/training_throughput.py [--variant 3d] [--seconds 20]
 """
@@ -26,9 +27,10 @@ import torch  # noqa: E402
 
 from armvae.dataset import CHANNELS  # noqa: E402
 from armvae.models import ENCODER_HIDDEN, TrajectoryAutoencoder  # noqa: E402
-from armvae.training import make_optimizer, train_epoch  # noqa: E402
+from armvae.training import make_optimizer, make_step, train_epoch  # noqa: E402
 
 BATCH, LATENT, TIMESTEPS = 256, 15, 100
+LOOPS = ("eager", "compiled")
 
 
 def layer_shapes(input_dim: int) -> list[tuple[int, int]]:
@@ -59,32 +61,34 @@ def ceiling_rate(ops, seconds: float) -> float:
     return steps * BATCH / (time.perf_counter() - start)
 
 
-def training_setup(input_dim: int):
+def training_setup(input_dim: int, compile: bool = False):
     """The real training loop (a VAE with beta = gamma = 1) on random data: a callable that runs
     one epoch and returns its samples/s."""
     torch.manual_seed(0)
     x = torch.randn(BATCH * 40, input_dim)
     model = TrajectoryAutoencoder(input_dim)
-    optimizer = make_optimizer(model, 1e-3)
+    step = make_step(model, make_optimizer(model, 1e-3), 1.0, 1.0, compile=compile)
 
     def epoch() -> float:
         start = time.perf_counter()
-        train_epoch(model, optimizer, x, BATCH, torch.randperm(len(x)), 1.0, 1.0)
+        train_epoch(model, step, x, BATCH, torch.randperm(len(x)))
         return len(x) / (time.perf_counter() - start)
 
-    epoch()  # warm-up
+    epoch()  # warm-up (and, compiled, the compilation)
     return epoch
 
 
-def interleaved(input_dim: int, seconds: float) -> tuple[list[float], list[float]]:
-    """Alternate one epoch of training with as long a burst of the matmuls alone, so that both
-    see the same machine; returns the per-round rates of each."""
-    ops, epoch = matmul_ops(input_dim), training_setup(input_dim)
-    ceiling, train, start = [], [], time.perf_counter()
-    while time.perf_counter() - start < seconds or len(train) < 5:
-        train.append(epoch())
-        ceiling.append(ceiling_rate(ops, BATCH * 40 / train[-1]))
-    return ceiling, train
+def interleaved(input_dim: int, seconds: float) -> dict[str, list[float]]:
+    """Alternate one epoch of each training loop with as long a burst of the matmuls alone, so
+    that all see the same machine; returns the per-round rates of each."""
+    ops = matmul_ops(input_dim)
+    loops = {mode: training_setup(input_dim, compile=mode == "compiled") for mode in LOOPS}
+    rates, start = {name: [] for name in ("ceiling", *LOOPS)}, time.perf_counter()
+    while time.perf_counter() - start < seconds or len(rates["ceiling"]) < 5:
+        for mode, epoch in loops.items():
+            rates[mode].append(epoch())
+        rates["ceiling"].append(ceiling_rate(ops, BATCH * 40 / rates["eager"][-1]))
+    return rates
 
 
 def training_throughput(input_dim: int, seconds: float) -> float:
@@ -113,16 +117,20 @@ def main() -> None:
         print(json.dumps({"samples_per_second": training_throughput(input_dim, args.seconds)}))
         return
 
-    ceilings, trains = interleaved(input_dim, 2 * args.seconds)
-    ceiling, train = statistics.median(ceilings), statistics.median(trains)
-    ratios = [t / c for t, c in zip(trains, ceilings)]
+    start = time.perf_counter()
+    rates = interleaved(input_dim, 2 * args.seconds)
+    minutes = (time.perf_counter() - start) / 60
     one = side_by_side(args.variant, args.seconds, 1)
     two = side_by_side(args.variant, args.seconds, 2)
+    ceiling = statistics.median(rates["ceiling"])
     print(f"{args.variant} (input {input_dim}), batch {BATCH}, torch {torch.__version__}; medians of "
-          f"{len(trains)} interleaved rounds")
+          f"{len(rates['ceiling'])} interleaved rounds ({minutes:.1f} min with the compilation)")
     print(f"matmul-only ceiling, 1 thread   {ceiling:9,.0f} samples/s")
-    print(f"training loop, 1 thread         {train:9,.0f} samples/s  = {statistics.median(ratios):.2f} "
-          f"x ceiling (rounds {min(ratios):.2f} to {max(ratios):.2f}; goal >= 0.65)")
+    for mode in LOOPS:
+        ratios = [t / c for t, c in zip(rates[mode], rates["ceiling"])]
+        print(f"training loop, {mode:8s} 1 thr {statistics.median(rates[mode]):9,.0f} samples/s  = "
+              f"{statistics.median(ratios):.2f} x ceiling (rounds {min(ratios):.2f} to "
+              f"{max(ratios):.2f}; goal >= 0.65)")
     print(f"one 1-thread job alone          {one:9,.0f} samples/s")
     print(f"two 1-thread jobs side by side  {two:9,.0f} samples/s  = {two / one:.2f} x one job"
           " (goal >= 1.9)")

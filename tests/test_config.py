@@ -37,10 +37,11 @@ def test_every_shipped_config_is_valid(default_config):
         (lambda c: c["training"].update(learning_rat=0.1), ["learning_rat"]),
         (lambda c: c.update(epochs=3), ["epochs"]),
         (lambda c: c["dataset"].pop("seed"), ["seed"]),
+        (lambda c: c["training"].update(compile="yes"), ["compile", "boolean"]),
     ],
     ids=["wrong-type", "zero-size", "negative-size", "zero-length", "zero-batch", "float-epochs",
          "fraction-1", "unknown-variant", "non-numeric-beta", "negative-gamma", "unknown-key",
-         "unknown-top-key", "missing-key"],
+         "unknown-top-key", "missing-key", "non-boolean-compile"],
 )
 def test_bad_values_fail_naming_the_key(config, mutate, names):
     mutate(config)

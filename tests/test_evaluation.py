@@ -17,7 +17,8 @@ from conftest import ROOT
 SETTINGS = {**yaml.safe_load((ROOT / "config.yaml").read_text())["evaluation"],
             "metric_samples": 300, "dci_trees": 5, "prior_samples": 50}
 RUN = {"variant": "2d", "model": "vae_beta1_gamma0", "beta": 1.0, "gamma": 0.0, "seed": 0,
-       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15}
+       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15,
+       "compile": False}
 AE = {**RUN, "model": "ae", "beta": None, "gamma": None}
 
 

@@ -16,7 +16,8 @@ from armvae.dataset import DatasetSpec, generate, load
 from armvae.training import TERMS, load_trained, train
 
 RUN = {"variant": "3d", "model": "vae_beta1_gamma1", "beta": 1.0, "gamma": 1.0, "seed": 7,
-       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15}
+       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15,
+       "compile": False}
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +73,18 @@ def test_another_seed_gives_other_weights(data_dir, tmp_path):
         assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
 
 
+def test_compiled_training_is_deterministic_and_learns_as_eager_does(data_dir, tmp_path):
+    compiled = {**RUN, "compile": True}
+    run_in_process(data_dir, tmp_path / "a", compiled)
+    run_in_process(data_dir, tmp_path / "b", compiled)
+    assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
+    run_in_process(data_dir, tmp_path / "eager")
+    # its own kernels and noise draws: not the same numbers as eager, but the same learning
+    losses = {name: pd.read_csv(tmp_path / name / "history.csv")["test_recon"] for name in ("a", "eager")}
+    assert losses["a"].iloc[-1] < losses["a"].iloc[0]
+    assert losses["a"].iloc[-1] == pytest.approx(losses["eager"].iloc[-1], rel=0.1)
+
+
 TRAIN_SCRIPT = """
 import json, sys
 from pathlib import Path
@@ -83,8 +96,9 @@ train(run, load(data_dir), outputs, folder / "resume.pt", config_name="test", pr
 """
 
 
-def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path):
-    run = {**RUN, "epochs": 6}
+@pytest.mark.parametrize("compile", [False, True], ids=["eager", "compiled"])
+def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, compile):
+    run = {**RUN, "epochs": 6, "compile": compile}
     run_in_process(data_dir, tmp_path / "uninterrupted", run)
 
     folder = tmp_path / "killed"

@@ -10,24 +10,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, SMOKE, planned_jobs, snakemake
 
-SMOKE = ROOT / "configs" / "smoke.yaml"
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
-
-
-def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(workdir), *args]
-    return subprocess.run(cmd, capture_output=True, text=True, env=env)
-
-
-def planned_jobs(result: subprocess.CompletedProcess) -> dict:
-    """Rule -> job count from a dry run's job-stats table."""
-    assert result.returncode == 0, result.stderr
-    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", result.stdout, re.M)
-            if m[1] != "total"}
 
 
 def test_default_dry_run_shows_the_dag(tmp_path):

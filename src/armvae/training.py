@@ -55,21 +55,38 @@ def flat_normalised(data: Dataset, split: str, device: torch.device, rows=None) 
     return torch.from_numpy(x.reshape(len(x), -1)).to(device)
 
 
-def train_epoch(model, optimizer, x: torch.Tensor, batch_size: int, order: torch.Tensor,
-                beta: float, gamma: float) -> torch.Tensor:
-    """One pass over ``x`` in the given order (the last partial batch is dropped, so BatchNorm
-    never sees a tiny batch); returns the mean of each loss term."""
+def make_step(model, optimizer, beta: float, gamma: float, compile: bool = False):
+    """One optimisation step on a batch, returning its loss terms (in ``TERMS`` order).
+
+    With ``compile`` the forward pass, the loss and their backward go through ``torch.compile``:
+    that costs about half a minute per job, and pays back where training runs for hours (the
+    paper scale), as fused kernels save ~10 % of every step.
+    """
+    def terms_of(batch: torch.Tensor) -> torch.Tensor:
+        terms = loss_terms(batch, model(batch), beta, gamma)
+        return torch.stack([terms[t] for t in TERMS])
+
+    if compile:
+        terms_of = torch.compile(terms_of)
+
+    def step(batch: torch.Tensor) -> torch.Tensor:
+        terms = terms_of(batch)
+        optimizer.zero_grad(set_to_none=True)
+        terms[0].backward()
+        optimizer.step()
+        return terms.detach()
+
+    return step
+
+
+def train_epoch(model, step, x: torch.Tensor, batch_size: int, order: torch.Tensor) -> torch.Tensor:
+    """One pass of ``step`` over ``x`` in the given order (the last partial batch is dropped, so
+    BatchNorm never sees a tiny batch); returns the mean of each loss term."""
     model.train()
     n_batches = len(x) // batch_size
     sums = torch.zeros(len(TERMS), device=x.device)
     for i in range(n_batches):
-        batch = torch.index_select(x, 0, order[i * batch_size : (i + 1) * batch_size])
-        terms = loss_terms(batch, model(batch), beta, gamma)
-        optimizer.zero_grad(set_to_none=True)
-        terms["total"].backward()
-        optimizer.step()
-        with torch.no_grad():
-            sums += torch.stack([terms[t] for t in TERMS])
+        sums += step(torch.index_select(x, 0, order[i * batch_size : (i + 1) * batch_size]))
     return sums / n_batches
 
 
@@ -128,7 +145,7 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
     """Train one run and write ``outputs`` (model, history, summary); return the summary.
 
     ``run`` holds the run's own parameters: variant, model, beta, gamma (None for the AE), seed,
-    epochs, batch_size, learning_rate, hidden, latent_dim.
+    epochs, batch_size, learning_rate, compile, hidden, latent_dim.
     """
     torch.set_num_threads(threads)
     device = device or pick_device()
@@ -140,6 +157,7 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
     order_rng = torch.Generator().manual_seed(run["seed"])  # the batch order of every epoch
     model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
     optimizer = make_optimizer(model, run["learning_rate"])
+    step = make_step(model, optimizer, beta, gamma, compile=run["compile"])
     history, first_epoch, seconds = [], 1, 0.0
 
     state = load_resume(resume_path, run)
@@ -155,7 +173,7 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
     for epoch in bar:
         start = time.perf_counter()
         order = torch.randperm(len(x_train), generator=order_rng).to(device)
-        train_terms = train_epoch(model, optimizer, x_train, run["batch_size"], order, beta, gamma)
+        train_terms = train_epoch(model, step, x_train, run["batch_size"], order)
         test_terms = evaluate_loss(model, x_test, beta, gamma)
         seconds += time.perf_counter() - start
         row = {"epoch": epoch, **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist())},

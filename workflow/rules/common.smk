@@ -101,6 +101,7 @@ def run_params(wildcards):
         "epochs": t["epochs"],
         "batch_size": t["batch_size"],
         "learning_rate": t["learning_rate"],
+        "compile": t["compile"],
         "hidden": list(config["model"]["hidden"]),
         "latent_dim": config["model"]["latent_dim"],
     }

@@ -50,12 +50,17 @@ properties:
   training:
     type: object
     additionalProperties: false
-    required: [epochs, batch_size, learning_rate, seeds, threads]
+    required: [epochs, batch_size, learning_rate, seeds, threads, compile]
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
       batch_size: {type: integer, minimum: 1}
       learning_rate: {type: number, exclusiveMinimum: 0}
+      compile:
+        type: boolean
+        description: >
+          Train through torch.compile: ~10 % faster steps for ~30 s of compilation per job, so
+          worth it only for long runs (configs/paper.yaml).
       seeds:
         type: array
         minItems: 1

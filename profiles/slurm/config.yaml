@@ -1,0 +1,32 @@
+# Snakemake workflow profile: every job of the study as a SLURM job, through
+# snakemake-executor-plugin-slurm (`pip install -e ".[slurm]"`). README, "Running on a cluster":
+#
+#   snakemake --workflow-profile profiles/slurm --configfile configs/paper.yaml
+#
+# Sized for the paper scale (configs/paper.yaml: N = 1e6, 100 epochs) from this project's
+# benchmarks: one CPU core trains 3d at about 14,000 samples/s in a workflow job (test split
+# evaluated every epoch included), so 100 epochs of 700,000 trajectories take about 85 minutes
+# (2d: less); in memory a job holds both splits as float32 (2.4 GB for 3d). Smaller scales fit
+# the same requests with room to spare. At your site, set the partition and account below.
+executor: slurm
+jobs: 100                  # SLURM jobs queued at once
+latency-wait: 60           # seconds to wait for a job's outputs on a shared file system
+rerun-incomplete: true     # a job SLURM killed part-way is run again (training resumes)
+keep-going: true           # one failed job does not stop the independent ones
+default-resources:
+  runtime: 30              # minutes
+  mem_mb: 4000
+  # slurm_partition: cpu       # your site's partition (sinfo lists them)
+  # slurm_account: my_group    # or pass --slurm-no-account where none is needed
+set-resources:
+  dataset:                 # 1e6 trajectories in about 10 s, written chunk by chunk
+    runtime: 15
+    mem_mb: 2000
+  train:                   # about 85 min on one core (3d): twice that, for slower nodes
+    runtime: 180
+    mem_mb: 8000
+    gpu: 0                 # 1: one GPU per training job (the job then picks CUDA by itself);
+    # gpu_model: a100      # add the GPU partition as slurm_partition if your site has one
+  evaluate:                # metrics on 10,000 test trajectories, the test split encoded whole
+    runtime: 60
+    mem_mb: 8000
