@@ -1,12 +1,13 @@
 """The smoke study on a real SLURM cluster, through Snakemake's SLURM executor plugin.
 
 Run by `make test-slurm`, inside tests/slurm/cluster.sh (which brings a one-node cluster up and
-down); `make test` leaves these out (marker ``slurm``). In order: a local reference run, the same
-config as SLURM jobs (results must be equal), a planted failure (reported with its log), and the
-re-run after the fix (only the missing work is redone).
+down); `make test` leaves these out (marker ``slurm``). The smoke config runs as SLURM jobs while
+one training job is cancelled as it runs (a planted failure, as when a node is lost); the same
+command run again must redo only the missing work, and the results must equal a local run's.
 """
 
 import subprocess
+import time
 
 import pandas as pd
 import pytest
@@ -24,18 +25,34 @@ CLUSTER = ["--workflow-profile", str(ROOT / "profiles" / "slurm"), "--slurm-no-a
 QUICK = ["--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2"]
 SMOKE_ARGS = ["--configfile", str(SMOKE)]
 OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_2d.csv", "tables/table1_3d.csv"]
-
-
-def on_slurm(workdir, *args):
-    return snakemake(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS, *args)
+CANCELLED = "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
 
 
 def slurm_jobs() -> pd.DataFrame:
     """Every job the cluster still remembers (MinJobAge keeps finished ones for 5 minutes)."""
     out = subprocess.run(["squeue", "--states=all", "--noheader", "--format=%i|%k|%T|%m|%l"],
                          capture_output=True, text=True, check=True).stdout
-    rows = [line.split("|") for line in out.splitlines()]
-    return pd.DataFrame(rows, columns=["id", "comment", "state", "memory", "time_limit"])
+    jobs = pd.DataFrame([line.split("|") for line in out.splitlines()],
+                        columns=["id", "comment", "state", "memory", "time_limit"])
+    jobs["rule"] = jobs["comment"].str.extract(r"^rule_(\w+?)(?:_wildcards_|$)")[0]
+    return jobs
+
+
+def run_cancelling(workdir, comment: str, timeout: float = 600) -> tuple[subprocess.CompletedProcess, str]:
+    """The smoke study on SLURM, cancelling the job with ``comment`` as soon as it runs; returns
+    Snakemake's result and the cancelled SLURM job id."""
+    proc = snakemake(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS, wait=False)
+    deadline, cancelled = time.monotonic() + timeout, None
+    while cancelled is None and proc.poll() is None and time.monotonic() < deadline:
+        jobs = slurm_jobs()
+        running = jobs[(jobs["comment"] == comment) & (jobs["state"] == "RUNNING")]
+        if len(running):
+            cancelled = running["id"].iloc[0]
+            subprocess.run(["scancel", cancelled], check=True)
+        time.sleep(0.2)
+    stdout, stderr = proc.communicate(timeout=max(1.0, deadline - time.monotonic()))
+    assert cancelled is not None, f"job {comment} never ran:\n{stderr}"
+    return subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr), cancelled
 
 
 def assert_same_results(a, b):
@@ -59,11 +76,12 @@ def local(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
-    """The smoke study run as SLURM jobs; returns (results folder, Snakemake's log)."""
+    """The smoke study on SLURM with one job cancelled, then the same command again."""
     workdir = tmp_path_factory.mktemp("cluster")
-    result = on_slurm(workdir)
-    assert result.returncode == 0, result.stderr
-    return workdir / "results" / "smoke", result.stderr
+    failed, cancelled = run_cancelling(workdir, CANCELLED)
+    rerun = snakemake(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS)
+    return {"workdir": workdir, "results": workdir / "results" / "smoke", "failed": failed,
+            "cancelled": cancelled, "rerun": rerun}
 
 
 def test_the_readme_shows_the_command_tested_here():
@@ -73,36 +91,32 @@ def test_the_readme_shows_the_command_tested_here():
     assert " ".join(QUICK) in readme
 
 
-def test_every_job_runs_as_a_slurm_job_with_the_profiles_resources(cluster):
-    _, log = cluster
-    planned = job_counts(log)
+def test_the_failed_job_is_reported_with_its_logs(cluster):
+    failed, workdir = cluster["failed"], cluster["workdir"]
+    assert failed.returncode != 0
+    assert "Error in rule train" in failed.stderr and f"SLURM-job '{cluster['cancelled']}' failed" in failed.stderr
+    assert "results/smoke/logs/train/3d/ae/seed0.log" in failed.stderr
+    slurm_log = f".snakemake/slurm_logs/rule_train/3d_ae_0/{cluster['cancelled']}.log"
+    assert str(workdir / slurm_log) in failed.stderr and (workdir / slurm_log).is_file()
+
+
+def test_the_rerun_redoes_only_the_missing_work(cluster):
+    rerun = cluster["rerun"]
+    assert rerun.returncode == 0, rerun.stderr
+    redone = job_counts(rerun.stderr)
+    assert redone["train"] == 1 and redone["evaluate"] == 1, redone  # the cancelled run alone
+    assert "dataset" not in redone and sum(redone.values()) < sum(job_counts(cluster["failed"].stderr).values())
+
+
+def test_every_job_ran_as_a_slurm_job_with_the_profiles_resources(cluster):
     jobs = slurm_jobs()
-    jobs["rule"] = jobs["comment"].str.extract(r"^rule_(\w+?)(?:_wildcards_|$)")[0]
-    assert (jobs["state"] == "COMPLETED").all()
-    assert jobs["rule"].value_counts().to_dict() == {r: n for r, n in planned.items() if r != "all"}
+    assert jobs.loc[jobs["state"] != "COMPLETED", "id"].tolist() == [cluster["cancelled"]]
+    # the first run's plan, each job done once: by the first run, or (the missing work) the rerun
+    planned = {rule: n for rule, n in job_counts(cluster["failed"].stderr).items() if rule != "all"}
+    assert jobs.loc[jobs["state"] == "COMPLETED", "rule"].value_counts().to_dict() == planned
     train = jobs[jobs["rule"] == "train"]
     assert (train["memory"] == "8000M").all() and (train["time_limit"] == "3:00:00").all()
 
 
 def test_results_equal_those_of_a_local_run(cluster, local):
-    assert_same_results(cluster[0], local)
-
-
-def test_failed_job_is_reported_with_its_log_and_rerun_redoes_only_the_missing_work(cluster, local):
-    results, _ = cluster
-    model = results / "runs" / "3d" / "ae" / "seed0" / "model.pt"
-    model.write_bytes(model.read_bytes()[:100])  # planted: a corrupt model file
-    failed = on_slurm(results.parents[1])
-    assert failed.returncode != 0
-    log = results / "logs" / "evaluate" / "3d" / "ae" / "seed0.log"
-    assert "Error in rule evaluate" in failed.stderr and str(log.relative_to(results.parents[1])) in failed.stderr
-    assert f"{model.relative_to(results.parents[1])}" in log.read_text()
-    assert "FAILED" in set(slurm_jobs()["state"])
-
-    model.unlink()  # the fix: train that run again
-    fixed = on_slurm(results.parents[1])
-    assert fixed.returncode == 0, fixed.stderr
-    redone = job_counts(fixed.stderr)
-    assert redone["train"] == 1 and redone["evaluate"] == 1 and "dataset" not in redone
-    assert_same_results(results, local)
-
+    assert_same_results(cluster["results"], local)
