@@ -1,16 +1,12 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
 import json
-import os
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from conftest import ROOT, SMOKE, planned_jobs, snakemake
+from conftest import SMOKE, planned_jobs, snakemake
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
 

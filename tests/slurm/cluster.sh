@@ -6,7 +6,9 @@
 # installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and slurmd (no
 # accounting database) from a fresh state folder, waits for the node to be idle, runs COMMAND, and
 # always tears the cluster down again (a trap): it cancels the cluster's jobs, ends only the daemons
-# it started, by their PID files, and puts back whatever /etc/slurm/slurm.conf was there before.
+# it started, by their PID files, and puts back whatever /etc/slurm/slurm.conf and gres.conf were
+# there before. The node offers one stand-in GPU (a gres on /dev/null, no device behind it), so
+# that a job's GPU request is scheduled as on a real GPU node.
 # Exits with COMMAND's status. Needs root (it installs packages and writes /etc/slurm).
 #
 # The config must live at /etc/slurm/slurm.conf: the executor plugin's job step clears every SLURM_*
@@ -30,6 +32,7 @@ fi
 
 STATE=$(mktemp -d /tmp/armvae-slurm.XXXXXX)
 CONF=/etc/slurm/slurm.conf
+GRES=/etc/slurm/gres.conf
 HOST=$(hostname -s)
 
 teardown() {
@@ -43,12 +46,15 @@ teardown() {
         for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
         kill -0 "$pid" 2>/dev/null && kill -9 "$pid"
     done
-    if [[ -f "$STATE/slurm.conf.before" ]]; then mv "$STATE/slurm.conf.before" "$CONF"; else rm -f "$CONF"; fi
+    for file in "$CONF" "$GRES"; do
+        before="$STATE/$(basename "$file").before"
+        if [[ -f "$before" ]]; then mv "$before" "$file"; else rm -f "$file"; fi
+    done
     rm -rf "$STATE"
     echo "SLURM test cluster torn down"
 }
 trap teardown EXIT
-trap 'exit 130' INT TERM
+trap 'exit 130' INT TERM  # (replaced below, once COMMAND runs)
 
 # munge: a fresh key and its own socket, so that a munged already running here is left alone
 dd if=/dev/urandom of="$STATE/munge.key" bs=1024 count=1 status=none
@@ -57,7 +63,9 @@ munged --force --socket="$STATE/munge.socket" --key-file="$STATE/munge.key" \
     --pid-file="$STATE/munged.pid" --seed-file="$STATE/munge.seed" --log-file="$STATE/munged.log"
 
 mkdir -p "$(dirname "$CONF")" "$STATE/spool" "$STATE/state"
-[[ -f "$CONF" ]] && cp -p "$CONF" "$STATE/slurm.conf.before"
+for file in "$CONF" "$GRES"; do
+    [[ -f "$file" ]] && cp -p "$file" "$STATE/$(basename "$file").before"
+done
 MEMORY_MB=$(( $(awk '/MemTotal/ {print int($2 / 1024)}' /proc/meminfo) - 2048 ))
 cat >"$CONF" <<EOF
 # written by tests/slurm/cluster.sh for a test cluster; removed when it stops
@@ -86,9 +94,12 @@ SlurmdSpoolDir=$STATE/spool
 StateSaveLocation=$STATE/state
 SlurmctldLogFile=$STATE/slurmctld.log
 SlurmdLogFile=$STATE/slurmd.log
-NodeName=$HOST CPUs=$(nproc) RealMemory=$MEMORY_MB State=UNKNOWN
+GresTypes=gpu
+NodeName=$HOST CPUs=$(nproc) RealMemory=$MEMORY_MB Gres=gpu:1 State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
+
+printf '# a stand-in GPU: nothing behind it\nNodeName=%s Name=gpu File=/dev/null\n' "$HOST" >"$GRES"
 
 slurmctld -f "$CONF"
 slurmd -f "$CONF"
@@ -101,10 +112,14 @@ if [[ $(sinfo --noheader --format=%T 2>/dev/null) != idle ]]; then
     tail -n 20 "$STATE"/*.log >&2
     exit 1
 fi
-echo "SLURM test cluster up: node $HOST, $(nproc) CPUs, ${MEMORY_MB} MB, partition debug"
+echo "SLURM test cluster up: node $HOST, $(nproc) CPUs, ${MEMORY_MB} MB, 1 stand-in GPU, partition debug"
 
+# COMMAND in the background, so that a signal to this script ends it and tears down at once
+# (bash runs traps only between commands, and a foreground command may run for minutes)
+"$@" &
+command_pid=$!
+trap 'kill -TERM "$command_pid" 2>/dev/null; wait "$command_pid"; exit 130' INT TERM
 set +e
-"$@"
+wait "$command_pid"
 status=$?
-set -e
 exit "$status"

@@ -6,12 +6,14 @@ one training job is cancelled as it runs (a planted failure, as when a node is l
 command run again must redo only the missing work, and the results must equal a local run's.
 """
 
+import re
 import subprocess
 import time
 
 import pandas as pd
 import pytest
 import torch
+import yaml
 
 from conftest import ROOT, SMOKE, job_counts, snakemake
 
@@ -28,14 +30,24 @@ OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_2d.csv", "tables/table1
 CANCELLED = "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
 
 
-def slurm_jobs() -> pd.DataFrame:
-    """Every job the cluster still remembers (MinJobAge keeps finished ones for 5 minutes)."""
+def slurm_jobs(*logs: str) -> pd.DataFrame:
+    """The SLURM jobs that these Snakemake logs submitted, as the cluster still lists them
+    (MinJobAge keeps finished ones for 5 minutes), or every job it lists."""
     out = subprocess.run(["squeue", "--states=all", "--noheader", "--format=%i|%k|%T|%m|%l"],
                          capture_output=True, text=True, check=True).stdout
     jobs = pd.DataFrame([line.split("|") for line in out.splitlines()],
                         columns=["id", "comment", "state", "memory", "time_limit"])
     jobs["rule"] = jobs["comment"].str.extract(r"^rule_(\w+?)(?:_wildcards_|$)")[0]
-    return jobs
+    submitted = {i for log in logs for i in re.findall(r"submitted with SLURM jobid (\d+)", log)}
+    return jobs[jobs["id"].isin(submitted)] if logs else jobs
+
+
+def gpus_requested(job_id: str) -> str | None:
+    """The job's GPU request as SLURM holds it (``gres:gpu:1``), or None."""
+    out = subprocess.run(["scontrol", "show", "job", job_id], capture_output=True, text=True,
+                         check=True).stdout
+    match = re.search(r"TresPerJob=(\S*gpu\S*)", out)
+    return match and match[1]
 
 
 def run_cancelling(workdir, comment: str, timeout: float = 600) -> tuple[subprocess.CompletedProcess, str]:
@@ -109,13 +121,31 @@ def test_the_rerun_redoes_only_the_missing_work(cluster):
 
 
 def test_every_job_ran_as_a_slurm_job_with_the_profiles_resources(cluster):
-    jobs = slurm_jobs()
+    jobs = slurm_jobs(cluster["failed"].stderr, cluster["rerun"].stderr)
     assert jobs.loc[jobs["state"] != "COMPLETED", "id"].tolist() == [cluster["cancelled"]]
     # the first run's plan, each job done once: by the first run, or (the missing work) the rerun
     planned = {rule: n for rule, n in job_counts(cluster["failed"].stderr).items() if rule != "all"}
     assert jobs.loc[jobs["state"] == "COMPLETED", "rule"].value_counts().to_dict() == planned
     train = jobs[jobs["rule"] == "train"]
     assert (train["memory"] == "8000M").all() and (train["time_limit"] == "3:00:00").all()
+    assert all(gpus_requested(job) is None for job in train["id"])
+
+
+def test_the_profiles_gpu_choice_trains_in_a_gpu_allocation(tmp_path):
+    """README: `gpu: 1` under train in the profile; the test node's GPU is a stand-in, so the job
+    still trains on the CPU, but SLURM schedules it as a GPU job."""
+    profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    profile["set-resources"]["train"]["gpu"] = 1
+    (tmp_path / "profile").mkdir()
+    (tmp_path / "profile" / "config.yaml").write_text(yaml.safe_dump(profile))
+    model = "results/smoke/runs/3d/vae_beta5_gamma1/seed0/model.pt"
+    cluster = [str(tmp_path / "profile") if arg == CLUSTER[1] else arg for arg in CLUSTER]
+    # the target first: --configfile takes every argument after it
+    result = snakemake(tmp_path / "work", model, *cluster, *QUICK, *SMOKE_ARGS)
+    assert result.returncode == 0, result.stderr
+    jobs = slurm_jobs(result.stderr).set_index("rule")["id"]
+    assert gpus_requested(jobs["train"]) == "gres:gpu:1" and gpus_requested(jobs["dataset"]) is None
+    assert (tmp_path / "work" / model).is_file()
 
 
 def test_results_equal_those_of_a_local_run(cluster, local):
