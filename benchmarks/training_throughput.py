@@ -26,27 +26,21 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import torch  # noqa: E402
 
 from armvae.dataset import CHANNELS  # noqa: E402
-from armvae.models import ENCODER_HIDDEN, TrajectoryAutoencoder  # noqa: E402
+from armvae.models import TrajectoryAutoencoder  # noqa: E402
 from armvae.training import make_optimizer, make_step, train_epoch  # noqa: E402
 
-BATCH, LATENT, TIMESTEPS = 256, 15, 100
+BATCH, TIMESTEPS = 256, 100
 LOOPS = ("eager", "compiled")
 
 
-def layer_shapes(input_dim: int) -> list[tuple[int, int]]:
-    """(fan_in, fan_out) of every Linear layer of the VAE, both latent heads included."""
-    enc = [input_dim, *ENCODER_HIDDEN]
-    dec = [LATENT, *ENCODER_HIDDEN[::-1], input_dim]
-    pairs = list(zip(enc[:-1], enc[1:])) + [(ENCODER_HIDDEN[-1], LATENT)] * 2
-    return pairs + list(zip(dec[:-1], dec[1:]))
-
-
 def matmul_ops(input_dim: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
-    """The step's matmuls: forward y = x W^T, backward dW = dy^T x and dx = dy W (none for the
-    first layer, whose input needs no gradient)."""
+    """The step's matmuls, at the shapes of the VAE's own Linear layers: forward y = x W^T,
+    backward dW = dy^T x and dx = dy W (none for the first layer, whose input needs no gradient)."""
+    layers = [m for m in TrajectoryAutoencoder(input_dim).modules() if isinstance(m, torch.nn.Linear)]
     ops = []
-    for i, (fan_in, fan_out) in enumerate(layer_shapes(input_dim)):
-        x, w, dy = torch.randn(BATCH, fan_in), torch.randn(fan_out, fan_in), torch.randn(BATCH, fan_out)
+    for i, layer in enumerate(layers):
+        x, w = torch.randn(BATCH, layer.in_features), torch.randn(layer.out_features, layer.in_features)
+        dy = torch.randn(BATCH, layer.out_features)
         ops += [(x, w.T), (dy.T, x)] + ([(dy, w)] if i else [])
     return ops
 

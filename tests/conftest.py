@@ -12,14 +12,16 @@ ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
 
 
-def snakemake(workdir: Path, *args: str, wait: bool = True):
-    """This project's workflow, run in ``workdir`` by the snakemake of this environment: its
-    CompletedProcess, or with ``wait=False`` the running Popen."""
+def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
+    """The command and environment that run this project's workflow in ``workdir`` with the
+    snakemake of this environment."""
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(workdir), *args]
-    if not wait:
-        return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    return [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+            "--directory", str(workdir), *args], env
+
+
+def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
+    cmd, env = snakemake_command(workdir, *args)
     return subprocess.run(cmd, capture_output=True, text=True, env=env)
 
 

@@ -15,7 +15,7 @@ import pytest
 import torch
 import yaml
 
-from conftest import ROOT, SMOKE, job_counts, snakemake
+from conftest import ROOT, SMOKE, job_counts, snakemake, snakemake_command
 
 pytestmark = pytest.mark.slurm
 
@@ -24,7 +24,7 @@ pytestmark = pytest.mark.slurm
 CLUSTER = ["--workflow-profile", str(ROOT / "profiles" / "slurm"), "--slurm-no-account",
            "--slurm-status-command", "squeue"]
 # A one-node cluster answers at once: check soon and often, to keep the test short.
-QUICK = ["--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2"]
+QUICK = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1"]
 SMOKE_ARGS = ["--configfile", str(SMOKE)]
 OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_2d.csv", "tables/table1_3d.csv"]
 CANCELLED = "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
@@ -52,19 +52,24 @@ def gpus_requested(job_id: str) -> str | None:
 
 def run_cancelling(workdir, comment: str, timeout: float = 600) -> tuple[subprocess.CompletedProcess, str]:
     """The smoke study on SLURM, cancelling the job with ``comment`` as soon as it runs; returns
-    Snakemake's result and the cancelled SLURM job id."""
-    proc = snakemake(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS, wait=False)
+    Snakemake's result (its log as stderr) and the cancelled SLURM job id."""
+    cmd, env = snakemake_command(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS)
     deadline, cancelled = time.monotonic() + timeout, None
-    while cancelled is None and proc.poll() is None and time.monotonic() < deadline:
-        jobs = slurm_jobs()
-        running = jobs[(jobs["comment"] == comment) & (jobs["state"] == "RUNNING")]
-        if len(running):
-            cancelled = running["id"].iloc[0]
-            subprocess.run(["scancel", cancelled], check=True)
-        time.sleep(0.2)
-    stdout, stderr = proc.communicate(timeout=max(1.0, deadline - time.monotonic()))
-    assert cancelled is not None, f"job {comment} never ran:\n{stderr}"
-    return subprocess.CompletedProcess(proc.args, proc.returncode, stdout, stderr), cancelled
+    # the log goes to a file: a pipe left unread while polling could fill up and stall Snakemake
+    with open(workdir / "snakemake-first-run.log", "w+") as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+        while cancelled is None and proc.poll() is None and time.monotonic() < deadline:
+            jobs = slurm_jobs()
+            running = jobs[(jobs["comment"] == comment) & (jobs["state"] == "RUNNING")]
+            if len(running):
+                cancelled = running["id"].iloc[0]
+                subprocess.run(["scancel", cancelled], check=True)
+            time.sleep(0.2)
+        proc.wait(timeout=max(1.0, deadline - time.monotonic()))
+        log.seek(0)
+        output = log.read()
+    assert cancelled is not None, f"job {comment} never ran:\n{output}"
+    return subprocess.CompletedProcess(cmd, proc.returncode, "", output), cancelled
 
 
 def assert_same_results(a, b):
