@@ -23,7 +23,7 @@ training:
   learning_rate: 1.0e-3      # Adam
   seeds: [0]                 # several seeds per configuration: [0, 1, 2]
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
-  compile: false             # torch.compile: ~10 % faster steps, ~30 s to compile per job
+  compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
 
 # study.md §2: each family is the product of its beta and gamma lists; a (beta, gamma) pair that
 # several families share is trained once. The AE baseline is always trained besides.

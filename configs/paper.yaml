@@ -8,7 +8,7 @@ dataset:
   n_trajectories: 1000000
 training:
   epochs: 100
-  compile: true              # ~30 s per job buys back ~10 % of an hour
+  compile: true              # ~30 s per job buys back ~7 % of an hour and a half
 evaluation:
   metric_samples: 10000
   dci_trees: 50

@@ -60,7 +60,7 @@ def make_step(model, optimizer, beta: float, gamma: float, compile: bool = False
 
     With ``compile`` the forward pass, the loss and their backward go through ``torch.compile``:
     that costs about half a minute per job, and pays back where training runs for hours (the
-    paper scale), as fused kernels save ~10 % of every step.
+    paper scale), as fused kernels save ~7 % of every step.
     """
     def terms_of(batch: torch.Tensor) -> torch.Tensor:
         terms = loss_terms(batch, model(batch), beta, gamma)

@@ -59,7 +59,7 @@ properties:
       compile:
         type: boolean
         description: >
-          Train through torch.compile: ~10 % faster steps for ~30 s of compilation per job, so
+          Train through torch.compile: ~7 % faster steps for ~30 s of compilation per job, so
           worth it only for long runs (configs/paper.yaml).
       seeds:
         type: array
