@@ -87,7 +87,8 @@ SwitchType=switch/none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 ReturnToService=2
-MinJobAge=300
+# finished jobs stay listed by squeue for an hour: the test reads them after its runs
+MinJobAge=3600
 SlurmctldPidFile=$STATE/slurmctld.pid
 SlurmdPidFile=$STATE/slurmd.pid
 SlurmdSpoolDir=$STATE/spool

@@ -32,7 +32,7 @@ CANCELLED = "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run w
 
 def slurm_jobs(*logs: str) -> pd.DataFrame:
     """The SLURM jobs that these Snakemake logs submitted, as the cluster still lists them
-    (MinJobAge keeps finished ones for 5 minutes), or every job it lists."""
+    (the test cluster keeps finished ones for an hour: MinJobAge), or every job it lists."""
     out = subprocess.run(["squeue", "--states=all", "--noheader", "--format=%i|%k|%T|%m|%l"],
                          capture_output=True, text=True, check=True).stdout
     jobs = pd.DataFrame([line.split("|") for line in out.splitlines()],
