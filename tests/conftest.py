@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -23,6 +24,14 @@ def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
 def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
     cmd, env = snakemake_command(workdir, *args)
     return subprocess.run(cmd, capture_output=True, text=True, env=env)
+
+
+def assert_same_weights(a: Path, b: Path):
+    """Two model.pt files hold exactly the same weights."""
+    wa, wb = torch.load(a, weights_only=False)["state_dict"], torch.load(b, weights_only=False)["state_dict"]
+    assert wa.keys() == wb.keys()
+    for key in wa:
+        assert torch.equal(wa[key], wb[key]), (a, key)
 
 
 def job_counts(log: str) -> dict:

@@ -14,6 +14,7 @@ import torch
 
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.training import TERMS, load_trained, train
+from conftest import assert_same_weights
 
 RUN = {"variant": "3d", "model": "vae_beta1_gamma1", "beta": 1.0, "gamma": 1.0, "seed": 7,
        "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15,
@@ -36,13 +37,6 @@ def outputs(folder: Path) -> dict:
 def run_in_process(data_dir, folder, run=RUN):
     return train(run, load(data_dir), outputs(folder), folder / "resume.pt", config_name="test",
                  progress=False)
-
-
-def assert_same_weights(a: Path, b: Path):
-    wa, wb = torch.load(a, weights_only=False)["state_dict"], torch.load(b, weights_only=False)["state_dict"]
-    assert wa.keys() == wb.keys()
-    for key in wa:
-        assert torch.equal(wa[key], wb[key]), key
 
 
 def test_outputs_hold_history_weights_config_and_normalisation(data_dir, tmp_path):

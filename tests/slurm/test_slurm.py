@@ -6,26 +6,29 @@ one training job is cancelled as it runs (a planted failure, as when a node is l
 command run again must redo only the missing work, and the results must equal a local run's.
 """
 
+import copy
 import re
 import subprocess
 import time
 
 import pandas as pd
 import pytest
-import torch
 import yaml
 
-from conftest import ROOT, SMOKE, job_counts, snakemake, snakemake_command
+from conftest import ROOT, SMOKE, assert_same_weights, job_counts, snakemake, snakemake_command
 
 pytestmark = pytest.mark.slurm
 
+PROFILE_DIR = ROOT / "profiles" / "slurm"
+PROFILE = yaml.safe_load((PROFILE_DIR / "config.yaml").read_text())
 # README, "Running on a cluster": the profile, plus what a cluster without an accounting database
 # (like this one) needs.
-CLUSTER = ["--workflow-profile", str(ROOT / "profiles" / "slurm"), "--slurm-no-account",
+CLUSTER = ["--workflow-profile", str(PROFILE_DIR), "--slurm-no-account",
            "--slurm-status-command", "squeue"]
 # A one-node cluster answers at once: check soon and often, to keep the test short.
 QUICK = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1"]
 SMOKE_ARGS = ["--configfile", str(SMOKE)]
+SMOKE_ON_SLURM = [*CLUSTER, *QUICK, *SMOKE_ARGS]
 OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_2d.csv", "tables/table1_3d.csv"]
 CANCELLED = "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
 
@@ -53,7 +56,7 @@ def gpus_requested(job_id: str) -> str | None:
 def run_cancelling(workdir, comment: str, timeout: float = 600) -> tuple[subprocess.CompletedProcess, str]:
     """The smoke study on SLURM, cancelling the job with ``comment`` as soon as it runs; returns
     Snakemake's result (its log as stderr) and the cancelled SLURM job id."""
-    cmd, env = snakemake_command(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS)
+    cmd, env = snakemake_command(workdir, *SMOKE_ON_SLURM)
     deadline, cancelled = time.monotonic() + timeout, None
     # the log goes to a file: a pipe left unread while polling could fill up and stall Snakemake
     with open(workdir / "snakemake-first-run.log", "w+") as log:
@@ -79,8 +82,7 @@ def assert_same_results(a, b):
     models = sorted(p.relative_to(a) for p in a.glob("runs/*/*/seed*/model.pt"))
     assert models and models == sorted(p.relative_to(b) for p in b.glob("runs/*/*/seed*/model.pt"))
     for model in models:
-        wa, wb = (torch.load(root / model, weights_only=False)["state_dict"] for root in (a, b))
-        assert all(torch.equal(wa[k], wb[k]) for k in wa), model
+        assert_same_weights(a / model, b / model)
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +98,7 @@ def cluster(tmp_path_factory):
     """The smoke study on SLURM with one job cancelled, then the same command again."""
     workdir = tmp_path_factory.mktemp("cluster")
     failed, cancelled = run_cancelling(workdir, CANCELLED)
-    rerun = snakemake(workdir, *CLUSTER, *QUICK, *SMOKE_ARGS)
+    rerun = snakemake(workdir, *SMOKE_ON_SLURM)
     return {"workdir": workdir, "results": workdir / "results" / "smoke", "failed": failed,
             "cancelled": cancelled, "rerun": rerun}
 
@@ -131,20 +133,22 @@ def test_every_job_ran_as_a_slurm_job_with_the_profiles_resources(cluster):
     # the first run's plan, each job done once: by the first run, or (the missing work) the rerun
     planned = {rule: n for rule, n in job_counts(cluster["failed"].stderr).items() if rule != "all"}
     assert jobs.loc[jobs["state"] == "COMPLETED", "rule"].value_counts().to_dict() == planned
-    train = jobs[jobs["rule"] == "train"]
-    assert (train["memory"] == "8000M").all() and (train["time_limit"] == "3:00:00").all()
+    train, asked = jobs[jobs["rule"] == "train"], PROFILE["set-resources"]["train"]
+    hours, minutes = divmod(asked["runtime"], 60)  # squeue writes the limit as h:mm:ss
+    assert (train["memory"] == f"{asked['mem_mb']}M").all()
+    assert (train["time_limit"] == f"{hours}:{minutes:02d}:00").all()
     assert all(gpus_requested(job) is None for job in train["id"])
 
 
 def test_the_profiles_gpu_choice_trains_in_a_gpu_allocation(tmp_path):
     """README: `gpu: 1` under train in the profile; the test node's GPU is a stand-in, so the job
     still trains on the CPU, but SLURM schedules it as a GPU job."""
-    profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    profile = copy.deepcopy(PROFILE)
     profile["set-resources"]["train"]["gpu"] = 1
     (tmp_path / "profile").mkdir()
     (tmp_path / "profile" / "config.yaml").write_text(yaml.safe_dump(profile))
     model = "results/smoke/runs/3d/vae_beta5_gamma1/seed0/model.pt"
-    cluster = [str(tmp_path / "profile") if arg == CLUSTER[1] else arg for arg in CLUSTER]
+    cluster = [str(tmp_path / "profile") if arg == str(PROFILE_DIR) else arg for arg in CLUSTER]
     # the target first: --configfile takes every argument after it
     result = snakemake(tmp_path / "work", model, *cluster, *QUICK, *SMOKE_ARGS)
     assert result.returncode == 0, result.stderr
