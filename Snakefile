@@ -6,7 +6,10 @@ from snakemake.utils import min_version, validate
 
 min_version("9.0")
 
+
 configfile: os.path.join(workflow.basedir, "config.yaml")
+
+
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

@@ -49,22 +49,34 @@ def main() -> None:
         print(json.dumps(one_run(args.n, args.one)))
         return
 
-    print(f"generating N = {args.n:,} 3d trajectories, {args.repeats} runs per setting "
-          f"(goal: <= 10 s wall, peak <= 1.5 x output)")
+    print(
+        f"generating N = {args.n:,} 3d trajectories, {args.repeats} runs per setting "
+        f"(goal: <= 10 s wall, peak <= 1.5 x output)"
+    )
     for workers in (1, 2):
         # one BLAS thread per worker, as Snakemake sets it for a 1-thread job
         env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-        runs = [json.loads(subprocess.run(
-            [sys.executable, __file__, "--n", str(args.n), "--one", str(workers)],
-            env=env, check=True, capture_output=True, text=True).stdout)
-            for _ in range(args.repeats)]
+        runs = [
+            json.loads(
+                subprocess.run(
+                    [sys.executable, __file__, "--n", str(args.n), "--one", str(workers)],
+                    env=env,
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                ).stdout
+            )
+            for _ in range(args.repeats)
+        ]
         walls = [r["wall"] for r in runs]
         peak, written = max(r["peak"] for r in runs), runs[0]["written"]
-        print(f"{workers} thread(s): wall median {statistics.median(walls):5.2f} s "
-              f"(runs: {', '.join(f'{w:.2f}' for w in walls)}), "
-              f"{args.n / statistics.median(walls):,.0f} trajectories/s; "
-              f"output {written / 2**30:.2f} GiB, peak memory {peak / 2**30:.2f} GiB "
-              f"= {peak / written:.2f} x output")
+        print(
+            f"{workers} thread(s): wall median {statistics.median(walls):5.2f} s "
+            f"(runs: {', '.join(f'{w:.2f}' for w in walls)}), "
+            f"{args.n / statistics.median(walls):,.0f} trajectories/s; "
+            f"output {written / 2**30:.2f} GiB, peak memory {peak / 2**30:.2f} GiB "
+            f"= {peak / written:.2f} x output"
+        )
 
 
 if __name__ == "__main__":

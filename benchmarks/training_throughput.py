@@ -36,10 +36,15 @@ LOOPS = ("eager", "compiled")
 def matmul_ops(input_dim: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
     """The step's matmuls, at the shapes of the VAE's own Linear layers: forward y = x W^T,
     backward dW = dy^T x and dx = dy W (none for the first layer, whose input needs no gradient)."""
-    layers = [m for m in TrajectoryAutoencoder(input_dim).modules() if isinstance(m, torch.nn.Linear)]
+    layers = [
+        m for m in TrajectoryAutoencoder(input_dim).modules() if isinstance(m, torch.nn.Linear)
+    ]
     ops = []
     for i, layer in enumerate(layers):
-        x, w = torch.randn(BATCH, layer.in_features), torch.randn(layer.out_features, layer.in_features)
+        x, w = (
+            torch.randn(BATCH, layer.in_features),
+            torch.randn(layer.out_features, layer.in_features),
+        )
         dy = torch.randn(BATCH, layer.out_features)
         ops += [(x, w.T), (dy.T, x)] + ([(dy, w)] if i else [])
     return ops
@@ -117,17 +122,23 @@ def main() -> None:
     one = side_by_side(args.variant, args.seconds, 1)
     two = side_by_side(args.variant, args.seconds, 2)
     ceiling = statistics.median(rates["ceiling"])
-    print(f"{args.variant} (input {input_dim}), batch {BATCH}, torch {torch.__version__}; medians of "
-          f"{len(rates['ceiling'])} interleaved rounds ({minutes:.1f} min with the compilation)")
+    print(
+        f"{args.variant} (input {input_dim}), batch {BATCH}, torch {torch.__version__}; medians of "
+        f"{len(rates['ceiling'])} interleaved rounds ({minutes:.1f} min with the compilation)"
+    )
     print(f"matmul-only ceiling, 1 thread   {ceiling:9,.0f} samples/s")
     for mode in LOOPS:
         ratios = [t / c for t, c in zip(rates[mode], rates["ceiling"])]
-        print(f"training loop, {mode:8s} 1 thr {statistics.median(rates[mode]):9,.0f} samples/s  = "
-              f"{statistics.median(ratios):.2f} x ceiling (rounds {min(ratios):.2f} to "
-              f"{max(ratios):.2f}; goal >= 0.65)")
+        print(
+            f"training loop, {mode:8s} 1 thr {statistics.median(rates[mode]):9,.0f} samples/s  = "
+            f"{statistics.median(ratios):.2f} x ceiling (rounds {min(ratios):.2f} to "
+            f"{max(ratios):.2f}; goal >= 0.65)"
+        )
     print(f"one 1-thread job alone          {one:9,.0f} samples/s")
-    print(f"two 1-thread jobs side by side  {two:9,.0f} samples/s  = {two / one:.2f} x one job"
-          " (goal >= 1.9)")
+    print(
+        f"two 1-thread jobs side by side  {two:9,.0f} samples/s  = {two / one:.2f} x one job"
+        " (goal >= 1.9)"
+    )
 
 
 if __name__ == "__main__":

@@ -17,8 +17,16 @@ def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
     """The command and environment that run this project's workflow in ``workdir`` with the
     snakemake of this environment."""
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    return [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-            "--directory", str(workdir), *args], env
+    return [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        *args,
+    ], env
 
 
 def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
@@ -28,7 +36,10 @@ def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
 
 def assert_same_weights(a: Path, b: Path):
     """Two model.pt files hold exactly the same weights."""
-    wa, wb = torch.load(a, weights_only=False)["state_dict"], torch.load(b, weights_only=False)["state_dict"]
+    wa, wb = (
+        torch.load(a, weights_only=False)["state_dict"],
+        torch.load(b, weights_only=False)["state_dict"],
+    )
     assert wa.keys() == wb.keys()
     for key in wa:
         assert torch.equal(wa[key], wb[key]), (a, key)

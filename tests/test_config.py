@@ -5,10 +5,9 @@ import sys
 
 import pytest
 import yaml
+from conftest import ROOT
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import update_config, validate
-
-from conftest import ROOT
 
 SCHEMA = str(ROOT / "workflow" / "schemas" / "config.schema.yaml")
 
@@ -32,16 +31,32 @@ def test_every_shipped_config_is_valid(default_config):
         (lambda c: c["training"].update(epochs=2.5), ["epochs"]),
         (lambda c: c["dataset"].update(train_fraction=1.0), ["train_fraction"]),
         (lambda c: c.update(variants=["2d", "4d"]), ["variants", "4d"]),
-        (lambda c: c["families"]["beta-VAE"].update(beta=[1, "five"]), ["beta-VAE", "beta", "five"]),
+        (
+            lambda c: c["families"]["beta-VAE"].update(beta=[1, "five"]),
+            ["beta-VAE", "beta", "five"],
+        ),
         (lambda c: c["families"]["Decorr VAE"].update(gamma=[-1]), ["Decorr VAE", "gamma"]),
         (lambda c: c["training"].update(learning_rat=0.1), ["learning_rat"]),
         (lambda c: c.update(epochs=3), ["epochs"]),
         (lambda c: c["dataset"].pop("seed"), ["seed"]),
         (lambda c: c["training"].update(compile="yes"), ["compile", "boolean"]),
     ],
-    ids=["wrong-type", "zero-size", "negative-size", "zero-length", "zero-batch", "float-epochs",
-         "fraction-1", "unknown-variant", "non-numeric-beta", "negative-gamma", "unknown-key",
-         "unknown-top-key", "missing-key", "non-boolean-compile"],
+    ids=[
+        "wrong-type",
+        "zero-size",
+        "negative-size",
+        "zero-length",
+        "zero-batch",
+        "float-epochs",
+        "fraction-1",
+        "unknown-variant",
+        "non-numeric-beta",
+        "negative-gamma",
+        "unknown-key",
+        "unknown-top-key",
+        "missing-key",
+        "non-boolean-compile",
+    ],
 )
 def test_bad_values_fail_naming_the_key(config, mutate, names):
     mutate(config)
@@ -55,9 +70,21 @@ def test_snakefile_rejects_bad_config_before_any_job(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("dataset: {n_trajectories: -1}\n")
     result = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-n", "--snakefile", str(ROOT / "Snakefile"),
-         "--directory", str(tmp_path), "--configfile", str(bad)],
-        capture_output=True, text=True)
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "-n",
+            "--snakefile",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(tmp_path),
+            "--configfile",
+            str(bad),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode != 0
     assert "n_trajectories" in result.stdout + result.stderr
     assert not (tmp_path / "results").exists()

@@ -8,8 +8,9 @@ from armvae import dataset
 from armvae.dataset import FILES, DatasetSpec, generate, load
 from armvae.kinematics import forward_kinematics
 
-SPEC = DatasetSpec("3d", n_trajectories=1000, train_fraction=0.7, timesteps=100,
-                   link_lengths=(0.5, 0.5), seed=3)
+SPEC = DatasetSpec(
+    "3d", n_trajectories=1000, train_fraction=0.7, timesteps=100, link_lengths=(0.5, 0.5), seed=3
+)
 
 
 def build(tmp_path: Path, spec=SPEC, name="data", **kwargs) -> dataset.Dataset:
@@ -69,8 +70,9 @@ def test_normalisation_statistics_are_the_training_splits(data3d):
     normalised = data3d.normalise(np.asarray(data3d.train)).reshape(-1, 6)
     np.testing.assert_allclose(normalised.mean(axis=0), 0, atol=1e-4)
     np.testing.assert_allclose(normalised.std(axis=0), 1, atol=1e-4)
-    np.testing.assert_allclose(data3d.denormalise(data3d.normalise(data3d.train[:5])),
-                               data3d.train[:5], atol=1e-5)
+    np.testing.assert_allclose(
+        data3d.denormalise(data3d.normalise(data3d.train[:5])), data3d.train[:5], atol=1e-5
+    )
 
 
 def test_channel_order_as_documented(data3d):
@@ -80,8 +82,9 @@ def test_channel_order_as_documented(data3d):
     coeffs = np.asarray(data3d.train_factors).reshape(-1, 3, 5)
     np.testing.assert_allclose(x[:, 0, 3:], coeffs[..., 0], atol=1e-5)  # q_j(0) = a0
     np.testing.assert_allclose(x[:, -1, 3:], coeffs[..., 1], atol=1e-5)  # q_j(1) = a1
-    np.testing.assert_allclose(np.stack(forward_kinematics(x[..., 3], x[..., 4], x[..., 5]), -1),
-                               x[..., :3], atol=1e-5)
+    np.testing.assert_allclose(
+        np.stack(forward_kinematics(x[..., 3], x[..., 4], x[..., 5]), -1), x[..., :3], atol=1e-5
+    )
 
 
 def test_z_only_in_3d(data2d, data3d):
@@ -94,7 +97,12 @@ def test_z_only_in_3d(data2d, data3d):
 
 def test_metadata_records_what_made_it(data3d):
     meta = data3d.meta
-    assert (meta["config"], meta["seed"], meta["n_trajectories"], meta["timesteps"]) == ("test", 3, 1000, 100)
+    assert (meta["config"], meta["seed"], meta["n_trajectories"], meta["timesteps"]) == (
+        "test",
+        3,
+        1000,
+        100,
+    )
     assert meta["link_lengths"] == [0.5, 0.5] and meta["variant"] == "3d"
 
 

@@ -6,19 +6,32 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import ROOT
 
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.evaluation import aggregate, evaluate, scalar_table
 from armvae.files import write_json
 from armvae.training import train
 
-from conftest import ROOT
-
-SETTINGS = {**yaml.safe_load((ROOT / "config.yaml").read_text())["evaluation"],
-            "metric_samples": 300, "dci_trees": 5, "prior_samples": 50}
-RUN = {"variant": "2d", "model": "vae_beta1_gamma0", "beta": 1.0, "gamma": 0.0, "seed": 0,
-       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15,
-       "compile": False}
+SETTINGS = {
+    **yaml.safe_load((ROOT / "config.yaml").read_text())["evaluation"],
+    "metric_samples": 300,
+    "dci_trees": 5,
+    "prior_samples": 50,
+}
+RUN = {
+    "variant": "2d",
+    "model": "vae_beta1_gamma0",
+    "beta": 1.0,
+    "gamma": 0.0,
+    "seed": 0,
+    "epochs": 2,
+    "batch_size": 64,
+    "learning_rate": 1e-3,
+    "hidden": [64, 32],
+    "latent_dim": 15,
+    "compile": False,
+}
 AE = {**RUN, "model": "ae", "beta": None, "gamma": None}
 
 
@@ -28,10 +41,17 @@ def runs(tmp_path_factory):
     generate(root / "data", DatasetSpec("2d", 1000, 0.7, 100, (0.5, 0.5), 0), config_name="test")
     data = load(root / "data")
     paths = {}
-    for name, run in (("vae", RUN), ("ae", AE), ("diverged", {**RUN, "learning_rate": 1e12, "epochs": 4})):
+    for name, run in (
+        ("vae", RUN),
+        ("ae", AE),
+        ("diverged", {**RUN, "learning_rate": 1e12, "epochs": 4}),
+    ):
         folder = root / name
         folder.mkdir()
-        outputs = {k: folder / f for k, f in (("model", "model.pt"), ("history", "h.csv"), ("summary", "r.json"))}
+        outputs = {
+            k: folder / f
+            for k, f in (("model", "model.pt"), ("history", "h.csv"), ("summary", "r.json"))
+        }
         train(run, data, outputs, folder / "resume.pt", config_name="test", progress=False)
         paths[name] = outputs["model"]
     return data, paths
@@ -41,10 +61,27 @@ def test_completed_run_gets_every_metric(runs):
     data, paths = runs
     result = evaluate(paths["vae"], data, SETTINGS, ["VAE", "beta-VAE"])
     assert result["status"] == "completed" and result["families"] == ["VAE", "beta-VAE"]
-    assert (result["variant"], result["beta"], result["gamma"], result["seed"]) == ("2d", 1.0, 0.0, 0)
-    for key in ("recon_mae", "kl_latent", "kl_aggregate", "decorrelation", "mean_corr",
-                "mean_corr_max", "mig", "sap", "dci_disentanglement", "dci_completeness",
-                "dci_informativeness", "kinematic_error_recon", "kinematic_error_prior"):
+    assert (result["variant"], result["beta"], result["gamma"], result["seed"]) == (
+        "2d",
+        1.0,
+        0.0,
+        0,
+    )
+    for key in (
+        "recon_mae",
+        "kl_latent",
+        "kl_aggregate",
+        "decorrelation",
+        "mean_corr",
+        "mean_corr_max",
+        "mig",
+        "sap",
+        "dci_disentanglement",
+        "dci_completeness",
+        "dci_informativeness",
+        "kinematic_error_recon",
+        "kinematic_error_prior",
+    ):
         assert np.isfinite(result[key]), key
     assert {f"recon_mae_{c}" for c in ("x", "y", "q1", "q2", "q3")} <= result.keys()
     assert "recon_mae_z" not in result
@@ -56,7 +93,9 @@ def test_completed_run_gets_every_metric(runs):
 
 def test_evaluation_is_reproducible(runs):
     data, paths = runs
-    assert evaluate(paths["vae"], data, SETTINGS, ["VAE"]) == evaluate(paths["vae"], data, SETTINGS, ["VAE"])
+    assert evaluate(paths["vae"], data, SETTINGS, ["VAE"]) == evaluate(
+        paths["vae"], data, SETTINGS, ["VAE"]
+    )
 
 
 def test_ae_has_no_latent_kl_but_an_aggregate_kl(runs):
@@ -83,8 +122,16 @@ def test_aggregate_has_one_row_per_run(runs, tmp_path):
     table = scalar_table(results)
     table.to_csv(tmp_path / "metrics.csv", index=False)
     read = pd.read_csv(tmp_path / "metrics.csv")
-    assert len(read) == 3 and list(read.columns[:8]) == ["config", "variant", "model", "families",
-                                                          "beta", "gamma", "seed", "status"]
+    assert len(read) == 3 and list(read.columns[:8]) == [
+        "config",
+        "variant",
+        "model",
+        "families",
+        "beta",
+        "gamma",
+        "seed",
+        "status",
+    ]
     assert read.loc[0, "families"] == "VAE;beta-VAE"
     assert read["status"].tolist() == ["completed", "completed", "diverged"]
     assert np.isnan(read.loc[2, "mean_corr"]) and np.isnan(read.loc[1, "kl_latent"])

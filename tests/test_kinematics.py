@@ -1,7 +1,13 @@
 import numpy as np
 import pytest
 
-from armvae.kinematics import FACTOR_NAMES, forward_kinematics, joint_angles, joint_basis, joint_positions
+from armvae.kinematics import (
+    FACTOR_NAMES,
+    forward_kinematics,
+    joint_angles,
+    joint_basis,
+    joint_positions,
+)
 
 RNG = np.random.default_rng(0)
 

@@ -23,8 +23,10 @@ def test_decov_matches_an_explicit_double_loop_over_latent_pairs():
     z = torch.randn(200, 6, dtype=torch.float64) @ torch.randn(6, 6, dtype=torch.float64)
     n, d = z.shape
     mean = [sum(z[k, i] for k in range(n)) / n for i in range(d)]
-    cov = [[sum((z[k, i] - mean[i]) * (z[k, j] - mean[j]) for k in range(n)) / n
-            for j in range(d)] for i in range(d)]
+    cov = [
+        [sum((z[k, i] - mean[i]) * (z[k, j] - mean[j]) for k in range(n)) / n for j in range(d)]
+        for i in range(d)
+    ]
     expected = 0.5 * sum(cov[i][j] ** 2 for i, j in itertools.product(range(d), repeat=2) if i != j)
     torch.testing.assert_close(decov(z), torch.as_tensor(expected, dtype=torch.float64))
 
@@ -48,8 +50,18 @@ def test_architecture_matches_the_study():
     model = TrajectoryAutoencoder(600)
     linears = [m for m in model.modules() if isinstance(m, torch.nn.Linear)]
     sizes = [(m.in_features, m.out_features) for m in linears]
-    assert sizes == [(600, 512), (512, 256), (256, 128), (128, 128), (128, 30),
-                     (15, 128), (128, 128), (128, 256), (256, 512), (512, 600)]
+    assert sizes == [
+        (600, 512),
+        (512, 256),
+        (256, 128),
+        (128, 128),
+        (128, 30),
+        (15, 128),
+        (128, 128),
+        (128, 256),
+        (256, 512),
+        (512, 600),
+    ]
     norms = [m.num_features for m in model.modules() if isinstance(m, torch.nn.BatchNorm1d)]
     assert norms == [512, 256, 128, 128, 128, 128, 256, 512]
 

@@ -6,41 +6,79 @@ import pytest
 
 from armvae import results
 
-FAMILIES = {(1.0, 0.0): "VAE;beta-VAE;Decorr VAE", (5.0, 0.0): "beta-VAE", (1.0, 5.0): "Decorr VAE",
-            (5.0, 5.0): "beta-Decorr VAE", (9.0, 9.0): "beta-Decorr VAE"}
+FAMILIES = {
+    (1.0, 0.0): "VAE;beta-VAE;Decorr VAE",
+    (5.0, 0.0): "beta-VAE",
+    (1.0, 5.0): "Decorr VAE",
+    (5.0, 5.0): "beta-Decorr VAE",
+    (9.0, 9.0): "beta-Decorr VAE",
+}
 
 
 def run(beta, gamma, seed, mean_corr, kl, mae, status="completed"):
     families = "AE" if beta is None else FAMILIES[(beta, gamma)]
     model = "ae" if beta is None else f"vae_beta{beta:g}_gamma{gamma:g}"
-    row = {"config": "test", "variant": "3d", "model": model, "families": families, "beta": beta,
-           "gamma": gamma, "seed": seed, "status": status, "epochs_completed": 3, "diverged_epoch": None}
+    row = {
+        "config": "test",
+        "variant": "3d",
+        "model": model,
+        "families": families,
+        "beta": beta,
+        "gamma": gamma,
+        "seed": seed,
+        "status": status,
+        "epochs_completed": 3,
+        "diverged_epoch": None,
+    }
     if status == "completed":
-        row.update({"mean_corr": mean_corr, "kl_latent": kl, "recon_mae": mae, "mig": 0.1,
-                    "corr_matrix": np.full((15, 15), mean_corr).tolist()})
+        row.update(
+            {
+                "mean_corr": mean_corr,
+                "kl_latent": kl,
+                "recon_mae": mae,
+                "mig": 0.1,
+                "corr_matrix": np.full((15, 15), mean_corr).tolist(),
+            }
+        )
     return row
 
 
 @pytest.fixture
 def runs():
     rows = [
-        run(None, None, 0, 0.30, None, 0.10), run(None, None, 1, 0.32, None, 0.12),
-        run(1.0, 0.0, 0, 0.40, 20.0, 0.20), run(1.0, 0.0, 1, 0.42, 22.0, 0.22),
+        run(None, None, 0, 0.30, None, 0.10),
+        run(None, None, 1, 0.32, None, 0.12),
+        run(1.0, 0.0, 0, 0.40, 20.0, 0.20),
+        run(1.0, 0.0, 1, 0.42, 22.0, 0.22),
         # beta 5: a higher mean mean_corr (0.55) than beta 1 (0.41), with a large spread
-        run(5.0, 0.0, 0, 0.90, 10.0, 0.30), run(5.0, 0.0, 1, 0.20, 12.0, 0.32),
-        run(1.0, 5.0, 0, 0.50, 25.0, 0.25), run(1.0, 5.0, 1, 0.50, 27.0, 0.27),
-        run(5.0, 5.0, 0, 0.60, 8.0, 0.35), run(5.0, 5.0, 1, 0.62, 9.0, 0.36),
+        run(5.0, 0.0, 0, 0.90, 10.0, 0.30),
+        run(5.0, 0.0, 1, 0.20, 12.0, 0.32),
+        run(1.0, 5.0, 0, 0.50, 25.0, 0.25),
+        run(1.0, 5.0, 1, 0.50, 27.0, 0.27),
+        run(5.0, 5.0, 0, 0.60, 8.0, 0.35),
+        run(5.0, 5.0, 1, 0.62, 9.0, 0.36),
         # the best mean_corr of all, had it not diverged in one seed: the other seed still counts
-        run(9.0, 9.0, 0, 0.99, 1.0, 0.50), run(9.0, 9.0, 1, None, None, None, status="diverged"),
+        run(9.0, 9.0, 0, 0.99, 1.0, 0.50),
+        run(9.0, 9.0, 1, None, None, None, status="diverged"),
     ]
     return pd.DataFrame(rows)
 
 
 def test_table1_rows_and_columns(runs):
     t1 = results.table1(runs, "3d")
-    assert list(t1["selection"]) == ["baseline"] * 2 + [results.SELECTIONS[c] for c in results.CRITERIA for _ in range(3)]
+    assert list(t1["selection"]) == ["baseline"] * 2 + [
+        results.SELECTIONS[c] for c in results.CRITERIA for _ in range(3)
+    ]
     assert list(t1["model"][:5]) == ["AE", "VAE", "beta-VAE", "Decorr VAE", "beta-Decorr VAE"]
-    assert {"beta", "gamma", "recon_mae", "recon_mae_std", "kl_latent", "mean_corr", "seeds"} <= set(t1.columns)
+    assert {
+        "beta",
+        "gamma",
+        "recon_mae",
+        "recon_mae_std",
+        "kl_latent",
+        "mean_corr",
+        "seeds",
+    } <= set(t1.columns)
 
 
 def test_selection_uses_the_mean_over_seeds_and_skips_diverged_runs(runs):
@@ -49,7 +87,10 @@ def test_selection_uses_the_mean_over_seeds_and_skips_diverged_runs(runs):
     assert best_corr.loc["beta-VAE", "beta"] == 5.0  # mean 0.55 beats 0.41
     assert best_corr.loc["beta-VAE", "mean_corr"] == pytest.approx(0.55)
     assert best_corr.loc["beta-VAE", "mean_corr_std"] == pytest.approx(np.std([0.9, 0.2], ddof=1))
-    assert best_corr.loc["beta-Decorr VAE", "beta"] == 9.0 and best_corr.loc["beta-Decorr VAE", "seeds"] == 1
+    assert (
+        best_corr.loc["beta-Decorr VAE", "beta"] == 9.0
+        and best_corr.loc["beta-Decorr VAE", "seeds"] == 1
+    )
     assert t1.loc[("best recon. MAE", "beta-Decorr VAE"), "beta"] == 5.0
     assert t1.loc[("best latent KL", "Decorr VAE"), "gamma"] == 0.0  # (1, 0) is in Decorr VAE too
     assert np.isnan(t1.loc[("baseline", "AE"), "kl_latent"])
@@ -59,7 +100,9 @@ def test_a_family_with_no_completed_run_is_listed_not_dropped(runs):
     runs.loc[runs["families"] == "beta-Decorr VAE", "status"] = "diverged"
     t1 = results.table1(runs, "3d")
     rows = t1[t1["model"] == "beta-Decorr VAE"]
-    assert len(rows) == 3 and (rows["note"] == "no completed run").all() and rows["beta"].isna().all()
+    assert (
+        len(rows) == 3 and (rows["note"] == "no completed run").all() and rows["beta"].isna().all()
+    )
     assert "–" in results.to_markdown(t1)
 
 

@@ -11,14 +11,24 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import torch
+from conftest import assert_same_weights
 
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.training import TERMS, load_trained, train
-from conftest import assert_same_weights
 
-RUN = {"variant": "3d", "model": "vae_beta1_gamma1", "beta": 1.0, "gamma": 1.0, "seed": 7,
-       "epochs": 2, "batch_size": 64, "learning_rate": 1e-3, "hidden": [64, 32], "latent_dim": 15,
-       "compile": False}
+RUN = {
+    "variant": "3d",
+    "model": "vae_beta1_gamma1",
+    "beta": 1.0,
+    "gamma": 1.0,
+    "seed": 7,
+    "epochs": 2,
+    "batch_size": 64,
+    "learning_rate": 1e-3,
+    "hidden": [64, 32],
+    "latent_dim": 15,
+    "compile": False,
+}
 
 
 @pytest.fixture(scope="module")
@@ -30,13 +40,22 @@ def data_dir(tmp_path_factory) -> Path:
 
 def outputs(folder: Path) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
-    return {"model": folder / "model.pt", "history": folder / "history.csv",
-            "summary": folder / "run.json"}
+    return {
+        "model": folder / "model.pt",
+        "history": folder / "history.csv",
+        "summary": folder / "run.json",
+    }
 
 
 def run_in_process(data_dir, folder, run=RUN):
-    return train(run, load(data_dir), outputs(folder), folder / "resume.pt", config_name="test",
-                 progress=False)
+    return train(
+        run,
+        load(data_dir),
+        outputs(folder),
+        folder / "resume.pt",
+        config_name="test",
+        progress=False,
+    )
 
 
 def test_outputs_hold_history_weights_config_and_normalisation(data_dir, tmp_path):
@@ -74,7 +93,9 @@ def test_compiled_training_is_deterministic_and_learns_as_eager_does(data_dir, t
     assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
     run_in_process(data_dir, tmp_path / "eager")
     # its own kernels and noise draws: not the same numbers as eager, but the same learning
-    losses = {name: pd.read_csv(tmp_path / name / "history.csv")["test_recon"] for name in ("a", "eager")}
+    losses = {
+        name: pd.read_csv(tmp_path / name / "history.csv")["test_recon"] for name in ("a", "eager")
+    }
     assert losses["a"].iloc[-1] < losses["a"].iloc[0]
     assert losses["a"].iloc[-1] == pytest.approx(losses["eager"].iloc[-1], rel=0.1)
 
@@ -99,7 +120,9 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, c
     folder.mkdir()
     cmd = [sys.executable, "-c", TRAIN_SCRIPT, str(data_dir), str(folder), json.dumps(run)]
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
     deadline = time.monotonic() + 120
     while not (folder / "resume.pt").exists():  # the first epoch checkpoint
         assert proc.poll() is None and time.monotonic() < deadline, "training ended before the kill"

@@ -5,7 +5,6 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
 from conftest import SMOKE, planned_jobs, snakemake
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
@@ -15,19 +14,25 @@ def test_default_dry_run_shows_the_dag(tmp_path):
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == 2 and jobs["dataset_notebook"] == 2 and jobs["all"] == 1
     assert jobs["train"] == jobs["evaluate"] == 2 * 48  # one job per unique run of both variants
-    assert jobs["aggregate"] == 1 and jobs["results_notebook"] == jobs["training_curves_notebook"] == 2
+    assert (
+        jobs["aggregate"] == 1 and jobs["results_notebook"] == jobs["training_curves_notebook"] == 2
+    )
     assert jobs["trajectories_notebook"] == 9  # study.md's nine selected models
 
 
 def test_one_run_is_trained_alone_when_targeted(tmp_path):
-    jobs = planned_jobs(snakemake(tmp_path, "-n", "results/runs/3d/vae_beta5_gamma0/seed0/model.pt"))
+    jobs = planned_jobs(
+        snakemake(tmp_path, "-n", "results/runs/3d/vae_beta5_gamma0/seed0/model.pt")
+    )
     assert jobs == {"dataset": 1, "train": 1}
 
 
 def test_a_run_outside_the_grid_is_refused_by_name(tmp_path):
     result = snakemake(tmp_path, "-n", "results/runs/3d/vae_beta7_gamma0/seed0/model.pt")
     assert result.returncode != 0
-    assert "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
+    assert (
+        "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
+    )
 
 
 def test_a_selected_model_outside_the_grid_is_refused_by_name(tmp_path):
@@ -35,7 +40,10 @@ def test_a_selected_model_outside_the_grid_is_refused_by_name(tmp_path):
     extra.write_text("figures: {selected: [[1, 0], [7, 7]]}\n")
     result = snakemake(tmp_path, "-n", "--configfile", str(extra))
     assert result.returncode != 0
-    assert "figures.selected names models that are not in the grid: vae_beta7_gamma7" in result.stdout + result.stderr
+    assert (
+        "figures.selected names models that are not in the grid: vae_beta7_gamma7"
+        in result.stdout + result.stderr
+    )
 
 
 @pytest.fixture(scope="module")
@@ -56,12 +64,17 @@ def test_smoke_run_builds_both_datasets(smoke_run):
         assert (smoke_run / "benchmarks" / "dataset" / f"{variant}.tsv").is_file()
 
 
-FIGURES = [f"fig1_trajectories_{v}" for v in ("2d", "3d")] + [f"fig2_arm_{v}" for v in ("2d", "3d")] \
-    + [f"fig3_correlations_{v}" for v in ("2d", "3d")] + [f"fig4_sweeps_{v}" for v in ("2d", "3d")] \
-    + [f"fig5_traversals_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")] \
+FIGURES = (
+    [f"fig1_trajectories_{v}" for v in ("2d", "3d")]
+    + [f"fig2_arm_{v}" for v in ("2d", "3d")]
+    + [f"fig3_correlations_{v}" for v in ("2d", "3d")]
+    + [f"fig4_sweeps_{v}" for v in ("2d", "3d")]
+    + [f"fig5_traversals_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")]
     + [f"training_curves_{v}" for v in ("2d", "3d")]
-NOTEBOOKS = [f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in ("2d", "3d")] \
-    + [f"trajectories_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")]
+)
+NOTEBOOKS = [
+    f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in ("2d", "3d")
+] + [f"trajectories_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")]
 
 
 @pytest.mark.workflow
@@ -88,9 +101,14 @@ def test_smoke_run_executes_every_notebook_without_error(smoke_run, name):
 def test_smoke_run_writes_table1_per_variant(smoke_run):
     for variant in ("2d", "3d"):
         table = pd.read_csv(smoke_run / "tables" / f"table1_{variant}.csv")
-        assert list(table["model"]) == ["AE", "VAE"] + ["beta-VAE", "Decorr VAE", "beta-Decorr VAE"] * 3
+        assert (
+            list(table["model"])
+            == ["AE", "VAE"] + ["beta-VAE", "Decorr VAE", "beta-Decorr VAE"] * 3
+        )
         assert list(table["selection"][:3]) == ["baseline", "baseline", "best mean corr."]
-        assert {"config", "beta", "gamma", "recon_mae", "kl_latent", "mean_corr"} <= set(table.columns)
+        assert {"config", "beta", "gamma", "recon_mae", "kl_latent", "mean_corr"} <= set(
+            table.columns
+        )
         assert (table["config"] == "smoke").all() and table["mean_corr"].notna().all()
         markdown = (smoke_run / "tables" / f"table1_{variant}.md").read_text()
         assert markdown.count("**") == 6  # the best of each of the three criteria
@@ -103,7 +121,14 @@ def test_report_gathers_tables_and_figures(smoke_run):
     result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
     assert result.returncode == 0, result.stderr
     html = report.read_text(errors="replace")
-    for name in ("Figure 1", "Figure 3", "Figure 5", "Table 1", "fig4_sweeps_3d.png", "table1_2d.csv"):
+    for name in (
+        "Figure 1",
+        "Figure 3",
+        "Figure 5",
+        "Table 1",
+        "fig4_sweeps_3d.png",
+        "table1_2d.csv",
+    ):
         assert name in html, name
 
 
@@ -111,8 +136,13 @@ def test_report_gathers_tables_and_figures(smoke_run):
 def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
     for variant in ("2d", "3d"):
         models = sorted(p.name for p in (smoke_run / "runs" / variant).iterdir())
-        assert models == ["ae", "vae_beta1_gamma0", "vae_beta1_gamma1", "vae_beta5_gamma0",
-                          "vae_beta5_gamma1"]
+        assert models == [
+            "ae",
+            "vae_beta1_gamma0",
+            "vae_beta1_gamma1",
+            "vae_beta5_gamma0",
+            "vae_beta5_gamma1",
+        ]
         for model in models:
             folder = smoke_run / "runs" / variant / model / "seed0"
             summary = json.loads((folder / "run.json").read_text())
@@ -128,27 +158,48 @@ def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
     assert (table["status"] == "completed").all() and (table["config"] == "smoke").all()
     assert table.loc[table["model"] == "ae", "kl_latent"].isna().all()
     assert table.loc[table["model"] != "ae", "kl_latent"].notna().all()
-    for metric in ("recon_mae", "kl_aggregate", "mean_corr", "mig", "sap", "dci_disentanglement",
-                   "kinematic_error_recon", "kinematic_error_prior"):
+    for metric in (
+        "recon_mae",
+        "kl_aggregate",
+        "mean_corr",
+        "mig",
+        "sap",
+        "dci_disentanglement",
+        "kinematic_error_recon",
+        "kinematic_error_prior",
+    ):
         assert table[metric].notna().all(), metric
     shared = table[(table["model"] == "vae_beta1_gamma0")]
     assert (shared["families"] == "VAE;beta-VAE;Decorr VAE").all()
     for row in table.itertuples():
-        metrics = json.loads((smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json").read_text())
+        metrics = json.loads(
+            (smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json").read_text()
+        )
         assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("extension, new_runs", [
-    ("families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}", 2),  # one beta value, both variants
-    ("training: {seeds: [0, 1]}", 10),  # a second seed of every run
-])
+@pytest.mark.parametrize(
+    "extension, new_runs",
+    [
+        (
+            "families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}",
+            2,
+        ),  # one beta value, both variants
+        ("training: {seeds: [0, 1]}", 10),  # a second seed of every run
+    ],
+)
 def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
     extra = tmp_path / "extra.yaml"
     extra.write_text(extension + "\n")
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
-    assert planned_jobs(result) == {"train": new_runs, "evaluate": new_runs, "aggregate": 1,
-                                    "results_notebook": 2, "all": 1}
+    assert planned_jobs(result) == {
+        "train": new_runs,
+        "evaluate": new_runs,
+        "aggregate": 1,
+        "results_notebook": 2,
+        "all": 1,
+    }
 
 
 @pytest.mark.workflow

@@ -109,8 +109,14 @@ class ChannelMoments:
         return np.sqrt(self.m2 / self.count)
 
 
-def write_trajectories(path: Path, factors: np.ndarray, spec: DatasetSpec, chunk_size: int,
-                       workers: int = 1, progress: bool = False) -> ChannelMoments:
+def write_trajectories(
+    path: Path,
+    factors: np.ndarray,
+    spec: DatasetSpec,
+    chunk_size: int,
+    workers: int = 1,
+    progress: bool = False,
+) -> ChannelMoments:
     """Write the trajectories of ``factors`` into a ``.npy`` file, chunk by chunk.
 
     Each of ``workers`` threads computes a chunk and writes it at its own offset (numpy and
@@ -118,8 +124,11 @@ def write_trajectories(path: Path, factors: np.ndarray, spec: DatasetSpec, chunk
     the statistics depend on ``workers``. At most ``workers`` chunks are in memory at once.
     """
     shape = (len(factors), spec.timesteps, len(spec.channels))
-    header = {"descr": np.lib.format.dtype_to_descr(np.dtype(DTYPE)), "fortran_order": False,
-              "shape": shape}
+    header = {
+        "descr": np.lib.format.dtype_to_descr(np.dtype(DTYPE)),
+        "fortran_order": False,
+        "shape": shape,
+    }
     row_bytes = spec.timesteps * len(spec.channels) * np.dtype(DTYPE).itemsize
 
     with open(path, "wb") as fh:
@@ -136,13 +145,27 @@ def write_trajectories(path: Path, factors: np.ndarray, spec: DatasetSpec, chunk
 
         with ThreadPoolExecutor(max(1, workers)) as pool:
             starts = range(0, len(factors), chunk_size)
-            chunks = list(tqdm(pool.map(write_chunk, starts), total=len(starts), unit="chunk",
-                               desc=path.name.strip(".").removesuffix(".tmp"), disable=not progress))
+            chunks = list(
+                tqdm(
+                    pool.map(write_chunk, starts),
+                    total=len(starts),
+                    unit="chunk",
+                    desc=path.name.strip(".").removesuffix(".tmp"),
+                    disable=not progress,
+                )
+            )
     return functools.reduce(ChannelMoments.merge, chunks)
 
 
-def generate(directory: Path, spec: DatasetSpec, *, config_name: str, chunk_size: int = CHUNK_SIZE,
-             workers: int = 1, progress: bool = False) -> dict:
+def generate(
+    directory: Path,
+    spec: DatasetSpec,
+    *,
+    config_name: str,
+    chunk_size: int = CHUNK_SIZE,
+    workers: int = 1,
+    progress: bool = False,
+) -> dict:
     """Write a whole dataset into ``directory`` atomically; return its metadata.
 
     Every file is first written under a temporary name and renamed only when all are complete,
@@ -153,10 +176,14 @@ def generate(directory: Path, spec: DatasetSpec, *, config_name: str, chunk_size
         # entered meta.json first, so that it is renamed last: a folder with meta.json is complete
         tmp = {name: stack.enter_context(replacing(directory / name)) for name in reversed(FILES)}
         train_factors, test_factors = split_factors(spec)
-        moments = write_trajectories(tmp["train.npy"], train_factors, spec, chunk_size, workers,
-                                     progress)
+        moments = write_trajectories(
+            tmp["train.npy"], train_factors, spec, chunk_size, workers, progress
+        )
         write_trajectories(tmp["test.npy"], test_factors, spec, chunk_size, workers, progress)
-        for name, array in (("train_factors.npy", train_factors), ("test_factors.npy", test_factors)):
+        for name, array in (
+            ("train_factors.npy", train_factors),
+            ("test_factors.npy", test_factors),
+        ):
             with open(tmp[name], "wb") as fh:
                 np.save(fh, array)
         meta = {
@@ -211,12 +238,15 @@ def load(directory: Path, mmap: bool = True) -> Dataset:
     if missing:
         raise FileNotFoundError(
             f"dataset {directory} is incomplete: missing {', '.join(missing)}; "
-            f"rebuild it with `snakemake --cores 2 {directory / 'meta.json'}`")
+            f"rebuild it with `snakemake --cores 2 {directory / 'meta.json'}`"
+        )
     try:
         meta = json.loads((directory / "meta.json").read_text())
     except json.JSONDecodeError as err:
-        raise ValueError(f"{directory / 'meta.json'} is not valid JSON ({err}); delete the "
-                         "dataset folder and rebuild it") from err
+        raise ValueError(
+            f"{directory / 'meta.json'} is not valid JSON ({err}); delete the "
+            "dataset folder and rebuild it"
+        ) from err
     n_channels = len(CHANNELS[meta["variant"]])
     expected = {
         "train": (meta["n_train"], meta["timesteps"], n_channels),
@@ -230,11 +260,15 @@ def load(directory: Path, mmap: bool = True) -> Dataset:
         try:
             array = np.load(path, mmap_mode="r" if mmap else None)
         except (ValueError, OSError) as err:
-            raise ValueError(f"{path} cannot be read as a .npy array ({err}); the dataset is "
-                             "corrupt: delete the folder and rebuild it") from err
+            raise ValueError(
+                f"{path} cannot be read as a .npy array ({err}); the dataset is "
+                "corrupt: delete the folder and rebuild it"
+            ) from err
         if array.shape != shape or array.dtype != DTYPE:
-            raise ValueError(f"{path} holds {array.dtype} {array.shape}, meta.json expects "
-                             f"{np.dtype(DTYPE)} {shape}: the dataset is corrupt or mixed from "
-                             "two runs; delete the folder and rebuild it")
+            raise ValueError(
+                f"{path} holds {array.dtype} {array.shape}, meta.json expects "
+                f"{np.dtype(DTYPE)} {shape}: the dataset is corrupt or mixed from "
+                "two runs; delete the folder and rebuild it"
+            )
         arrays[name] = array
     return Dataset(directory, meta, **arrays)

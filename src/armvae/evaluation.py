@@ -18,8 +18,18 @@ from .dataset import Dataset, spatial_channels
 from .models import decov, kl_standard_normal
 from .training import EVAL_BATCH, flat_normalised, load_trained
 
-RUN_FIELDS = ("config", "variant", "model", "families", "beta", "gamma", "seed", "status",
-              "epochs_completed", "diverged_epoch")
+RUN_FIELDS = (
+    "config",
+    "variant",
+    "model",
+    "families",
+    "beta",
+    "gamma",
+    "seed",
+    "status",
+    "epochs_completed",
+    "diverged_epoch",
+)
 
 
 @torch.no_grad()
@@ -34,8 +44,12 @@ def encode(model, x: torch.Tensor) -> tuple[np.ndarray, np.ndarray | None]:
 @torch.no_grad()
 def decode(model, z: np.ndarray, data: Dataset) -> np.ndarray:
     """Decode latents to trajectories (n, T, D) in physical units."""
-    flat = torch.cat([model.decode(torch.as_tensor(z[i : i + EVAL_BATCH], dtype=torch.float32))
-                      for i in range(0, len(z), EVAL_BATCH)]).numpy()
+    flat = torch.cat(
+        [
+            model.decode(torch.as_tensor(z[i : i + EVAL_BATCH], dtype=torch.float32))
+            for i in range(0, len(z), EVAL_BATCH)
+        ]
+    ).numpy()
     return data.denormalise(flat.reshape(len(z), data.meta["timesteps"], -1))
 
 
@@ -65,14 +79,19 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     """Every metric of one run; a run that did not complete gets its status and null metrics."""
     model, checkpoint = load_trained(model_path)
     run = checkpoint["run"]
-    result = {"config": checkpoint["config"], **{k: run[k] for k in ("variant", "model", "beta",
-              "gamma", "seed")}, "families": list(families),
-              **{k: checkpoint[k] for k in ("status", "epochs_completed", "diverged_epoch")}}
+    result = {
+        "config": checkpoint["config"],
+        **{k: run[k] for k in ("variant", "model", "beta", "gamma", "seed")},
+        "families": list(families),
+        **{k: checkpoint[k] for k in ("status", "epochs_completed", "diverged_epoch")},
+    }
     if checkpoint["status"] != "completed":
         return result
     if data.meta["variant"] != run["variant"]:
-        raise ValueError(f"{model_path} is a {run['variant']} run but {data.directory} holds "
-                         f"{data.meta['variant']} data")
+        raise ValueError(
+            f"{model_path} is a {run['variant']} run but {data.directory} holds "
+            f"{data.meta['variant']} data"
+        )
 
     channels, link_lengths = data.meta["channels"], data.meta["link_lengths"]
     x = flat_normalised(data, "test", torch.device("cpu"))
@@ -89,25 +108,40 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     prior = decode(model, rng.standard_normal((settings["prior_samples"], mu.shape[1])), data)
     values = traversal_values(settings["traversal_values"], settings["traversal_range"])
 
-    result.update({
-        "recon_mae": float(np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean()),
-        **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error)},
-        "kl_latent": None if logvar is None else float(kl_standard_normal(
-            torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
-        "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
-        "decorrelation": float(decov(torch.from_numpy(mu))),
-        "mean_corr": metrics.mean_corr(corr),
-        "mean_corr_max": metrics.mean_corr_max(corr),
-        "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
-        "sap": metrics.sap(factors, mu),
-        **metrics.dci(np.asarray(data.train_factors, dtype=np.float64)[train_pick], train_mu,
-                      factors[pick], mu[pick], trees=settings["dci_trees"], seed=settings["seed"]),
-        "kinematic_error_recon": metrics.kinematic_error(reconstruction, channels, link_lengths),
-        "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
-        "corr_matrix": corr.tolist(),
-        "traversal_scores": [metrics.traversal_score(traversal_paths(model, data, i, values))
-                             for i in range(mu.shape[1])],
-    })
+    result.update(
+        {
+            "recon_mae": float(
+                np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean()
+            ),
+            **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error)},
+            "kl_latent": None
+            if logvar is None
+            else float(kl_standard_normal(torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
+            "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
+            "decorrelation": float(decov(torch.from_numpy(mu))),
+            "mean_corr": metrics.mean_corr(corr),
+            "mean_corr_max": metrics.mean_corr_max(corr),
+            "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
+            "sap": metrics.sap(factors, mu),
+            **metrics.dci(
+                np.asarray(data.train_factors, dtype=np.float64)[train_pick],
+                train_mu,
+                factors[pick],
+                mu[pick],
+                trees=settings["dci_trees"],
+                seed=settings["seed"],
+            ),
+            "kinematic_error_recon": metrics.kinematic_error(
+                reconstruction, channels, link_lengths
+            ),
+            "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
+            "corr_matrix": corr.tolist(),
+            "traversal_scores": [
+                metrics.traversal_score(traversal_paths(model, data, i, values))
+                for i in range(mu.shape[1])
+            ],
+        }
+    )
     return result
 
 
@@ -120,5 +154,7 @@ def scalar_table(results: list[dict]) -> pd.DataFrame:
     """One row per run: its identity, status and every scalar metric (list-valued ones left out);
     families joined by ``;``."""
     table = pd.DataFrame([{k: v for k, v in r.items() if not isinstance(v, list)} for r in results])
-    table.insert(RUN_FIELDS.index("families"), "families", [";".join(r["families"]) for r in results])
+    table.insert(
+        RUN_FIELDS.index("families"), "families", [";".join(r["families"]) for r in results]
+    )
     return table[[*RUN_FIELDS, *(c for c in table.columns if c not in RUN_FIELDS)]]

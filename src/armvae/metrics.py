@@ -63,8 +63,12 @@ def mig(factors: np.ndarray, codes: np.ndarray, bins: int = 20) -> float:
     """Mutual information gap: per factor, the gap between the two latents that inform it most,
     over the factor's entropy; averaged over factors (both sides histogram-binned)."""
     f, z = discretize(factors, bins), discretize(codes, bins)
-    mi = np.array([[mutual_info_score(f[:, k], z[:, j]) for j in range(z.shape[1])]
-                   for k in range(f.shape[1])])
+    mi = np.array(
+        [
+            [mutual_info_score(f[:, k], z[:, j]) for j in range(z.shape[1])]
+            for k in range(f.shape[1])
+        ]
+    )
     entropy = np.array([mutual_info_score(f[:, k], f[:, k]) for k in range(f.shape[1])])
     top = np.sort(mi, axis=1)[:, ::-1]
     return float(np.mean((top[:, 0] - top[:, 1]) / entropy))
@@ -84,7 +88,9 @@ def _entropy_weights(p: np.ndarray, axis: int) -> np.ndarray:
     return 1.0 + (p * logs).sum(axis=axis)
 
 
-def dci(train_factors, train_codes, test_factors, test_codes, trees: int = 50, seed: int = 0) -> dict:
+def dci(
+    train_factors, train_codes, test_factors, test_codes, trees: int = 50, seed: int = 0
+) -> dict:
     """DCI (Eastwood & Williams 2018) with an extra-trees regressor per factor.
 
     The importance matrix R[latent, factor] comes from the regressors' feature importances.
@@ -116,7 +122,9 @@ def kinematic_error(trajectories: np.ndarray, channels, link_lengths) -> float:
     """
     channels = list(channels)
     column = {name: trajectories[..., channels.index(name)] for name in channels}
-    fk = dict(zip("xyz", forward_kinematics(column["q1"], column["q2"], column["q3"], link_lengths)))
+    fk = dict(
+        zip("xyz", forward_kinematics(column["q1"], column["q2"], column["q3"], link_lengths))
+    )
     gaps = [column[c] - fk[c] for c in "xyz" if c in column]
     return float(np.sqrt(sum(g.astype(np.float64) ** 2 for g in gaps)).mean())
 

@@ -22,8 +22,11 @@ def mlp(sizes) -> nn.Sequential:
     """
     layers = []
     for fan_in, fan_out in zip(sizes[:-1], sizes[1:]):
-        layers += [nn.Linear(fan_in, fan_out, bias=False), nn.BatchNorm1d(fan_out),
-                   nn.ReLU(inplace=True)]
+        layers += [
+            nn.Linear(fan_in, fan_out, bias=False),
+            nn.BatchNorm1d(fan_out),
+            nn.ReLU(inplace=True),
+        ]
     return nn.Sequential(*layers)
 
 
@@ -37,8 +40,9 @@ class Output(NamedTuple):
 class TrajectoryAutoencoder(nn.Module):
     """Encoder FC(512)-FC(256)-FC(128)-FC(128) -> latent; decoder the mirror -> FC(T*D)."""
 
-    def __init__(self, input_dim: int, latent_dim: int = 15, hidden=ENCODER_HIDDEN,
-                 variational: bool = True):
+    def __init__(
+        self, input_dim: int, latent_dim: int = 15, hidden=ENCODER_HIDDEN, variational: bool = True
+    ):
         super().__init__()
         hidden = tuple(hidden)
         self.variational = variational
@@ -46,7 +50,9 @@ class TrajectoryAutoencoder(nn.Module):
         self.encoder = mlp((input_dim, *hidden))
         # the latent layer: a mean head, and for the VAE a log-variance head, as one Linear
         self.latent = nn.Linear(hidden[-1], latent_dim * (2 if variational else 1))
-        self.decoder = nn.Sequential(mlp((latent_dim, *hidden[::-1])), nn.Linear(hidden[0], input_dim))
+        self.decoder = nn.Sequential(
+            mlp((latent_dim, *hidden[::-1])), nn.Linear(hidden[0], input_dim)
+        )
 
     def encode(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
         h = self.latent(self.encoder(x))
@@ -76,6 +82,10 @@ def decov(z: torch.Tensor) -> torch.Tensor:
 def loss_terms(x: torch.Tensor, out: Output, beta: float, gamma: float) -> dict[str, torch.Tensor]:
     """recon (squared error summed over T*D, mean over the batch) + beta KL + gamma DeCov(z)."""
     recon = F.mse_loss(out.reconstruction, x, reduction="sum") / len(x)
-    kl = kl_standard_normal(out.mu, out.logvar).mean() if out.logvar is not None else recon.new_zeros(())
+    kl = (
+        kl_standard_normal(out.mu, out.logvar).mean()
+        if out.logvar is not None
+        else recon.new_zeros(())
+    )
     dc = decov(out.z)
     return {"total": recon + beta * kl + gamma * dc, "recon": recon, "kl": kl, "decov": dc}

@@ -3,9 +3,9 @@
 from pathlib import Path
 
 import matplotlib.pyplot as plt
-from matplotlib.ticker import NullFormatter
 import numpy as np
 import seaborn as sns
+from matplotlib.ticker import NullFormatter
 
 from .dataset import spatial_channels
 from .files import replacing
@@ -37,17 +37,24 @@ def trajectory_examples(splits: dict, channels, examples: int, seed: int):
     rng = np.random.default_rng(seed)
     spatial = spatial_channels(channels)
     projection = "3d" if len(spatial) == 3 else None
-    fig, axes = plt.subplots(len(splits), examples, figsize=(2.0 * examples, 2.3 * len(splits)),
-                             subplot_kw={"projection": projection}, squeeze=False,
-                             layout="constrained")
+    fig, axes = plt.subplots(
+        len(splits),
+        examples,
+        figsize=(2.0 * examples, 2.3 * len(splits)),
+        subplot_kw={"projection": projection},
+        squeeze=False,
+        layout="constrained",
+    )
     for row, (split, data) in zip(axes, splits.items()):
         for ax, index in zip(row, np.sort(rng.choice(len(data), examples, replace=False))):
             draw_path(ax, np.asarray(data[index])[:, spatial])
             ax.set_title(f"{split} #{index}", fontsize=7)
             ax.tick_params(labelsize=5)
     axes[0, 0].legend(fontsize=6, loc="best")
-    fig.suptitle(f"{examples} random trajectories per split, "
-                 f"path of ({', '.join(channels[i] for i in spatial)})")
+    fig.suptitle(
+        f"{examples} random trajectories per split, "
+        f"path of ({', '.join(channels[i] for i in spatial)})"
+    )
     return fig
 
 
@@ -63,30 +70,58 @@ def arm_pose(q, link_lengths):
     for point, name in zip(points, names):
         ax3d.text(*point, f"  {name}", fontsize=7)
     reach = sum(link_lengths)
-    ax3d.set(xlim=(-reach, reach), ylim=(-reach, reach), zlim=(-reach, reach),
-             xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", title="3D view")
+    ax3d.set(
+        xlim=(-reach, reach),
+        ylim=(-reach, reach),
+        zlim=(-reach, reach),
+        xlabel="x [m]",
+        ylabel="y [m]",
+        zlabel="z [m]",
+        title="3D view",
+    )
     ax = fig.add_subplot(1, 2, 2)
     ax.plot(rho, points[:, 2], color="0.2", linewidth=3)
     ax.scatter(rho, points[:, 2], s=60, c=["0.2", "tab:blue", END], zorder=3)
     for r, z, name in zip(rho, points[:, 2], names):
         ax.annotate(name, (r, z), textcoords="offset points", xytext=(6, 4), fontsize=7)
     ax.axhline(0, color="0.7", linewidth=0.8)
-    ax.set(xlim=(-0.1, reach + 0.2), ylim=(-reach, reach), aspect="equal",
-           xlabel="rho = sqrt(x² + y²) [m]", ylabel="z [m]", title="vertical plane of the arm")
-    fig.suptitle(f"3-DoF arm at q = ({q[0]:.2f}, {q[1]:.2f}, {q[2]:.2f}) rad, "
-                 f"l1 = {link_lengths[0]} m, l2 = {link_lengths[1]} m")
+    ax.set(
+        xlim=(-0.1, reach + 0.2),
+        ylim=(-reach, reach),
+        aspect="equal",
+        xlabel="rho = sqrt(x² + y²) [m]",
+        ylabel="z [m]",
+        title="vertical plane of the arm",
+    )
+    fig.suptitle(
+        f"3-DoF arm at q = ({q[0]:.2f}, {q[1]:.2f}, {q[2]:.2f}) rad, "
+        f"l1 = {link_lengths[0]} m, l2 = {link_lengths[1]} m"
+    )
     return fig
 
 
 def correlation_matrices(matrices: dict, factor_names):
     """Figure 3: |correlation| matrices (factors x latents), one panel each, one colour scale."""
-    fig, axes = plt.subplots(1, len(matrices), figsize=(3.3 * len(matrices) + 0.8, 4.0),
-                             squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(
+        1,
+        len(matrices),
+        figsize=(3.3 * len(matrices) + 0.8, 4.0),
+        squeeze=False,
+        layout="constrained",
+    )
     for i, (ax, (title, matrix)) in enumerate(zip(axes[0], matrices.items())):
-        sns.heatmap(matrix, ax=ax, vmin=0, vmax=1, cmap="viridis", square=True,
-                    cbar=i == len(matrices) - 1, cbar_kws={"label": "|Pearson r|", "shrink": 0.8},
-                    xticklabels=[str(j + 1) for j in range(matrix.shape[1])],
-                    yticklabels=list(factor_names) if i == 0 else False)
+        sns.heatmap(
+            matrix,
+            ax=ax,
+            vmin=0,
+            vmax=1,
+            cmap="viridis",
+            square=True,
+            cbar=i == len(matrices) - 1,
+            cbar_kws={"label": "|Pearson r|", "shrink": 0.8},
+            xticklabels=[str(j + 1) for j in range(matrix.shape[1])],
+            yticklabels=list(factor_names) if i == 0 else False,
+        )
         ax.set_title(title, fontsize=8)
         ax.set_xlabel("latent")
         ax.tick_params(labelsize=5)
@@ -114,11 +149,18 @@ def sweep_scatter(sweeps: dict):
     """Figure 4: per family (a row each; ``sweeps[family]`` its configurations) its sweep: MAE vs
     mean corr, MAE vs KL, mean corr vs KL, then each hyper-parameter that varies in the family
     (log axis) against KL, MAE and decorrelation."""
-    rows = [(family, data, [h for h in ("beta", "gamma") if data[h].nunique() > 1])
-            for family, data in sweeps.items()]
+    rows = [
+        (family, data, [h for h in ("beta", "gamma") if data[h].nunique() > 1])
+        for family, data in sweeps.items()
+    ]
     columns = len(SWEEP_PAIRS) + len(HYPER_TARGETS) * max(len(v) for _, _, v in rows)
-    fig, axes = plt.subplots(len(rows), columns, figsize=(2.4 * columns, 2.4 * len(rows)),
-                             squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(
+        len(rows),
+        columns,
+        figsize=(2.4 * columns, 2.4 * len(rows)),
+        squeeze=False,
+        layout="constrained",
+    )
     for ax_row, (family, data, varying) in zip(axes, rows):
         hue = varying[-1] if varying else None
         if hue:  # a categorical colour per value: the values are log-spaced
@@ -127,13 +169,18 @@ def sweep_scatter(sweeps: dict):
         panels = [(x, y, False) for x, y in SWEEP_PAIRS]
         panels += [(h, target, True) for h in varying for target in HYPER_TARGETS]
         for ax, (x, y, hyper) in zip(ax_row, panels):
-            colour = {"hue": f"{hue} ", "hue_order": order, "palette": "viridis"} if hue and not hyper else {}
-            sns.scatterplot(data=data, x=x, y=y, ax=ax, s=25, legend=bool(colour) and ax is ax_row[0],
-                            **colour)
+            colour = (
+                {"hue": f"{hue} ", "hue_order": order, "palette": "viridis"}
+                if hue and not hyper
+                else {}
+            )
+            sns.scatterplot(
+                data=data, x=x, y=y, ax=ax, s=25, legend=bool(colour) and ax is ax_row[0], **colour
+            )
             if hyper:
                 _hyper_axis(ax, "x", data[x])
             ax.tick_params(labelsize=6)
-        for ax in ax_row[len(panels):]:
+        for ax in ax_row[len(panels) :]:
             ax.axis("off")
         ax_row[0].set_title(family, loc="left", fontsize=9, fontweight="bold")
     return fig
@@ -147,12 +194,20 @@ def traversals(blocks: dict, values):
     ``scores[latent]`` that latent's traversal score.
     """
     rows = sum(len(paths) for paths, _ in blocks.values())
-    fig = plt.figure(figsize=(1.7 * len(values), 1.9 * rows + 0.4 * len(blocks)), layout="constrained")
-    subfigs = np.atleast_1d(fig.subfigures(len(blocks), 1, height_ratios=[len(p) for p, _ in blocks.values()]))
+    fig = plt.figure(
+        figsize=(1.7 * len(values), 1.9 * rows + 0.4 * len(blocks)), layout="constrained"
+    )
+    subfigs = np.atleast_1d(
+        fig.subfigures(len(blocks), 1, height_ratios=[len(p) for p, _ in blocks.values()])
+    )
     for subfig, (title, (paths, scores)) in zip(subfigs, blocks.items()):
         dims = next(iter(paths.values())).shape[-1]
-        axes = subfig.subplots(len(paths), len(values), squeeze=False,
-                               subplot_kw={"projection": "3d" if dims == 3 else None})
+        axes = subfig.subplots(
+            len(paths),
+            len(values),
+            squeeze=False,
+            subplot_kw={"projection": "3d" if dims == 3 else None},
+        )
         lo = min(p.min() for p in paths.values())
         hi = max(p.max() for p in paths.values())
         for row, (latent, latent_paths) in zip(axes, paths.items()):
@@ -161,9 +216,16 @@ def traversals(blocks: dict, values):
                 ax.set(xlim=(lo, hi), ylim=(lo, hi), **({"zlim": (lo, hi)} if dims == 3 else {}))
                 ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6)
                 ax.tick_params(labelsize=4)
-            row[0].annotate(f"latent {latent + 1}\ns = {scores[latent]:.3f}", xy=(0, 0.5),
-                            xycoords="axes fraction", xytext=(-30, 0), textcoords="offset points",
-                            ha="right", va="center", fontsize=7)
+            row[0].annotate(
+                f"latent {latent + 1}\ns = {scores[latent]:.3f}",
+                xy=(0, 0.5),
+                xycoords="axes fraction",
+                xytext=(-30, 0),
+                textcoords="offset points",
+                ha="right",
+                va="center",
+                fontsize=7,
+            )
         subfig.suptitle(title, fontsize=9)
     return fig
 

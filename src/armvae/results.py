@@ -15,7 +15,11 @@ BASELINES = ("AE", "VAE")
 CRITERIA = {"mean_corr": "max", "kl_latent": "min", "recon_mae": "min"}
 TABLE_METRICS = ("recon_mae", "kl_latent", "mean_corr")
 LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr."}
-SELECTIONS = {"mean_corr": "best mean corr.", "kl_latent": "best latent KL", "recon_mae": "best recon. MAE"}
+SELECTIONS = {
+    "mean_corr": "best mean corr.",
+    "kl_latent": "best latent KL",
+    "recon_mae": "best recon. MAE",
+}
 CONFIG_KEYS = ["variant", "model", "families", "beta", "gamma"]
 
 
@@ -28,7 +32,9 @@ def load_runs(path) -> pd.DataFrame:
 
 def scalars(runs: pd.DataFrame) -> pd.DataFrame:
     """The runs without their list-valued metrics (the matrix and the traversal scores)."""
-    return runs.drop(columns=[c for c in runs.columns if runs[c].map(lambda v: isinstance(v, list)).any()])
+    return runs.drop(
+        columns=[c for c in runs.columns if runs[c].map(lambda v: isinstance(v, list)).any()]
+    )
 
 
 def completed(table: pd.DataFrame) -> pd.DataFrame:
@@ -38,8 +44,11 @@ def completed(table: pd.DataFrame) -> pd.DataFrame:
 def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
     """Completed runs summarised over seeds: ``<metric>`` (mean), ``<metric>_std``, ``seeds``."""
     runs = scalars(completed(table))
-    metrics = [c for c in runs.columns if c not in CONFIG_KEYS + ["config", "seed", "status",
-                                                                  "epochs_completed", "diverged_epoch"]]
+    metrics = [
+        c
+        for c in runs.columns
+        if c not in CONFIG_KEYS + ["config", "seed", "status", "epochs_completed", "diverged_epoch"]
+    ]
     grouped = runs.groupby(CONFIG_KEYS, dropna=False, sort=False)
     summary = grouped[metrics].mean()
     spread = grouped[metrics].std(ddof=1).add_suffix("_std")
@@ -70,8 +79,11 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
     summary = by_configuration(table[table["variant"] == variant])
     families = [f for f in family_names(table) if f not in BASELINES]
     picks = [("baseline", f, best(summary, f, "mean_corr")) for f in BASELINES]
-    picks += [(SELECTIONS[criterion], f, best(summary, f, criterion))
-              for criterion in CRITERIA for f in families]
+    picks += [
+        (SELECTIONS[criterion], f, best(summary, f, criterion))
+        for criterion in CRITERIA
+        for f in families
+    ]
     rows = []
     for selection, family, row in picks:
         entry = {"selection": selection, "model": family}
@@ -82,15 +94,25 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
         for metric in TABLE_METRICS:
             entry[metric], entry[f"{metric}_std"] = row[metric], row[f"{metric}_std"]
         rows.append(entry)
-    columns = ["selection", "model", "beta", "gamma", *[f"{m}{s}" for m in TABLE_METRICS for s in ("", "_std")],
-               "seeds", "note"]
+    columns = [
+        "selection",
+        "model",
+        "beta",
+        "gamma",
+        *[f"{m}{s}" for m in TABLE_METRICS for s in ("", "_std")],
+        "seeds",
+        "note",
+    ]
     return pd.DataFrame(rows).reindex(columns=columns)
 
 
 def best_cells(t1: pd.DataFrame) -> dict[str, int]:
     """Row index of the best value of each criterion column (the cells to highlight)."""
-    return {m: (t1[m].idxmax() if CRITERIA[m] == "max" else t1[m].idxmin())
-            for m in TABLE_METRICS if t1[m].notna().any()}
+    return {
+        m: (t1[m].idxmax() if CRITERIA[m] == "max" else t1[m].idxmin())
+        for m in TABLE_METRICS
+        if t1[m].notna().any()
+    }
 
 
 def _missing(latex: bool) -> str:
@@ -100,8 +122,11 @@ def _missing(latex: bool) -> str:
 def _cell(value, spread, bold: bool, latex: bool) -> str:
     if pd.isna(value):
         return _missing(latex)
-    text = f"{value:.3f}" if pd.isna(spread) else (f"{value:.3f} $\\pm$ {spread:.3f}" if latex
-                                                     else f"{value:.3f} ± {spread:.3f}")
+    text = (
+        f"{value:.3f}"
+        if pd.isna(spread)
+        else (f"{value:.3f} $\\pm$ {spread:.3f}" if latex else f"{value:.3f} ± {spread:.3f}")
+    )
     return (f"\\textbf{{{text}}}" if latex else f"**{text}**") if bold else text
 
 
@@ -112,12 +137,19 @@ def _number(x, latex: bool) -> str:
 def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
     """Table 1 as strings: mean ± std over seeds, the best value of each criterion in bold."""
     highlight = best_cells(t1)
-    out = pd.DataFrame({"Selection": t1["selection"], "Model": t1["model"],
-                        "beta": [_number(b, latex) for b in t1["beta"]],
-                        "gamma": [_number(g, latex) for g in t1["gamma"]]})
+    out = pd.DataFrame(
+        {
+            "Selection": t1["selection"],
+            "Model": t1["model"],
+            "beta": [_number(b, latex) for b in t1["beta"]],
+            "gamma": [_number(g, latex) for g in t1["gamma"]],
+        }
+    )
     for metric in TABLE_METRICS:
-        out[LABELS[metric]] = [_cell(v, s, highlight.get(metric) == i, latex)
-                               for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"])]
+        out[LABELS[metric]] = [
+            _cell(v, s, highlight.get(metric) == i, latex)
+            for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"])
+        ]
     return out
 
 
@@ -131,8 +163,13 @@ def to_markdown(t1: pd.DataFrame) -> str:
 def to_latex(t1: pd.DataFrame, caption: str) -> str:
     """A booktabs table (``\\usepackage{booktabs}``)."""
     text = formatted(t1, latex=True).rename(columns={"beta": "$\\beta$", "gamma": "$\\gamma$"})
-    return text.to_latex(index=False, escape=False, caption=caption, column_format="ll" + "r" * 5,
-                         label="tab:results")
+    return text.to_latex(
+        index=False,
+        escape=False,
+        caption=caption,
+        column_format="ll" + "r" * 5,
+        label="tab:results",
+    )
 
 
 def mean_matrix(runs: pd.DataFrame, config: pd.Series) -> np.ndarray:

@@ -42,7 +42,9 @@ def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
 def expand_runs(config: dict) -> list[Run]:
     """Every unique run of the config, in a stable order (variant, model, seed)."""
     models = model_families(config["families"])
-    return [Run(variant, beta, gamma, seed, families)
-            for variant in config["variants"]
-            for (beta, gamma), families in models.items()
-            for seed in config["training"]["seeds"]]
+    return [
+        Run(variant, beta, gamma, seed, families)
+        for variant in config["variants"]
+        for (beta, gamma), families in models.items()
+        for seed in config["training"]["seeds"]
+    ]

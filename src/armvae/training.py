@@ -36,8 +36,12 @@ def make_optimizer(model: torch.nn.Module, learning_rate: float) -> torch.optim.
 
 
 def model_kwargs(run: dict, input_dim: int) -> dict:
-    return {"input_dim": input_dim, "latent_dim": run["latent_dim"], "hidden": list(run["hidden"]),
-            "variational": run["beta"] is not None}
+    return {
+        "input_dim": input_dim,
+        "latent_dim": run["latent_dim"],
+        "hidden": list(run["hidden"]),
+        "variational": run["beta"] is not None,
+    }
 
 
 def loss_weights(run: dict) -> tuple[float, float]:
@@ -62,6 +66,7 @@ def make_step(model, optimizer, beta: float, gamma: float, compile: bool = False
     that costs about half a minute per job, and pays back where training runs for hours (the
     paper scale), as fused kernels save ~7 % of every step.
     """
+
     def terms_of(batch: torch.Tensor) -> torch.Tensor:
         terms = loss_terms(batch, model(batch), beta, gamma)
         return torch.stack([terms[t] for t in TERMS])
@@ -117,16 +122,26 @@ def load_resume(path: Path, run: dict) -> dict | None:
     return state
 
 
-def save_resume(path: Path, run: dict, epoch: int, model, optimizer, order_rng, history: list,
-                seconds: float) -> None:
+def save_resume(
+    path: Path, run: dict, epoch: int, model, optimizer, order_rng, history: list, seconds: float
+) -> None:
     """Everything needed to continue after ``epoch`` exactly as if never stopped."""
     cuda = next(model.parameters()).is_cuda
     with replacing(path) as tmp:
-        torch.save({"run": run, "epoch": epoch, "model": model.state_dict(),
-                    "optimizer": optimizer.state_dict(), "order_rng": order_rng.get_state(),
-                    "torch_rng": torch.get_rng_state(),
-                    "cuda_rng": torch.cuda.get_rng_state() if cuda else None,
-                    "history": history, "seconds": seconds}, tmp)
+        torch.save(
+            {
+                "run": run,
+                "epoch": epoch,
+                "model": model.state_dict(),
+                "optimizer": optimizer.state_dict(),
+                "order_rng": order_rng.get_state(),
+                "torch_rng": torch.get_rng_state(),
+                "cuda_rng": torch.cuda.get_rng_state() if cuda else None,
+                "history": history,
+                "seconds": seconds,
+            },
+            tmp,
+        )
 
 
 def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float]:
@@ -140,8 +155,17 @@ def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float]
     return state["history"], state["epoch"] + 1, state["seconds"]
 
 
-def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_name: str,
-          threads: int = 1, device: torch.device | None = None, progress: bool = True) -> dict:
+def train(
+    run: dict,
+    data: Dataset,
+    outputs: dict,
+    resume_path: Path,
+    *,
+    config_name: str,
+    threads: int = 1,
+    device: torch.device | None = None,
+    progress: bool = True,
+) -> dict:
     """Train one run and write ``outputs`` (model, history, summary); return the summary.
 
     ``run`` holds the run's own parameters: variant, model, beta, gamma (None for the AE), seed,
@@ -163,21 +187,34 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
     state = load_resume(resume_path, run)
     if state is not None:
         history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
-        print(f"resuming {run['variant']}/{run['model']} seed {run['seed']} after epoch "
-              f"{state['epoch']}")
+        print(
+            f"resuming {run['variant']}/{run['model']} seed {run['seed']} after epoch "
+            f"{state['epoch']}"
+        )
 
     status, diverged_epoch = "completed", None
-    bar = tqdm(range(first_epoch, run["epochs"] + 1), initial=first_epoch - 1, total=run["epochs"],
-               desc=f"{run['variant']}/{run['model']}/seed{run['seed']}", unit="epoch",
-               disable=not progress, mininterval=2.0, ascii=True)
+    bar = tqdm(
+        range(first_epoch, run["epochs"] + 1),
+        initial=first_epoch - 1,
+        total=run["epochs"],
+        desc=f"{run['variant']}/{run['model']}/seed{run['seed']}",
+        unit="epoch",
+        disable=not progress,
+        mininterval=2.0,
+        ascii=True,
+    )
     for epoch in bar:
         start = time.perf_counter()
         order = torch.randperm(len(x_train), generator=order_rng).to(device)
         train_terms = train_epoch(model, step, x_train, run["batch_size"], order)
         test_terms = evaluate_loss(model, x_test, beta, gamma)
         seconds += time.perf_counter() - start
-        row = {"epoch": epoch, **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist())},
-               **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist())}, "seconds": seconds}
+        row = {
+            "epoch": epoch,
+            **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist())},
+            **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist())},
+            "seconds": seconds,
+        }
         if not all(math.isfinite(v) for v in row.values()):
             status, diverged_epoch = "diverged", epoch
             print(f"diverged at epoch {epoch}: non-finite loss {row}")
@@ -187,20 +224,44 @@ def train(run: dict, data: Dataset, outputs: dict, resume_path: Path, *, config_
         save_resume(resume_path, run, epoch, model, optimizer, order_rng, history, seconds)
     bar.close()
     # a diverged run keeps the weights of its last finite epoch (None if it never had one)
-    last_good = load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}
+    last_good = (
+        load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}
+    )
 
     n_trained = len(history) * (len(x_train) // run["batch_size"]) * run["batch_size"]
     summary = {
-        "config": config_name, "run": run, "status": status, "diverged_epoch": diverged_epoch,
-        "epochs_completed": len(history), "device": device.type, "threads": threads,
-        "train_seconds": seconds, "samples_per_second": n_trained / seconds if seconds else None,
+        "config": config_name,
+        "run": run,
+        "status": status,
+        "diverged_epoch": diverged_epoch,
+        "epochs_completed": len(history),
+        "device": device.type,
+        "threads": threads,
+        "train_seconds": seconds,
+        "samples_per_second": n_trained / seconds if seconds else None,
         "final": history[-1] if history else None,
     }
     checkpoint = {
-        **summary, "model_kwargs": model_kwargs(run, x_train.shape[1]),
-        "state_dict": None if last_good is None else {k: v.cpu() for k, v in last_good["model"].items()},
-        "dataset": {k: data.meta[k] for k in ("config", "variant", "channels", "units", "timesteps",
-                                              "link_lengths", "seed", "n_trajectories", "mean", "std")},
+        **summary,
+        "model_kwargs": model_kwargs(run, x_train.shape[1]),
+        "state_dict": None
+        if last_good is None
+        else {k: v.cpu() for k, v in last_good["model"].items()},
+        "dataset": {
+            k: data.meta[k]
+            for k in (
+                "config",
+                "variant",
+                "channels",
+                "units",
+                "timesteps",
+                "link_lengths",
+                "seed",
+                "n_trajectories",
+                "mean",
+                "std",
+            )
+        },
     }
     write_outputs(outputs, checkpoint, history, summary)
     resume_path.unlink(missing_ok=True)
@@ -226,7 +287,9 @@ def load_trained(path) -> tuple[TrajectoryAutoencoder | None, dict]:
         model = TrajectoryAutoencoder(**checkpoint["model_kwargs"])
         model.load_state_dict(checkpoint["state_dict"])
     except Exception as err:
-        raise ValueError(f"{path} is not a readable model checkpoint of this version of armvae "
-                         f"({type(err).__name__}: {err}); re-train it, e.g. `snakemake --cores 2 "
-                         f"--forcerun {path}`") from err
+        raise ValueError(
+            f"{path} is not a readable model checkpoint of this version of armvae "
+            f"({type(err).__name__}: {err}); re-train it, e.g. `snakemake --cores 2 "
+            f"--forcerun {path}`"
+        ) from err
     return model.eval(), checkpoint

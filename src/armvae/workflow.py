@@ -8,8 +8,11 @@ import traceback
 @contextlib.contextmanager
 def logged(path):
     """Send stdout, stderr (progress bars included) and any traceback to the job's ``log:`` file."""
-    with open(path, "w", buffering=1) as log, contextlib.redirect_stdout(log), \
-            contextlib.redirect_stderr(log):
+    with (
+        open(path, "w", buffering=1) as log,
+        contextlib.redirect_stdout(log),
+        contextlib.redirect_stderr(log),
+    ):
         try:
             yield
         except BaseException:

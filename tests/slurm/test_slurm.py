@@ -14,7 +14,6 @@ import time
 import pandas as pd
 import pytest
 import yaml
-
 from conftest import ROOT, SMOKE, assert_same_weights, job_counts, snakemake, snakemake_command
 
 pytestmark = pytest.mark.slurm
@@ -23,23 +22,36 @@ PROFILE_DIR = ROOT / "profiles" / "slurm"
 PROFILE = yaml.safe_load((PROFILE_DIR / "config.yaml").read_text())
 # README, "Running on a cluster": the profile, plus what a cluster without an accounting database
 # (like this one) needs.
-CLUSTER = ["--workflow-profile", str(PROFILE_DIR), "--slurm-no-account",
-           "--slurm-status-command", "squeue"]
+CLUSTER = [
+    "--workflow-profile",
+    str(PROFILE_DIR),
+    "--slurm-no-account",
+    "--slurm-status-command",
+    "squeue",
+]
 # A one-node cluster answers at once: check soon and often, to keep the test short.
 QUICK = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1"]
 SMOKE_ARGS = ["--configfile", str(SMOKE)]
 SMOKE_ON_SLURM = [*CLUSTER, *QUICK, *SMOKE_ARGS]
 OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_2d.csv", "tables/table1_3d.csv"]
-CANCELLED = "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
+CANCELLED = (
+    "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
+)
 
 
 def slurm_jobs(*logs: str) -> pd.DataFrame:
     """The SLURM jobs that these Snakemake logs submitted, as the cluster still lists them
     (the test cluster keeps finished ones for an hour: MinJobAge), or every job it lists."""
-    out = subprocess.run(["squeue", "--states=all", "--noheader", "--format=%i|%k|%T|%m|%l"],
-                         capture_output=True, text=True, check=True).stdout
-    jobs = pd.DataFrame([line.split("|") for line in out.splitlines()],
-                        columns=["id", "comment", "state", "memory", "time_limit"])
+    out = subprocess.run(
+        ["squeue", "--states=all", "--noheader", "--format=%i|%k|%T|%m|%l"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    jobs = pd.DataFrame(
+        [line.split("|") for line in out.splitlines()],
+        columns=["id", "comment", "state", "memory", "time_limit"],
+    )
     jobs["rule"] = jobs["comment"].str.extract(r"^rule_(\w+?)(?:_wildcards_|$)")[0]
     submitted = {i for log in logs for i in re.findall(r"submitted with SLURM jobid (\d+)", log)}
     return jobs[jobs["id"].isin(submitted)] if logs else jobs
@@ -47,13 +59,16 @@ def slurm_jobs(*logs: str) -> pd.DataFrame:
 
 def gpus_requested(job_id: str) -> str | None:
     """The job's GPU request as SLURM holds it (``gres:gpu:1``), or None."""
-    out = subprocess.run(["scontrol", "show", "job", job_id], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(
+        ["scontrol", "show", "job", job_id], capture_output=True, text=True, check=True
+    ).stdout
     match = re.search(r"TresPerJob=(\S*gpu\S*)", out)
     return match and match[1]
 
 
-def run_cancelling(workdir, comment: str, timeout: float = 600) -> tuple[subprocess.CompletedProcess, str]:
+def run_cancelling(
+    workdir, comment: str, timeout: float = 600
+) -> tuple[subprocess.CompletedProcess, str]:
     """The smoke study on SLURM, cancelling the job with ``comment`` as soon as it runs; returns
     Snakemake's result (its log as stderr) and the cancelled SLURM job id."""
     cmd, env = snakemake_command(workdir, *SMOKE_ON_SLURM)
@@ -99,8 +114,13 @@ def cluster(tmp_path_factory):
     workdir = tmp_path_factory.mktemp("cluster")
     failed, cancelled = run_cancelling(workdir, CANCELLED)
     rerun = snakemake(workdir, *SMOKE_ON_SLURM)
-    return {"workdir": workdir, "results": workdir / "results" / "smoke", "failed": failed,
-            "cancelled": cancelled, "rerun": rerun}
+    return {
+        "workdir": workdir,
+        "results": workdir / "results" / "smoke",
+        "failed": failed,
+        "cancelled": cancelled,
+        "rerun": rerun,
+    }
 
 
 def test_the_readme_shows_the_command_tested_here():
@@ -113,7 +133,10 @@ def test_the_readme_shows_the_command_tested_here():
 def test_the_failed_job_is_reported_with_its_logs(cluster):
     failed, workdir = cluster["failed"], cluster["workdir"]
     assert failed.returncode != 0
-    assert "Error in rule train" in failed.stderr and f"SLURM-job '{cluster['cancelled']}' failed" in failed.stderr
+    assert (
+        "Error in rule train" in failed.stderr
+        and f"SLURM-job '{cluster['cancelled']}' failed" in failed.stderr
+    )
     assert "results/smoke/logs/train/3d/ae/seed0.log" in failed.stderr
     slurm_log = f".snakemake/slurm_logs/rule_train/3d_ae_0/{cluster['cancelled']}.log"
     assert str(workdir / slurm_log) in failed.stderr and (workdir / slurm_log).is_file()
@@ -124,7 +147,9 @@ def test_the_rerun_redoes_only_the_missing_work(cluster):
     assert rerun.returncode == 0, rerun.stderr
     redone = job_counts(rerun.stderr)
     assert redone["train"] == 1 and redone["evaluate"] == 1, redone  # the cancelled run alone
-    assert "dataset" not in redone and sum(redone.values()) < sum(job_counts(cluster["failed"].stderr).values())
+    assert "dataset" not in redone and sum(redone.values()) < sum(
+        job_counts(cluster["failed"].stderr).values()
+    )
 
 
 def test_every_job_ran_as_a_slurm_job_with_the_profiles_resources(cluster):

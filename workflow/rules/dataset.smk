@@ -5,14 +5,14 @@ rule dataset:
     """Generate one variant's train/test trajectories, factors, normalisation and metadata."""
     output:
         **dataset_files("{variant}"),
-    params:
-        spec=lambda wildcards: dataset_params(wildcards.variant),
-        config_name=config["name"],
     log:
         f"{RESULTS}/logs/dataset/{{variant}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/dataset/{{variant}}.tsv"
     threads: 1
+    params:
+        spec=lambda wildcards: dataset_params(wildcards.variant),
+        config_name=config["name"],
     script:
         "../scripts/generate_dataset.py"
 
@@ -24,12 +24,22 @@ rule dataset_notebook:
         notebook=f"{NOTEBOOKS}/dataset.ipynb",
     output:
         notebook=executed_notebook("dataset_{variant}"),
-        fig1=report(figure("fig1_trajectories_{variant}"), caption="../report/fig1.rst",
-                    category="Figure 1", labels={"variant": "{variant}"}),
+        fig1=report(
+            figure("fig1_trajectories_{variant}"),
+            caption="../report/fig1.rst",
+            category="Figure 1",
+            labels={"variant": "{variant}"},
+        ),
         fig1_pdf=figure("fig1_trajectories_{variant}", "pdf"),
-        fig2=report(figure("fig2_arm_{variant}"), caption="../report/fig2.rst",
-                    category="Figure 2", labels={"variant": "{variant}"}),
+        fig2=report(
+            figure("fig2_arm_{variant}"),
+            caption="../report/fig2.rst",
+            category="Figure 2",
+            labels={"variant": "{variant}"},
+        ),
         fig2_pdf=figure("fig2_arm_{variant}", "pdf"),
+    log:
+        f"{RESULTS}/logs/notebooks/dataset_{{variant}}.log",
     params:
         parameters=lambda wildcards, output: notebook_parameters(
             dataset_dir=dataset_dir(wildcards.variant),
@@ -38,7 +48,5 @@ rule dataset_notebook:
             seed=config["figures"]["seed"],
             examples=config["figures"]["examples"],
         ),
-    log:
-        f"{RESULTS}/logs/notebooks/dataset_{{variant}}.log",
     shell:
         PAPERMILL

@@ -8,13 +8,13 @@ rule evaluate:
         model=rules.train.output.model,
     output:
         metrics=f"{run_dir('{variant}', '{model}', '{seed}')}/metrics.json",
-    params:
-        evaluation=evaluation_params,
     log:
         f"{RESULTS}/logs/evaluate/{{variant}}/{{model}}/seed{{seed}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/evaluate/{{variant}}/{{model}}/seed{{seed}}.tsv"
     threads: 1
+    params:
+        evaluation=evaluation_params,
     script:
         "../scripts/evaluate.py"
 

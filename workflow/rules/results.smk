@@ -8,16 +8,30 @@ rule results_notebook:
         notebook=f"{NOTEBOOKS}/results.ipynb",
     output:
         notebook=executed_notebook("results_{variant}"),
-        table=report(table1("{variant}", "csv"), caption="../report/table1.rst",
-                     category="Table 1", labels={"variant": "{variant}", "format": "csv"}),
+        table=report(
+            table1("{variant}", "csv"),
+            caption="../report/table1.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "format": "csv"},
+        ),
         table_md=table1("{variant}", "md"),
         table_tex=table1("{variant}", "tex"),
-        fig3=report(figure("fig3_correlations_{variant}"), caption="../report/fig3.rst",
-                    category="Figure 3", labels={"variant": "{variant}"}),
+        fig3=report(
+            figure("fig3_correlations_{variant}"),
+            caption="../report/fig3.rst",
+            category="Figure 3",
+            labels={"variant": "{variant}"},
+        ),
         fig3_pdf=figure("fig3_correlations_{variant}", "pdf"),
-        fig4=report(figure("fig4_sweeps_{variant}"), caption="../report/fig4.rst",
-                    category="Figure 4", labels={"variant": "{variant}"}),
+        fig4=report(
+            figure("fig4_sweeps_{variant}"),
+            caption="../report/fig4.rst",
+            category="Figure 4",
+            labels={"variant": "{variant}"},
+        ),
         fig4_pdf=figure("fig4_sweeps_{variant}", "pdf"),
+    log:
+        f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             metrics_json=input.runs,
@@ -26,8 +40,6 @@ rule results_notebook:
             correlations_figure=stem(output.fig3),
             sweeps_figure=stem(output.fig4),
         ),
-    log:
-        f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
     shell:
         PAPERMILL
 
@@ -41,9 +53,15 @@ rule trajectories_notebook:
         notebook=f"{NOTEBOOKS}/trajectories.ipynb",
     output:
         notebook=executed_notebook("trajectories_{model}"),
-        fig5=report(figure("fig5_traversals_{model}"), caption="../report/fig5.rst",
-                    category="Figure 5", labels={"model": "{model}"}),
+        fig5=report(
+            figure("fig5_traversals_{model}"),
+            caption="../report/fig5.rst",
+            category="Figure 5",
+            labels={"model": "{model}"},
+        ),
         fig5_pdf=figure("fig5_traversals_{model}", "pdf"),
+    log:
+        f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             runs={
@@ -55,8 +73,6 @@ rule trajectories_notebook:
             traversal_values=config["evaluation"]["traversal_values"],
             traversal_range=config["evaluation"]["traversal_range"],
         ),
-    log:
-        f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
     shell:
         PAPERMILL
 
@@ -70,16 +86,20 @@ rule training_curves_notebook:
         notebook=f"{NOTEBOOKS}/training_curves.ipynb",
     output:
         notebook=executed_notebook("training_curves_{variant}"),
-        curves=report(figure("training_curves_{variant}"), caption="../report/curves.rst",
-                      category="Training curves", labels={"variant": "{variant}"}),
+        curves=report(
+            figure("training_curves_{variant}"),
+            caption="../report/curves.rst",
+            category="Training curves",
+            labels={"variant": "{variant}"},
+        ),
         curves_pdf=figure("training_curves_{variant}", "pdf"),
+    log:
+        f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             histories={selected_label(m): h for m, h in zip(SELECTED, input.histories)},
             curves_figure=stem(output.curves),
             title=f"{wildcards.variant}, config {config['name']}, seed {FIRST_SEED}",
         ),
-    log:
-        f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
     shell:
         PAPERMILL

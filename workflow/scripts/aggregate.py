@@ -11,5 +11,7 @@ with logged(sm.log[0]):
     with replacing(sm.output.table) as tmp:
         table.to_csv(tmp, index=False)
     write_json(results, sm.output.runs)
-    print(f"{len(table)} runs ({(table['status'] == 'completed').sum()} completed) -> "
-          f"{sm.output.table}, {sm.output.runs}")
+    print(
+        f"{len(table)} runs ({(table['status'] == 'completed').sum()} completed) -> "
+        f"{sm.output.table}, {sm.output.runs}"
+    )

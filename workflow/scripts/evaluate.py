@@ -10,8 +10,11 @@ from armvae.workflow import logged
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm.log[0]):
     params = sm.params.evaluation
-    result = evaluate(sm.input.model, load(Path(sm.input.meta).parent), params["settings"],
-                      params["families"])
+    result = evaluate(
+        sm.input.model, load(Path(sm.input.meta).parent), params["settings"], params["families"]
+    )
     write_json(result, sm.output.metrics)
-    print(f"{result['variant']}/{result['model']}/seed{result['seed']}: {result['status']}, "
-          f"mean_corr {result.get('mean_corr')}, recon_mae {result.get('recon_mae')}")
+    print(
+        f"{result['variant']}/{result['model']}/seed{result['seed']}: {result['status']}, "
+        f"mean_corr {result.get('mean_corr')}, recon_mae {result.get('recon_mae')}"
+    )

@@ -8,8 +8,14 @@ from armvae.workflow import logged
 with logged(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     params = snakemake.params.spec  # noqa: F821
     spec = DatasetSpec(**{**params, "link_lengths": tuple(params["link_lengths"])})
-    meta = generate(Path(snakemake.output.meta).parent, spec,  # noqa: F821
-                    config_name=snakemake.params.config_name,  # noqa: F821
-                    workers=snakemake.threads, progress=True)  # noqa: F821
-    print(f"wrote {meta['n_train']} train + {meta['n_test']} test {spec.variant} trajectories "
-          f"(config {meta['config']}, seed {spec.seed})")
+    meta = generate(
+        Path(snakemake.output.meta).parent,
+        spec,  # noqa: F821
+        config_name=snakemake.params.config_name,  # noqa: F821
+        workers=snakemake.threads,
+        progress=True,
+    )  # noqa: F821
+    print(
+        f"wrote {meta['n_train']} train + {meta['n_test']} test {spec.variant} trajectories "
+        f"(config {meta['config']}, seed {spec.seed})"
+    )
