@@ -1,20 +1,34 @@
 # Two commands do everything: `make run` (the default study) and `make test` (the test suite).
-# Both create the virtual environment first if it is missing or older than pyproject.toml.
+# Both create the virtual environment first if it is missing or older than pyproject.toml:
+# `make run` installs what the study needs, `make test` and `make lint` add the `dev` tools.
 # `make test-slurm` (as root) runs the smoke study on a one-node SLURM cluster it brings up.
 PYTHON ?= python3.11
 VENV := .venv
 STAMP := $(VENV)/.installed
+DEV_STAMP := $(VENV)/.installed-dev
 SLURM_STAMP := $(VENV)/.installed-slurm
 CORES ?= 2
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 
-.PHONY: run test test-slurm env benchmark clean-env
+.PHONY: run test lint format test-slurm env benchmark clean-env
 
 run: $(STAMP)
 	snakemake --cores $(CORES)
 
-test: $(STAMP)
+test: $(DEV_STAMP)
 	pytest
+
+# The same four checks as .pre-commit-config.yaml; `make format` applies the two formatters.
+lint: $(DEV_STAMP)
+	ruff check .
+	ruff format --check .
+	snakefmt --check Snakefile workflow/rules/
+	snakemake --lint
+
+format: $(DEV_STAMP)
+	ruff check --fix .
+	ruff format .
+	snakefmt Snakefile workflow/rules/
 
 test-slurm: $(SLURM_STAMP)
 	tests/slurm/cluster.sh pytest -m slurm tests/slurm
@@ -26,8 +40,12 @@ $(STAMP): pyproject.toml
 	$(VENV)/bin/python -m pip install --quiet -e .
 	touch $@
 
-$(SLURM_STAMP): $(STAMP)
-	$(VENV)/bin/python -m pip install --quiet -e ".[slurm]"
+$(DEV_STAMP): $(STAMP)
+	$(VENV)/bin/python -m pip install --quiet -e ".[dev]"
+	touch $@
+
+$(SLURM_STAMP): $(DEV_STAMP)
+	$(VENV)/bin/python -m pip install --quiet -e ".[dev,slurm]"
 	touch $@
 
 benchmark: $(STAMP)

@@ -2,9 +2,18 @@
 #   snakemake --cores 2                                   the default study
 #   snakemake --cores 2 --configfile configs/paper.yaml   the reference scale
 #   snakemake -n                                          what would run, and why
+import sys
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
+
+# The library (src/armvae) for this file and for every job, whatever environment runs them:
+# `make`'s .venv has it installed, an environment built from environment.yaml by
+# `--software-deployment-method conda` does not.
+LIBRARY = os.path.join(workflow.basedir, "src")
+sys.path.insert(0, LIBRARY)
+os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
 
 configfile: os.path.join(workflow.basedir, "config.yaml")

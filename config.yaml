@@ -13,7 +13,7 @@ dataset:
   link_lengths: [0.5, 0.5]   # l1, l2 in metres
   seed: 0                    # the same seed gives 2d and 3d the same motions
 
-model:                       # study.md §2; the decoder mirrors the encoder
+model:                       # docs/method.md §4; the decoder mirrors the encoder
   hidden: [512, 256, 128, 128] # encoder FC sizes (Linear, BatchNorm1d, ReLU each)
   latent_dim: 15
 
@@ -25,15 +25,15 @@ training:
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
   compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
 
-# study.md §2: each family is the product of its beta and gamma lists; a (beta, gamma) pair that
-# several families share is trained once. The AE baseline is always trained besides.
+# docs/method.md §5: each family is the product of its beta and gamma lists; a (beta, gamma) pair
+# that several families share is trained once. The AE baseline is always trained besides.
 families:
   VAE:             {beta: [1], gamma: [0]}
   beta-VAE:        {beta: [1, 5, 10, 50, 100], gamma: [0]}
   Decorr VAE:      {beta: [1], gamma: [0, 0.01, 0.1, 1, 5, 10, 50, 100]}
   beta-Decorr VAE: {beta: [0.1, 5, 10, 50, 100], gamma: [0.01, 0.1, 1, 5, 10, 50, 100]}
 
-evaluation:                  # study.md §3, on each variant's test split
+evaluation:                  # docs/method.md §6, on each variant's test split
   seed: 0                    # subsamples, prior draws
   metric_samples: 3000       # subsample for MIG and DCI, whose cost grows faster than linearly
   mig_bins: 20               # histogram bins per factor and latent for MIG
@@ -45,6 +45,6 @@ evaluation:                  # study.md §3, on each variant's test split
 figures:
   seed: 0          # picks the trajectories drawn in figure 1
   examples: 10     # trajectories per split in figure 1
-  # [beta, gamma] of the models drawn in figure 5 and the training curves (study.md §4's defaults:
-  # VAE; beta-VAE beta 5, 100; Decorr VAE gamma 0.1, 5, 100; beta-Decorr VAE (5, 5), (100, 10), (0.1, 5))
+  # [beta, gamma] of the models drawn in figure 5 and the training curves (docs/method.md §7): VAE;
+  # beta-VAE beta 5, 100; Decorr VAE gamma 0.1, 5, 100; beta-Decorr VAE (5, 5), (100, 10), (0.1, 5)
   selected: [[1, 0], [5, 0], [100, 0], [1, 0.1], [1, 5], [1, 100], [5, 5], [100, 10], [0.1, 5]]

@@ -1,6 +1,8 @@
-# Conda/mamba equivalent of `make run`'s .venv: `mamba env create -f environment.yaml`,
-# then `conda activate armvae && snakemake --cores 2`.
-# Versions are those pinned in pyproject.toml (tests/test_environment.py keeps the two in step).
+# The study's software environment for conda/mamba users, the same packages and versions as
+# pyproject.toml (tests/test_environment.py keeps the two in step), and the environment of every
+# rule (`conda:`), so that `snakemake --software-deployment-method conda` builds it by itself.
+# By hand: `mamba env create -f environment.yaml && conda activate armvae && pip install -e .`
+# (the last step for the notebooks in JupyterLab; the workflow finds src/armvae by itself).
 name: armvae
 channels:
   - conda-forge
@@ -21,5 +23,3 @@ dependencies:
       - papermill==2.7.0
       - ipykernel==7.4.0
       - jupyterlab==4.6.7
-      - pytest==9.2.0
-      - -e .

@@ -1,4 +1,4 @@
-"""Benchmark: training throughput per core against the matmul-only ceiling, and two jobs side by side.
+"""Benchmark: training throughput per core against the matmul-only ceiling; two jobs side by side.
 
 Prints, measured in this one run on this machine:
   1. the ceiling: samples/s if a training step did nothing but its sgemm calls (forward and
@@ -128,7 +128,7 @@ def main() -> None:
     )
     print(f"matmul-only ceiling, 1 thread   {ceiling:9,.0f} samples/s")
     for mode in LOOPS:
-        ratios = [t / c for t, c in zip(rates[mode], rates["ceiling"])]
+        ratios = [t / c for t, c in zip(rates[mode], rates["ceiling"], strict=True)]
         print(
             f"training loop, {mode:8s} 1 thr {statistics.median(rates[mode]):9,.0f} samples/s  = "
             f"{statistics.median(ratios):.2f} x ceiling (rounds {min(ratios):.2f} to "

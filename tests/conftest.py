@@ -1,59 +1,17 @@
+"""Fixtures shared by the suite; plain helpers are in helpers.py."""
+
 import copy
-import os
-import re
-import subprocess
-import sys
-from pathlib import Path
+import dataclasses
 
 import pytest
-import torch
 import yaml
+from helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
-SMOKE = ROOT / "configs" / "smoke.yaml"
+from armvae.study import Run
 
-
-def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
-    """The command and environment that run this project's workflow in ``workdir`` with the
-    snakemake of this environment."""
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    return [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(workdir),
-        *args,
-    ], env
-
-
-def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
-    cmd, env = snakemake_command(workdir, *args)
-    return subprocess.run(cmd, capture_output=True, text=True, env=env)
-
-
-def assert_same_weights(a: Path, b: Path):
-    """Two model.pt files hold exactly the same weights."""
-    wa, wb = (
-        torch.load(a, weights_only=False)["state_dict"],
-        torch.load(b, weights_only=False)["state_dict"],
-    )
-    assert wa.keys() == wb.keys()
-    for key in wa:
-        assert torch.equal(wa[key], wb[key]), (a, key)
-
-
-def job_counts(log: str) -> dict:
-    """Rule -> job count from the job-stats table that Snakemake prints before it runs."""
-    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", log, re.M) if m[1] != "total"}
-
-
-def planned_jobs(result: subprocess.CompletedProcess) -> dict:
-    """Rule -> job count of a dry run."""
-    assert result.returncode == 0, result.stderr
-    return job_counts(result.stdout)
+# A small run that trains in seconds: every test that trains builds its runs from this
+SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=64,
+                learning_rate=1e-3, hidden=(64, 32), latent_dim=15, compile=False)  # fmt: skip
 
 
 @pytest.fixture(scope="session")
@@ -65,3 +23,13 @@ def default_config() -> dict:
 def config(default_config) -> dict:
     """A fresh, mutable copy of config.yaml."""
     return copy.deepcopy(default_config)
+
+
+@pytest.fixture(scope="session")
+def make_run():
+    """Build a small training run, changing the fields given: ``make_run(beta=None)``."""
+
+    def build(**changes) -> Run:
+        return dataclasses.replace(SMALL_RUN, **changes)
+
+    return build

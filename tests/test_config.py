@@ -5,7 +5,7 @@ import sys
 
 import pytest
 import yaml
-from conftest import ROOT
+from helpers import ROOT
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import update_config, validate
 
@@ -66,6 +66,7 @@ def test_bad_values_fail_naming_the_key(config, mutate, names):
         assert name in str(err.value)
 
 
+@pytest.mark.slow
 def test_snakefile_rejects_bad_config_before_any_job(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("dataset: {n_trajectories: -1}\n")

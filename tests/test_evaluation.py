@@ -6,11 +6,12 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from conftest import ROOT
+from helpers import ROOT
 
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.evaluation import aggregate, evaluate, scalar_table
 from armvae.files import write_json
+from armvae.study import RunFiles
 from armvae.training import train
 
 SETTINGS = {
@@ -19,41 +20,24 @@ SETTINGS = {
     "dci_trees": 5,
     "prior_samples": 50,
 }
-RUN = {
-    "variant": "2d",
-    "model": "vae_beta1_gamma0",
-    "beta": 1.0,
-    "gamma": 0.0,
-    "seed": 0,
-    "epochs": 2,
-    "batch_size": 64,
-    "learning_rate": 1e-3,
-    "hidden": [64, 32],
-    "latent_dim": 15,
-    "compile": False,
-}
-AE = {**RUN, "model": "ae", "beta": None, "gamma": None}
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
+def runs(tmp_path_factory, make_run):
     root = tmp_path_factory.mktemp("eval")
     generate(root / "data", DatasetSpec("2d", 1000, 0.7, 100, (0.5, 0.5), 0), config_name="test")
     data = load(root / "data")
+    vae = make_run(variant="2d", beta=1.0, gamma=0.0, seed=0)
     paths = {}
     for name, run in (
-        ("vae", RUN),
-        ("ae", AE),
-        ("diverged", {**RUN, "learning_rate": 1e12, "epochs": 4}),
+        ("vae", vae),
+        ("ae", make_run(variant="2d", beta=None, gamma=None, seed=0)),
+        ("diverged", make_run(variant="2d", gamma=0.0, seed=0, learning_rate=1e12, epochs=4)),
     ):
-        folder = root / name
-        folder.mkdir()
-        outputs = {
-            k: folder / f
-            for k, f in (("model", "model.pt"), ("history", "h.csv"), ("summary", "r.json"))
-        }
-        train(run, data, outputs, folder / "resume.pt", config_name="test", progress=False)
-        paths[name] = outputs["model"]
+        files = RunFiles.in_folder(root / name)
+        files.model.parent.mkdir()
+        train(run, data, files, config_name="test", progress=False)
+        paths[name] = files.model
     return data, paths
 
 

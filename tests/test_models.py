@@ -76,10 +76,20 @@ def test_ae_has_no_sampling_and_no_kl():
     assert terms["kl"] == 0 and terms["total"] == terms["recon"]
 
 
-def test_vae_samples_z_around_mu():
-    model = TrajectoryAutoencoder(600).eval()
-    out = model(torch.randn(16, 600))
-    assert not torch.equal(out.z, out.mu)
+def test_vae_samples_z_from_n_mu_sigma():
+    """z = mu + sigma * eps: over many draws of the same inputs, z's mean is mu and its standard
+    deviation is sigma = exp(logvar / 2), latent by latent."""
+    model = TrajectoryAutoencoder(600).eval()  # eval: BatchNorm fixed, the same mu for each copy
+    with torch.no_grad():  # log-variances far from 0, so that sigma = 1 or exp(logvar) would fail
+        model.latent.bias[15:] = torch.linspace(-3.0, 2.0, 15)
+    draws = 4000
+    out = model(torch.randn(8, 600).repeat(draws, 1))
+    z = out.z.reshape(draws, 8, 15).double()
+    mu, sigma = out.mu[:8].double(), torch.exp(0.5 * out.logvar[:8]).double()
+    # 5 standard errors of the mean, and of the standard deviation (sigma / sqrt(2 n))
+    assert ((z.mean(0) - mu).abs() < 5 * sigma / draws**0.5).all()
+    assert ((z.std(0) - sigma).abs() < 5 * sigma / (2 * draws) ** 0.5).all()
+    assert not torch.equal(z[0], z[1])  # each copy gets its own noise
 
 
 def test_loss_is_summed_over_elements_and_averaged_over_the_batch():

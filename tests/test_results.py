@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 
 from armvae import results
+from armvae.study import model_name
 
 FAMILIES = {
     (1.0, 0.0): "VAE;beta-VAE;Decorr VAE",
@@ -17,7 +18,7 @@ FAMILIES = {
 
 def run(beta, gamma, seed, mean_corr, kl, mae, status="completed"):
     families = "AE" if beta is None else FAMILIES[(beta, gamma)]
-    model = "ae" if beta is None else f"vae_beta{beta:g}_gamma{gamma:g}"
+    model = model_name(beta, gamma)
     row = {
         "config": "test",
         "variant": "3d",

@@ -1,4 +1,8 @@
-from armvae.study import expand_runs, model_families, model_name
+import re
+
+import pytest
+
+from armvae.study import MODEL_PATTERN, Run, expand_runs, model_families, model_name
 
 
 def test_model_names():
@@ -23,4 +27,35 @@ def test_runs_cover_variants_and_seeds(config):
     assert len({run.key for run in runs}) == len(runs)
     ae = [r for r in runs if r.model == "ae"]
     assert {(r.variant, r.seed) for r in ae} == {("2d", 0), ("2d", 1), ("3d", 0), ("3d", 1)}
-    assert all(r.beta is None and r.gamma is None for r in ae)
+    assert all(r.beta is None and r.gamma is None and not r.variational for r in ae)
+    assert all(runs[r] == ("AE",) for r in ae)
+
+
+def test_a_run_holds_every_value_its_training_depends_on(config):
+    run = next(r for r in expand_runs(config) if r.key == ("3d", "vae_beta5_gamma0.1", 0))
+    assert (run.beta, run.gamma, run.seed) == (5.0, 0.1, 0)
+    assert (run.epochs, run.batch_size) == (config["training"]["epochs"], 256)
+    assert run.learning_rate == config["training"]["learning_rate"]
+    assert run.hidden == tuple(config["model"]["hidden"]) and run.latent_dim == 15
+    assert run.folder == "3d/vae_beta5_gamma0.1/seed0"
+
+
+def test_params_are_plain_values_and_round_trip(config):
+    for run in expand_runs(config):
+        params = run.params()
+        assert params["model"] == run.model and params["hidden"] == list(run.hidden)
+        assert all(isinstance(v, str | int | float | bool | list | None) for v in params.values())
+        assert Run.from_params(params) == run
+
+
+def test_params_that_disagree_with_their_model_name_are_refused(make_run):
+    params = {**make_run().params(), "model": "vae_beta5_gamma1"}
+    with pytest.raises(ValueError, match="vae_beta5_gamma1"):
+        Run.from_params(params)
+
+
+def test_every_model_name_matches_the_workflows_wildcard_pattern(config):
+    names = {run.model for run in expand_runs(config)}
+    assert all(re.fullmatch(MODEL_PATTERN, name) for name in names)
+    for other in ("vae_beta5", "ae2", "vae_beta1_gamma0/seed0", "vae_beta_1_gamma0"):
+        assert not re.fullmatch(MODEL_PATTERN, other), other

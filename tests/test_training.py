@@ -11,24 +11,12 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import torch
-from conftest import assert_same_weights
+from helpers import assert_same_weights
 
 from armvae.dataset import DatasetSpec, generate, load
-from armvae.training import TERMS, load_trained, train
-
-RUN = {
-    "variant": "3d",
-    "model": "vae_beta1_gamma1",
-    "beta": 1.0,
-    "gamma": 1.0,
-    "seed": 7,
-    "epochs": 2,
-    "batch_size": 64,
-    "learning_rate": 1e-3,
-    "hidden": [64, 32],
-    "latent_dim": 15,
-    "compile": False,
-}
+from armvae.models import TERMS
+from armvae.study import RunFiles
+from armvae.training import load_trained, train
 
 
 @pytest.fixture(scope="module")
@@ -38,87 +26,79 @@ def data_dir(tmp_path_factory) -> Path:
     return directory
 
 
-def outputs(folder: Path) -> dict:
+@pytest.fixture
+def run(make_run):
+    return make_run()
+
+
+def run_in_process(data_dir, folder, run) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
-    return {
-        "model": folder / "model.pt",
-        "history": folder / "history.csv",
-        "summary": folder / "run.json",
-    }
-
-
-def run_in_process(data_dir, folder, run=RUN):
     return train(
-        run,
-        load(data_dir),
-        outputs(folder),
-        folder / "resume.pt",
-        config_name="test",
-        progress=False,
+        run, load(data_dir), RunFiles.in_folder(folder), config_name="test", progress=False
     )
 
 
-def test_outputs_hold_history_weights_config_and_normalisation(data_dir, tmp_path):
-    summary = run_in_process(data_dir, tmp_path)
+def test_outputs_hold_history_weights_config_and_normalisation(data_dir, tmp_path, run):
+    summary = run_in_process(data_dir, tmp_path, run)
     assert summary["status"] == "completed" and summary["epochs_completed"] == 2
     history = pd.read_csv(tmp_path / "history.csv")
     assert list(history["epoch"]) == [1, 2]
     assert {f"{s}_{t}" for s in ("train", "test") for t in TERMS} <= set(history.columns)
     assert history["train_recon"].iloc[1] < history["train_recon"].iloc[0]
-    model, checkpoint = load_trained(tmp_path / "model.pt")
-    assert checkpoint["run"] == RUN and checkpoint["config"] == "test"
-    assert checkpoint["dataset"]["mean"] == load(data_dir).meta["mean"]
-    assert model(torch.zeros(3, 600)).reconstruction.shape == (3, 600)
+    trained = load_trained(tmp_path / "model.pt")
+    assert trained.run == run and trained.config == "test" and trained.status == "completed"
+    assert trained.dataset["mean"] == load(data_dir).meta["mean"]
+    assert trained.model(torch.zeros(3, 600)).reconstruction.shape == (3, 600)
     assert json.loads((tmp_path / "run.json").read_text())["status"] == "completed"
     assert not (tmp_path / "resume.pt").exists()
 
 
-def test_same_run_twice_gives_identical_weights(data_dir, tmp_path):
-    run_in_process(data_dir, tmp_path / "a")
-    run_in_process(data_dir, tmp_path / "b")
+def test_same_run_twice_gives_identical_weights(data_dir, tmp_path, run):
+    run_in_process(data_dir, tmp_path / "a", run)
+    run_in_process(data_dir, tmp_path / "b", run)
     assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
 
 
-def test_another_seed_gives_other_weights(data_dir, tmp_path):
-    run_in_process(data_dir, tmp_path / "a")
-    run_in_process(data_dir, tmp_path / "b", {**RUN, "seed": 8})
+def test_another_seed_gives_other_weights(data_dir, tmp_path, make_run):
+    run_in_process(data_dir, tmp_path / "a", make_run())
+    run_in_process(data_dir, tmp_path / "b", make_run(seed=8))
     with pytest.raises(AssertionError):
         assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
 
 
-def test_compiled_training_is_deterministic_and_learns_as_eager_does(data_dir, tmp_path):
-    compiled = {**RUN, "compile": True}
+@pytest.mark.slow
+def test_compiled_training_is_deterministic_and_learns_as_eager_does(data_dir, tmp_path, make_run):
+    compiled = make_run(compile=True)
     run_in_process(data_dir, tmp_path / "a", compiled)
     run_in_process(data_dir, tmp_path / "b", compiled)
     assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
-    run_in_process(data_dir, tmp_path / "eager")
+    run_in_process(data_dir, tmp_path / "eager", make_run())
     # its own kernels and noise draws: not the same numbers as eager, but the same learning
-    losses = {
-        name: pd.read_csv(tmp_path / name / "history.csv")["test_recon"] for name in ("a", "eager")
-    }
+    losses = {n: pd.read_csv(tmp_path / n / "history.csv")["test_recon"] for n in ("a", "eager")}
     assert losses["a"].iloc[-1] < losses["a"].iloc[0]
     assert losses["a"].iloc[-1] == pytest.approx(losses["eager"].iloc[-1], rel=0.1)
 
 
 TRAIN_SCRIPT = """
 import json, sys
-from pathlib import Path
 from armvae.dataset import load
+from armvae.study import Run, RunFiles
 from armvae.training import train
-data_dir, folder, run = sys.argv[1], Path(sys.argv[2]), json.loads(sys.argv[3])
-outputs = {"model": folder / "model.pt", "history": folder / "history.csv", "summary": folder / "run.json"}
-train(run, load(data_dir), outputs, folder / "resume.pt", config_name="test", progress=False)
+data_dir, folder, params = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+train(Run.from_params(params), load(data_dir), RunFiles.in_folder(folder), config_name="test",
+      progress=False)
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("compile", [False, True], ids=["eager", "compiled"])
-def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, compile):
-    run = {**RUN, "epochs": 6, "compile": compile}
+def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, make_run, compile):
+    run = make_run(epochs=6, compile=compile)
     run_in_process(data_dir, tmp_path / "uninterrupted", run)
 
     folder = tmp_path / "killed"
     folder.mkdir()
-    cmd = [sys.executable, "-c", TRAIN_SCRIPT, str(data_dir), str(folder), json.dumps(run)]
+    cmd = [sys.executable, "-c", TRAIN_SCRIPT, str(data_dir), str(folder), json.dumps(run.params())]
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
     proc = subprocess.Popen(
         cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
@@ -131,7 +111,7 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, c
     proc.wait()
     assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
     done = torch.load(folder / "resume.pt", weights_only=False)["epoch"]
-    assert 1 <= done < run["epochs"]
+    assert 1 <= done < run.epochs
 
     restarted = subprocess.run(cmd, env=env, capture_output=True, text=True)
     assert restarted.returncode == 0, restarted.stderr
@@ -142,20 +122,20 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, c
     assert not (folder / "resume.pt").exists()
 
 
-def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path):
+def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path, make_run):
     (tmp_path / "b").mkdir()
-    torch.save({"run": {**RUN, "beta": 9.0}, "epoch": 1}, tmp_path / "b" / "resume.pt")
-    summary = run_in_process(data_dir, tmp_path / "b", {**RUN, "epochs": 1})
+    other = make_run(beta=9.0)
+    torch.save({"run": other.params(), "epoch": 1}, tmp_path / "b" / "resume.pt")
+    summary = run_in_process(data_dir, tmp_path / "b", make_run(epochs=1))
     assert summary["epochs_completed"] == 1
-    run_in_process(data_dir, tmp_path / "c", {**RUN, "epochs": 1})
+    run_in_process(data_dir, tmp_path / "c", make_run(epochs=1))
     assert_same_weights(tmp_path / "b" / "model.pt", tmp_path / "c" / "model.pt")
 
 
-def test_divergence_stops_the_run_cleanly(data_dir, tmp_path):
-    summary = run_in_process(data_dir, tmp_path, {**RUN, "epochs": 5, "learning_rate": 1e12})
+def test_divergence_stops_the_run_cleanly(data_dir, tmp_path, make_run):
+    summary = run_in_process(data_dir, tmp_path, make_run(epochs=5, learning_rate=1e12))
     assert summary["status"] == "diverged" and 1 <= summary["diverged_epoch"] <= 5
     assert summary["epochs_completed"] == summary["diverged_epoch"] - 1
     assert len(pd.read_csv(tmp_path / "history.csv")) == summary["epochs_completed"]
-    _, checkpoint = load_trained(tmp_path / "model.pt")
-    assert checkpoint["status"] == "diverged"
+    assert load_trained(tmp_path / "model.pt").status == "diverged"
     assert json.loads((tmp_path / "run.json").read_text())["status"] == "diverged"

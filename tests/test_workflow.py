@@ -5,21 +5,30 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import SMOKE, planned_jobs, snakemake
+from helpers import SMOKE, merged_config, planned_jobs, snakemake
+
+from armvae.study import expand_runs, model_name
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
+SMOKE_CONFIG = merged_config(SMOKE)
+VARIANTS = SMOKE_CONFIG["variants"]
+SMOKE_RUNS = expand_runs(SMOKE_CONFIG)  # run -> its families
+SELECTED = [model_name(float(b), float(g)) for b, g in SMOKE_CONFIG["figures"]["selected"]]
 
 
-def test_default_dry_run_shows_the_dag(tmp_path):
+@pytest.mark.slow
+def test_default_dry_run_shows_the_dag(tmp_path, default_config):
+    variants = len(default_config["variants"])
+    runs = len(expand_runs(default_config))  # the AE and each unique (beta, gamma), per variant
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
-    assert jobs["dataset"] == 2 and jobs["dataset_notebook"] == 2 and jobs["all"] == 1
-    assert jobs["train"] == jobs["evaluate"] == 2 * 48  # one job per unique run of both variants
-    assert (
-        jobs["aggregate"] == 1 and jobs["results_notebook"] == jobs["training_curves_notebook"] == 2
-    )
-    assert jobs["trajectories_notebook"] == 9  # study.md's nine selected models
+    assert jobs["dataset"] == jobs["dataset_notebook"] == variants and jobs["all"] == 1
+    assert jobs["train"] == jobs["evaluate"] == runs == variants * 48  # one job per unique run
+    assert jobs["aggregate"] == 1
+    assert jobs["results_notebook"] == jobs["training_curves_notebook"] == variants
+    assert jobs["trajectories_notebook"] == len(default_config["figures"]["selected"])
 
 
+@pytest.mark.slow
 def test_one_run_is_trained_alone_when_targeted(tmp_path):
     jobs = planned_jobs(
         snakemake(tmp_path, "-n", "results/runs/3d/vae_beta5_gamma0/seed0/model.pt")
@@ -55,6 +64,7 @@ def smoke_run(tmp_path_factory) -> Path:
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 def test_smoke_run_builds_both_datasets(smoke_run):
     for variant, channels in (("2d", 5), ("3d", 6)):
         meta = json.loads((smoke_run / "data" / variant / "meta.json").read_text())
@@ -64,20 +74,19 @@ def test_smoke_run_builds_both_datasets(smoke_run):
         assert (smoke_run / "benchmarks" / "dataset" / f"{variant}.tsv").is_file()
 
 
-FIGURES = (
-    [f"fig1_trajectories_{v}" for v in ("2d", "3d")]
-    + [f"fig2_arm_{v}" for v in ("2d", "3d")]
-    + [f"fig3_correlations_{v}" for v in ("2d", "3d")]
-    + [f"fig4_sweeps_{v}" for v in ("2d", "3d")]
-    + [f"fig5_traversals_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")]
-    + [f"training_curves_{v}" for v in ("2d", "3d")]
-)
+FIGURES = [
+    f"{figure}_{v}"
+    for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations", "fig4_sweeps")
+    + ("training_curves",)
+    for v in VARIANTS
+] + [f"fig5_traversals_{m}" for m in SELECTED]
 NOTEBOOKS = [
-    f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in ("2d", "3d")
-] + [f"trajectories_{m}" for m in ("vae_beta1_gamma0", "vae_beta5_gamma1")]
+    f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in VARIANTS
+] + [f"trajectories_{m}" for m in SELECTED]
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 @pytest.mark.parametrize("stem", FIGURES)
 def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
     png = (smoke_run / "figures" / f"{stem}.png").read_bytes()
@@ -87,6 +96,7 @@ def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_smoke_run_executes_every_notebook_without_error(smoke_run, name):
     notebook = json.loads((smoke_run / "notebooks" / f"{name}.ipynb").read_text())
@@ -98,6 +108,7 @@ def test_smoke_run_executes_every_notebook_without_error(smoke_run, name):
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 def test_smoke_run_writes_table1_per_variant(smoke_run):
     for variant in ("2d", "3d"):
         table = pd.read_csv(smoke_run / "tables" / f"table1_{variant}.csv")
@@ -116,6 +127,7 @@ def test_smoke_run_writes_table1_per_variant(smoke_run):
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 def test_report_gathers_tables_and_figures(smoke_run):
     report = smoke_run / "report.html"
     result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
@@ -133,6 +145,7 @@ def test_report_gathers_tables_and_figures(smoke_run):
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
     for variant in ("2d", "3d"):
         models = sorted(p.name for p in (smoke_run / "runs" / variant).iterdir())
@@ -152,9 +165,10 @@ def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
     table = pd.read_csv(smoke_run / "metrics.csv")
-    assert len(table) == 10 and set(table["variant"]) == {"2d", "3d"}
+    assert len(table) == len(SMOKE_RUNS) and set(table["variant"]) == set(VARIANTS)
     assert (table["status"] == "completed").all() and (table["config"] == "smoke").all()
     assert table.loc[table["model"] == "ae", "kl_latent"].isna().all()
     assert table.loc[table["model"] != "ae", "kl_latent"].notna().all()
@@ -179,14 +193,13 @@ def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "extension, new_runs",
     [
-        (
-            "families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}",
-            2,
-        ),  # one beta value, both variants
-        ("training: {seeds: [0, 1]}", 10),  # a second seed of every run
+        # one beta value: a run per variant
+        ("families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}", len(VARIANTS)),
+        ("training: {seeds: [0, 1]}", len(SMOKE_RUNS)),  # a second seed of every run
     ],
 )
 def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
@@ -203,6 +216,7 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
 
 
 @pytest.mark.workflow
+@pytest.mark.slow
 def test_completed_run_has_nothing_left_to_do(smoke_run):
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE))
     assert result.returncode == 0 and "Nothing to be done" in result.stdout + result.stderr

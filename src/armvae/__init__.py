@@ -1,1 +1,1 @@
-"""Disentangling VAEs on robot-arm trajectories: the library shared by the workflow and notebooks."""
+"""Disentangling VAEs on robot-arm trajectories: the library of the workflow and notebooks."""

@@ -1,4 +1,4 @@
-"""Robot-arm trajectory datasets (study.md §1): generation, storage and loading.
+"""Robot-arm trajectory datasets (docs/method.md §3): generation, storage and loading.
 
 A dataset is a folder of memory-mappable float32 ``.npy`` files plus ``meta.json``:
 
@@ -82,7 +82,7 @@ def split_factors(spec: DatasetSpec) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass
 class ChannelMoments:
-    """Per-channel count, mean and sum of squared deviations, mergeable across chunks (Chan et al.)."""
+    """Per-channel count, mean and sum of squared deviations, mergeable over chunks (Chan)."""
 
     count: int
     mean: np.ndarray

@@ -1,4 +1,4 @@
-"""Evaluate one trained run on its variant's test split (study.md §3) and gather all runs.
+"""Evaluate one trained run on its variant's test split (docs/method.md §6); gather all runs.
 
 The latent code of a trajectory is the encoder's mean ``mu``; reconstructions decode ``mu``.
 Metrics whose cost grows faster than linearly (MIG, DCI) use seeded subsamples whose sizes are
@@ -13,29 +13,16 @@ import numpy as np
 import pandas as pd
 import torch
 
-from . import metrics
+from . import metrics, table
 from .dataset import Dataset, spatial_channels
 from .models import decov, kl_standard_normal
-from .training import EVAL_BATCH, flat_normalised, load_trained
-
-RUN_FIELDS = (
-    "config",
-    "variant",
-    "model",
-    "families",
-    "beta",
-    "gamma",
-    "seed",
-    "status",
-    "epochs_completed",
-    "diverged_epoch",
-)
+from .training import chunked, flat_normalised, load_trained
 
 
 @torch.no_grad()
 def encode(model, x: torch.Tensor) -> tuple[np.ndarray, np.ndarray | None]:
     """Latent means (and log-variances, None for the AE) of ``x``, as float64 arrays."""
-    parts = [model.encode(x[i : i + EVAL_BATCH]) for i in range(0, len(x), EVAL_BATCH)]
+    parts = [model.encode(batch) for batch in chunked(x)]
     mu = torch.cat([p[0] for p in parts]).double().numpy()
     logvar = None if parts[0][1] is None else torch.cat([p[1] for p in parts]).double().numpy()
     return mu, logvar
@@ -44,12 +31,8 @@ def encode(model, x: torch.Tensor) -> tuple[np.ndarray, np.ndarray | None]:
 @torch.no_grad()
 def decode(model, z: np.ndarray, data: Dataset) -> np.ndarray:
     """Decode latents to trajectories (n, T, D) in physical units."""
-    flat = torch.cat(
-        [
-            model.decode(torch.as_tensor(z[i : i + EVAL_BATCH], dtype=torch.float32))
-            for i in range(0, len(z), EVAL_BATCH)
-        ]
-    ).numpy()
+    batches = (torch.as_tensor(batch, dtype=torch.float32) for batch in chunked(z))
+    flat = torch.cat([model.decode(batch) for batch in batches]).numpy()
     return data.denormalise(flat.reshape(len(z), data.meta["timesteps"], -1))
 
 
@@ -77,19 +60,25 @@ def finite_or_none(value):
 
 def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     """Every metric of one run; a run that did not complete gets its status and null metrics."""
-    model, checkpoint = load_trained(model_path)
-    run = checkpoint["run"]
+    trained = load_trained(model_path)
+    model, run = trained.model, trained.run
     result = {
-        "config": checkpoint["config"],
-        **{k: run[k] for k in ("variant", "model", "beta", "gamma", "seed")},
+        "config": trained.config,
+        "variant": run.variant,
+        "model": run.model,
+        "beta": run.beta,
+        "gamma": run.gamma,
+        "seed": run.seed,
         "families": list(families),
-        **{k: checkpoint[k] for k in ("status", "epochs_completed", "diverged_epoch")},
+        "status": trained.status,
+        "epochs_completed": trained.epochs_completed,
+        "diverged_epoch": trained.diverged_epoch,
     }
-    if checkpoint["status"] != "completed":
+    if trained.status != "completed":
         return result
-    if data.meta["variant"] != run["variant"]:
+    if data.meta["variant"] != run.variant:
         raise ValueError(
-            f"{model_path} is a {run['variant']} run but {data.directory} holds "
+            f"{model_path} is a {run.variant} run but {data.directory} holds "
             f"{data.meta['variant']} data"
         )
 
@@ -113,7 +102,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
             "recon_mae": float(
                 np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean()
             ),
-            **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error)},
+            **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error, strict=True)},
             "kl_latent": None
             if logvar is None
             else float(kl_standard_normal(torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
@@ -151,10 +140,5 @@ def aggregate(paths) -> list[dict]:
 
 
 def scalar_table(results: list[dict]) -> pd.DataFrame:
-    """One row per run: its identity, status and every scalar metric (list-valued ones left out);
-    families joined by ``;``."""
-    table = pd.DataFrame([{k: v for k, v in r.items() if not isinstance(v, list)} for r in results])
-    table.insert(
-        RUN_FIELDS.index("families"), "families", [";".join(r["families"]) for r in results]
-    )
-    return table[[*RUN_FIELDS, *(c for c in table.columns if c not in RUN_FIELDS)]]
+    """One row per run: its identity and every scalar metric (armvae.table's schema)."""
+    return table.scalars(table.runs_frame(results))

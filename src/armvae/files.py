@@ -1,4 +1,4 @@
-"""Writing outputs so that an interrupted job never leaves a half-written file under a final name."""
+"""Writing outputs so that an interrupted job never leaves a half-written file under its name."""
 
 import contextlib
 import json

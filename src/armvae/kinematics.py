@@ -1,4 +1,4 @@
-"""The 3-DoF arm of study.md §1: polynomial joint inputs and forward kinematics.
+"""The 3-DoF arm of docs/method.md §1-2: polynomial joint inputs and forward kinematics.
 
 Everything here is a pure array function, vectorised over leading axes, so the same code draws
 one pose in a notebook, generates a million trajectories, and checks decoded trajectories.

@@ -1,4 +1,4 @@
-"""Metrics of study.md §3 as pure numpy functions of factors, codes and trajectories.
+"""Metrics of docs/method.md §6 as pure numpy functions of factors, codes and trajectories.
 
 Conventions: ``factors`` is (n, K) ground truth, ``codes`` is (n, D) latent means; matrices are
 indexed [factor, latent]. Scores follow their papers' direction (see the README's metric table).
@@ -123,14 +123,18 @@ def kinematic_error(trajectories: np.ndarray, channels, link_lengths) -> float:
     channels = list(channels)
     column = {name: trajectories[..., channels.index(name)] for name in channels}
     fk = dict(
-        zip("xyz", forward_kinematics(column["q1"], column["q2"], column["q3"], link_lengths))
+        zip(
+            "xyz",
+            forward_kinematics(column["q1"], column["q2"], column["q3"], link_lengths),
+            strict=True,
+        )
     )
     gaps = [column[c] - fk[c] for c in "xyz" if c in column]
     return float(np.sqrt(sum(g.astype(np.float64) ** 2 for g in gaps)).mean())
 
 
 def traversal_score(paths: np.ndarray) -> float:
-    """Score s = std / max of one latent's traversal (study.md §4).
+    """Score s = std / max of one latent's traversal (docs/method.md §6).
 
     ``paths`` (V, T, C) are the end-effector paths decoded at the V traversal values, in metres:
     the spread across the values (std over V, averaged over timesteps and coordinates) divided by

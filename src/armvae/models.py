@@ -1,10 +1,11 @@
-"""The MLP autoencoders of study.md §2 and their loss.
+"""The MLP autoencoders of docs/method.md §4 and their loss.
 
 One class covers the family: ``variational=False`` is the AE (one deterministic latent head, no
 sampling, no KL); ``variational=True`` is the VAE whose loss weights beta and gamma make it a
 VAE, beta-VAE, Decorr VAE or beta-Decorr VAE.
 """
 
+import itertools
 from typing import NamedTuple
 
 import torch
@@ -12,6 +13,7 @@ from torch import nn
 from torch.nn import functional as F
 
 ENCODER_HIDDEN = (512, 256, 128, 128)
+TERMS = ("total", "recon", "kl", "decov")  # the loss terms, as loss_terms returns them
 
 
 def mlp(sizes) -> nn.Sequential:
@@ -21,7 +23,7 @@ def mlp(sizes) -> nn.Sequential:
     gradient and change nothing; BatchNorm's own shift plays its role.
     """
     layers = []
-    for fan_in, fan_out in zip(sizes[:-1], sizes[1:]):
+    for fan_in, fan_out in itertools.pairwise(sizes):
         layers += [
             nn.Linear(fan_in, fan_out, bias=False),
             nn.BatchNorm1d(fan_out),
@@ -80,7 +82,8 @@ def decov(z: torch.Tensor) -> torch.Tensor:
 
 
 def loss_terms(x: torch.Tensor, out: Output, beta: float, gamma: float) -> dict[str, torch.Tensor]:
-    """recon (squared error summed over T*D, mean over the batch) + beta KL + gamma DeCov(z)."""
+    """recon (squared error summed over T*D, mean over the batch) + beta KL + gamma DeCov(z),
+    keyed by ``TERMS``."""
     recon = F.mse_loss(out.reconstruction, x, reduction="sum") / len(x)
     kl = (
         kl_standard_normal(out.mu, out.logvar).mean()

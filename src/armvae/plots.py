@@ -1,28 +1,66 @@
-"""Figures of the study, shared by the notebooks: each function returns a matplotlib Figure."""
+"""Figures of the study, shared by the notebooks: each function returns a matplotlib Figure.
 
+Every figure is drawn in one style (seaborn's "paper" context on "whitegrid"), applied inside
+these functions only: importing the module changes nobody's matplotlib settings.
+"""
+
+import functools
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import seaborn as sns
+from cycler import cycler
 from matplotlib.ticker import NullFormatter
 
 from .dataset import spatial_channels
 from .files import replacing
 from .kinematics import joint_positions
+from .models import TERMS
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
+# What sns.set_theme(context="paper", style="whitegrid") would set globally
+STYLE = {
+    **sns.axes_style("whitegrid"),
+    **sns.plotting_context("paper"),
+    "axes.prop_cycle": cycler(color=sns.color_palette("deep")),
+}
 
-sns.set_theme(context="paper", style="whitegrid")
+
+def styled(draw):
+    """Run a figure function in the study's style, restoring the caller's settings after."""
+
+    @functools.wraps(draw)
+    def in_style(*args, **kwargs):
+        with plt.rc_context(STYLE):
+            return draw(*args, **kwargs)
+
+    return in_style
 
 
+@styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
 def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed."""
     paths = [Path(f"{stem}.{fmt}") for fmt in formats]
-    for path, fmt in zip(paths, formats):
+    for path, fmt in zip(paths, formats, strict=True):
         with replacing(path) as tmp:
             fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
     return paths
+
+
+@styled
+def footnote(fig, text: str) -> None:
+    """A small note in the figure's bottom-right corner (which config made it)."""
+    fig.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=6)
+
+
+@styled
+def message(lines):
+    """A figure that only says why there is nothing to draw."""
+    fig, ax = plt.subplots(figsize=(6, 1.5))
+    ax.axis("off")
+    ax.text(0.5, 0.5, "\n".join(lines), ha="center", va="center")
+    return fig
 
 
 def draw_path(ax, path: np.ndarray, size: float = 4.0) -> None:
@@ -32,6 +70,7 @@ def draw_path(ax, path: np.ndarray, size: float = 4.0) -> None:
     ax.scatter(*path[-1], s=6 * size, color=END, zorder=3, label="end")
 
 
+@styled
 def trajectory_examples(splits: dict, channels, examples: int, seed: int):
     """Figure 1: ``examples`` random trajectories of each split (a row each), one panel each."""
     rng = np.random.default_rng(seed)
@@ -45,8 +84,10 @@ def trajectory_examples(splits: dict, channels, examples: int, seed: int):
         squeeze=False,
         layout="constrained",
     )
-    for row, (split, data) in zip(axes, splits.items()):
-        for ax, index in zip(row, np.sort(rng.choice(len(data), examples, replace=False))):
+    for row, (split, data) in zip(axes, splits.items(), strict=True):
+        for ax, index in zip(
+            row, np.sort(rng.choice(len(data), examples, replace=False)), strict=True
+        ):
             draw_path(ax, np.asarray(data[index])[:, spatial])
             ax.set_title(f"{split} #{index}", fontsize=7)
             ax.tick_params(labelsize=5)
@@ -58,6 +99,7 @@ def trajectory_examples(splits: dict, channels, examples: int, seed: int):
     return fig
 
 
+@styled
 def arm_pose(q, link_lengths):
     """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3), in 3D and in its vertical plane."""
     points = joint_positions(*q, link_lengths)
@@ -67,7 +109,7 @@ def arm_pose(q, link_lengths):
     ax3d = fig.add_subplot(1, 2, 1, projection="3d")
     ax3d.plot(*points.T, color="0.2", linewidth=3)
     ax3d.scatter(*points.T, s=60, c=["0.2", "tab:blue", END], depthshade=False, zorder=3)
-    for point, name in zip(points, names):
+    for point, name in zip(points, names, strict=True):
         ax3d.text(*point, f"  {name}", fontsize=7)
     reach = sum(link_lengths)
     ax3d.set(
@@ -82,7 +124,7 @@ def arm_pose(q, link_lengths):
     ax = fig.add_subplot(1, 2, 2)
     ax.plot(rho, points[:, 2], color="0.2", linewidth=3)
     ax.scatter(rho, points[:, 2], s=60, c=["0.2", "tab:blue", END], zorder=3)
-    for r, z, name in zip(rho, points[:, 2], names):
+    for r, z, name in zip(rho, points[:, 2], names, strict=True):
         ax.annotate(name, (r, z), textcoords="offset points", xytext=(6, 4), fontsize=7)
     ax.axhline(0, color="0.7", linewidth=0.8)
     ax.set(
@@ -100,7 +142,8 @@ def arm_pose(q, link_lengths):
     return fig
 
 
-def correlation_matrices(matrices: dict, factor_names):
+@styled
+def correlation_matrices(matrices: dict, factor_names, title: str = ""):
     """Figure 3: |correlation| matrices (factors x latents), one panel each, one colour scale."""
     fig, axes = plt.subplots(
         1,
@@ -109,7 +152,7 @@ def correlation_matrices(matrices: dict, factor_names):
         squeeze=False,
         layout="constrained",
     )
-    for i, (ax, (title, matrix)) in enumerate(zip(axes[0], matrices.items())):
+    for i, (ax, (label, matrix)) in enumerate(zip(axes[0], matrices.items(), strict=True)):
         sns.heatmap(
             matrix,
             ax=ax,
@@ -122,9 +165,11 @@ def correlation_matrices(matrices: dict, factor_names):
             xticklabels=[str(j + 1) for j in range(matrix.shape[1])],
             yticklabels=list(factor_names) if i == 0 else False,
         )
-        ax.set_title(title, fontsize=8)
+        ax.set_title(label, fontsize=8)
         ax.set_xlabel("latent")
         ax.tick_params(labelsize=5)
+    if title:
+        fig.suptitle(title)
     return fig
 
 
@@ -145,7 +190,8 @@ SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_co
 HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
 
 
-def sweep_scatter(sweeps: dict):
+@styled
+def sweep_scatter(sweeps: dict, title: str = ""):
     """Figure 4: per family (a row each; ``sweeps[family]`` its configurations) its sweep: MAE vs
     mean corr, MAE vs KL, mean corr vs KL, then each hyper-parameter that varies in the family
     (log axis) against KL, MAE and decorrelation."""
@@ -161,14 +207,14 @@ def sweep_scatter(sweeps: dict):
         squeeze=False,
         layout="constrained",
     )
-    for ax_row, (family, data, varying) in zip(axes, rows):
+    for ax_row, (family, data, varying) in zip(axes, rows, strict=True):
         hue = varying[-1] if varying else None
         if hue:  # a categorical colour per value: the values are log-spaced
             order = [f"{v:g}" for v in sorted(data[hue].unique())]
             data = data.assign(**{f"{hue} ": data[hue].map("{:g}".format)})
         panels = [(x, y, False) for x, y in SWEEP_PAIRS]
         panels += [(h, target, True) for h in varying for target in HYPER_TARGETS]
-        for ax, (x, y, hyper) in zip(ax_row, panels):
+        for ax, (x, y, hyper) in zip(ax_row, panels, strict=False):  # spare axes are hidden below
             colour = (
                 {"hue": f"{hue} ", "hue_order": order, "palette": "viridis"}
                 if hue and not hyper
@@ -183,9 +229,12 @@ def sweep_scatter(sweeps: dict):
         for ax in ax_row[len(panels) :]:
             ax.axis("off")
         ax_row[0].set_title(family, loc="left", fontsize=9, fontweight="bold")
+    if title:
+        fig.suptitle(title)
     return fig
 
 
+@styled
 def traversals(blocks: dict, values):
     """Figure 5: one block per variant; in it a row per latent with its decoded end-effector paths
     at each value (left to right), start green and end red.
@@ -200,7 +249,7 @@ def traversals(blocks: dict, values):
     subfigs = np.atleast_1d(
         fig.subfigures(len(blocks), 1, height_ratios=[len(p) for p, _ in blocks.values()])
     )
-    for subfig, (title, (paths, scores)) in zip(subfigs, blocks.items()):
+    for subfig, (title, (paths, scores)) in zip(subfigs, blocks.items(), strict=True):
         dims = next(iter(paths.values())).shape[-1]
         axes = subfig.subplots(
             len(paths),
@@ -210,8 +259,8 @@ def traversals(blocks: dict, values):
         )
         lo = min(p.min() for p in paths.values())
         hi = max(p.max() for p in paths.values())
-        for row, (latent, latent_paths) in zip(axes, paths.items()):
-            for ax, value, path in zip(row, values, latent_paths):
+        for row, (latent, latent_paths) in zip(axes, paths.items(), strict=True):
+            for ax, value, path in zip(row, values, latent_paths, strict=True):
                 draw_path(ax, path, size=2.0)
                 ax.set(xlim=(lo, hi), ylim=(lo, hi), **({"zlim": (lo, hi)} if dims == 3 else {}))
                 ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6)
@@ -230,16 +279,18 @@ def traversals(blocks: dict, values):
     return fig
 
 
-def training_curves(histories: dict):
+@styled
+def training_curves(histories: dict, title: str = ""):
     """Loss terms per epoch of several runs: train solid, test dashed; one panel per term."""
-    terms = ("total", "recon", "kl", "decov")
-    fig, axes = plt.subplots(1, len(terms), figsize=(3.4 * len(terms), 3.2), layout="constrained")
+    fig, axes = plt.subplots(1, len(TERMS), figsize=(3.4 * len(TERMS), 3.2), layout="constrained")
     palette = sns.color_palette("tab10", len(histories))
-    for color, (label, history) in zip(palette, histories.items()):
-        for ax, term in zip(axes, terms):
+    for color, (label, history) in zip(palette, histories.items(), strict=True):
+        for ax, term in zip(axes, TERMS, strict=True):
             ax.plot(history["epoch"], history[f"train_{term}"], color=color, label=label)
             ax.plot(history["epoch"], history[f"test_{term}"], color=color, linestyle="--")
-    for ax, term in zip(axes, terms):
+    for ax, term in zip(axes, TERMS, strict=True):
         ax.set(title=term, xlabel="epoch", yscale="symlog" if term != "total" else "log")
     axes[0].legend(fontsize=6, title="solid: train, dashed: test", title_fontsize=6)
+    if title:
+        fig.suptitle(title)
     return fig

@@ -1,4 +1,4 @@
-"""Table 1 and the selections behind figures 3 to 5 (study.md §4), from the aggregated metrics.
+"""Table 1 and the selections behind figures 3 to 5 (docs/method.md §7), from all runs' metrics.
 
 Runs are first summarised over seeds (mean and standard deviation of each metric per
 configuration); selections use the mean. Diverged runs never enter a selection.
@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .table import CONFIGURATION, decode_families, metric_columns, runs_frame
+
 BASELINES = ("AE", "VAE")
 # Table 1's selection criteria: metric -> which end is best
 CRITERIA = {"mean_corr": "max", "kl_latent": "min", "recon_mae": "min"}
@@ -20,21 +22,11 @@ SELECTIONS = {
     "kl_latent": "best latent KL",
     "recon_mae": "best recon. MAE",
 }
-CONFIG_KEYS = ["variant", "model", "families", "beta", "gamma"]
 
 
 def load_runs(path) -> pd.DataFrame:
-    """Every run's full metrics (``results/metrics.json``), families joined by ``;``."""
-    runs = pd.DataFrame(json.loads(Path(path).read_text()))
-    runs["families"] = runs["families"].str.join(";")
-    return runs
-
-
-def scalars(runs: pd.DataFrame) -> pd.DataFrame:
-    """The runs without their list-valued metrics (the matrix and the traversal scores)."""
-    return runs.drop(
-        columns=[c for c in runs.columns if runs[c].map(lambda v: isinstance(v, list)).any()]
-    )
+    """Every run's full metrics (``results/metrics.json``) as one frame (armvae.table)."""
+    return runs_frame(json.loads(Path(path).read_text()))
 
 
 def completed(table: pd.DataFrame) -> pd.DataFrame:
@@ -43,13 +35,9 @@ def completed(table: pd.DataFrame) -> pd.DataFrame:
 
 def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
     """Completed runs summarised over seeds: ``<metric>`` (mean), ``<metric>_std``, ``seeds``."""
-    runs = scalars(completed(table))
-    metrics = [
-        c
-        for c in runs.columns
-        if c not in CONFIG_KEYS + ["config", "seed", "status", "epochs_completed", "diverged_epoch"]
-    ]
-    grouped = runs.groupby(CONFIG_KEYS, dropna=False, sort=False)
+    runs = completed(table)
+    metrics = metric_columns(runs)
+    grouped = runs.groupby(list(CONFIGURATION), dropna=False, sort=False)
     summary = grouped[metrics].mean()
     spread = grouped[metrics].std(ddof=1).add_suffix("_std")
     return pd.concat([summary, spread, grouped.size().rename("seeds")], axis=1).reset_index()
@@ -57,12 +45,12 @@ def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
 
 def family_names(table: pd.DataFrame) -> list[str]:
     """Every family named in the table, in order of first appearance."""
-    return list(dict.fromkeys(";".join(table["families"]).split(";")))
+    return list(dict.fromkeys(f for cell in table["families"] for f in decode_families(cell)))
 
 
 def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:
     """The configurations that belong to ``family``."""
-    return summary[summary["families"].str.split(";").apply(lambda names: family in names)]
+    return summary[summary["families"].map(lambda cell: family in decode_families(cell))]
 
 
 def best(summary: pd.DataFrame, family: str, criterion: str) -> pd.Series | None:
@@ -148,7 +136,7 @@ def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
     for metric in TABLE_METRICS:
         out[LABELS[metric]] = [
             _cell(v, s, highlight.get(metric) == i, latex)
-            for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"])
+            for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"], strict=True)
         ]
     return out
 

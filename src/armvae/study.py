@@ -1,10 +1,18 @@
-"""The study as data: the grid of study.md §2 expanded once into unique training runs.
+"""The study as data: the grid of families (docs/method.md §5) expanded once into training runs.
 
-A run is one (variant, model, seed). The AE is always a run; every (beta, gamma) of every family
-is a VAE run, and a pair that several families share is one run that belongs to all of them.
+A ``Run`` is one (variant, model, seed) with every value its weights depend on. The AE is always
+a run; every (beta, gamma) of every family is a VAE run, and a pair that several families share is
+one run that belongs to all of them (family membership decides what a run is compared with, not
+what it trains, so it is not part of the run).
 """
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+# The model folder names that ``model_name`` writes: the workflow's wildcard constraint
+MODEL_PATTERN = r"ae|vae_beta[^/_]+_gamma[^/_]+"
+RUN_FOLDER = "{variant}/{model}/seed{seed}"  # below the results' runs/ folder
 
 
 def model_name(beta: float | None, gamma: float | None) -> str:
@@ -14,19 +22,66 @@ def model_name(beta: float | None, gamma: float | None) -> str:
 
 @dataclass(frozen=True)
 class Run:
+    """One training run: everything its weights depend on, and nothing else, so that changing
+    another run or a later stage re-trains nothing."""
+
     variant: str
     beta: float | None  # None for the AE
     gamma: float | None
     seed: int
-    families: tuple[str, ...]
+    epochs: int
+    batch_size: int
+    learning_rate: float
+    hidden: tuple[int, ...]  # encoder hidden sizes; the decoder mirrors them
+    latent_dim: int
+    compile: bool
 
     @property
     def model(self) -> str:
         return model_name(self.beta, self.gamma)
 
     @property
+    def variational(self) -> bool:
+        return self.beta is not None
+
+    @property
     def key(self) -> tuple[str, str, int]:
         return self.variant, self.model, self.seed
+
+    @property
+    def folder(self) -> str:
+        return RUN_FOLDER.format(variant=self.variant, model=self.model, seed=self.seed)
+
+    def params(self) -> dict:
+        """The run as the plain mapping that Snakemake stores as the job's ``params`` (and
+        compares to decide a re-run) and that ``model.pt`` records; ``from_params`` inverts it."""
+        return {"model": self.model, **asdict(self), "hidden": list(self.hidden)}
+
+    @classmethod
+    def from_params(cls, params: dict) -> "Run":
+        """The run of a ``params`` mapping, checking that its model name agrees with it."""
+        fields = {k: v for k, v in params.items() if k != "model"}
+        run = cls(**{**fields, "hidden": tuple(fields["hidden"])})
+        if params.get("model", run.model) != run.model:
+            raise ValueError(f"params name model {params['model']!r} but describe {run.model!r}")
+        return run
+
+
+class RunFiles(NamedTuple):
+    """A run's files: its three training outputs, its metrics, and the resume checkpoint (not a
+    declared output, so that Snakemake leaves it in place for a restarted job)."""
+
+    model: Path
+    history: Path
+    summary: Path
+    metrics: Path
+    resume: Path
+
+    @classmethod
+    def in_folder(cls, folder) -> "RunFiles":
+        folder = Path(folder)
+        names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt")
+        return cls(*(folder / name for name in names))
 
 
 def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
@@ -39,12 +94,21 @@ def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
     return {pair: tuple(names) for pair, names in members.items()}
 
 
-def expand_runs(config: dict) -> list[Run]:
-    """Every unique run of the config, in a stable order (variant, model, seed)."""
-    models = model_families(config["families"])
-    return [
-        Run(variant, beta, gamma, seed, families)
+def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
+    """Every unique run of the config -> the families it belongs to, in a stable order
+    (variant, model, seed)."""
+    training, model = config["training"], config["model"]
+    shared = {
+        "epochs": training["epochs"],
+        "batch_size": training["batch_size"],
+        "learning_rate": training["learning_rate"],
+        "hidden": tuple(model["hidden"]),
+        "latent_dim": model["latent_dim"],
+        "compile": training["compile"],
+    }
+    return {
+        Run(variant, beta, gamma, seed, **shared): families
         for variant in config["variants"]
-        for (beta, gamma), families in models.items()
-        for seed in config["training"]["seeds"]
-    ]
+        for (beta, gamma), families in model_families(config["families"]).items()
+        for seed in training["seeds"]
+    }

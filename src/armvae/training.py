@@ -1,4 +1,4 @@
-"""Training one run (study.md §2): an in-memory loop with a seeded permutation per epoch.
+"""Training one run (docs/method.md §5): an in-memory loop with a seeded permutation per epoch.
 
 The whole training split is normalised into one tensor and batches are gathered from a seeded
 permutation each epoch (no per-sample DataLoader). After every epoch a resume checkpoint is saved
@@ -8,6 +8,7 @@ uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged
 
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,10 +18,18 @@ from tqdm import tqdm
 
 from .dataset import Dataset
 from .files import replacing, write_json
-from .models import TrajectoryAutoencoder, loss_terms
+from .models import TERMS, TrajectoryAutoencoder, loss_terms
+from .study import Run, RunFiles
 
-TERMS = ("total", "recon", "kl", "decov")
-EVAL_BATCH = 4096
+EVAL_BATCH = 4096  # rows per forward pass outside training: bounds memory on large splits
+# What model.pt keeps of the dataset's metadata: enough to map decodings back to physical units
+DATASET_KEYS = ("config", "variant", "channels", "units", "timesteps", "link_lengths", "seed",
+                "n_trajectories", "mean", "std")  # fmt: skip
+
+
+def chunked(x, size: int = EVAL_BATCH):
+    """Consecutive row slices of ``x`` of at most ``size`` rows."""
+    return (x[start : start + size] for start in range(0, len(x), size))
 
 
 def pick_device() -> torch.device:
@@ -35,18 +44,18 @@ def make_optimizer(model: torch.nn.Module, learning_rate: float) -> torch.optim.
         return torch.optim.Adam(model.parameters(), lr=learning_rate)
 
 
-def model_kwargs(run: dict, input_dim: int) -> dict:
+def model_kwargs(run: Run, input_dim: int) -> dict:
     return {
         "input_dim": input_dim,
-        "latent_dim": run["latent_dim"],
-        "hidden": list(run["hidden"]),
-        "variational": run["beta"] is not None,
+        "latent_dim": run.latent_dim,
+        "hidden": list(run.hidden),
+        "variational": run.variational,
     }
 
 
-def loss_weights(run: dict) -> tuple[float, float]:
+def loss_weights(run: Run) -> tuple[float, float]:
     """(beta, gamma); the AE trains on reconstruction alone."""
-    return (0.0, 0.0) if run["beta"] is None else (run["beta"], run["gamma"])
+    return (run.beta, run.gamma) if run.variational else (0.0, 0.0)
 
 
 def flat_normalised(data: Dataset, split: str, device: torch.device, rows=None) -> torch.Tensor:
@@ -100,14 +109,13 @@ def evaluate_loss(model, x: torch.Tensor, beta: float, gamma: float) -> torch.Te
     """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled."""
     model.eval()
     sums = torch.zeros(len(TERMS), device=x.device)
-    for start in range(0, len(x), EVAL_BATCH):
-        batch = x[start : start + EVAL_BATCH]
+    for batch in chunked(x):
         terms = loss_terms(batch, model(batch), beta, gamma)
         sums += torch.stack([terms[t] for t in TERMS]) * len(batch)
     return sums / len(x)
 
 
-def load_resume(path: Path, run: dict) -> dict | None:
+def load_resume(path: Path, run: Run) -> dict | None:
     """The resume checkpoint of this exact run, or None (missing, unreadable, or another run's)."""
     if not path.is_file():
         return None
@@ -116,21 +124,21 @@ def load_resume(path: Path, run: dict) -> dict | None:
     except Exception as err:  # a corrupt checkpoint only costs the epochs it held
         print(f"ignoring unreadable resume checkpoint {path}: {err}")
         return None
-    if state.get("run") != run:
+    if state.get("run") != run.params():
         print(f"ignoring resume checkpoint {path}: it belongs to other run parameters")
         return None
     return state
 
 
 def save_resume(
-    path: Path, run: dict, epoch: int, model, optimizer, order_rng, history: list, seconds: float
+    path: Path, run: Run, epoch: int, model, optimizer, order_rng, history: list, seconds: float
 ) -> None:
     """Everything needed to continue after ``epoch`` exactly as if never stopped."""
     cuda = next(model.parameters()).is_cuda
     with replacing(path) as tmp:
         torch.save(
             {
-                "run": run,
+                "run": run.params(),
                 "epoch": epoch,
                 "model": model.state_dict(),
                 "optimizer": optimizer.state_dict(),
@@ -156,48 +164,40 @@ def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float]
 
 
 def train(
-    run: dict,
+    run: Run,
     data: Dataset,
-    outputs: dict,
-    resume_path: Path,
+    files: RunFiles,
     *,
     config_name: str,
     threads: int = 1,
     device: torch.device | None = None,
     progress: bool = True,
 ) -> dict:
-    """Train one run and write ``outputs`` (model, history, summary); return the summary.
-
-    ``run`` holds the run's own parameters: variant, model, beta, gamma (None for the AE), seed,
-    epochs, batch_size, learning_rate, compile, hidden, latent_dim.
-    """
+    """Train one run and write its model, history and summary files; return the summary."""
     torch.set_num_threads(threads)
     device = device or pick_device()
-    resume_path = Path(resume_path)
+    resume_path = files.resume
     x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
     beta, gamma = loss_weights(run)
 
-    torch.manual_seed(run["seed"])  # initial weights and the reparameterisation noise
-    order_rng = torch.Generator().manual_seed(run["seed"])  # the batch order of every epoch
+    torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
+    order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
     model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
-    optimizer = make_optimizer(model, run["learning_rate"])
-    step = make_step(model, optimizer, beta, gamma, compile=run["compile"])
+    optimizer = make_optimizer(model, run.learning_rate)
+    step = make_step(model, optimizer, beta, gamma, compile=run.compile)
     history, first_epoch, seconds = [], 1, 0.0
 
     state = load_resume(resume_path, run)
     if state is not None:
         history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
-        print(
-            f"resuming {run['variant']}/{run['model']} seed {run['seed']} after epoch "
-            f"{state['epoch']}"
-        )
+        print(f"resuming {run.folder} after epoch {state['epoch']}")
 
     status, diverged_epoch = "completed", None
     bar = tqdm(
-        range(first_epoch, run["epochs"] + 1),
+        range(first_epoch, run.epochs + 1),
         initial=first_epoch - 1,
-        total=run["epochs"],
-        desc=f"{run['variant']}/{run['model']}/seed{run['seed']}",
+        total=run.epochs,
+        desc=run.folder,
         unit="epoch",
         disable=not progress,
         mininterval=2.0,
@@ -206,13 +206,13 @@ def train(
     for epoch in bar:
         start = time.perf_counter()
         order = torch.randperm(len(x_train), generator=order_rng).to(device)
-        train_terms = train_epoch(model, step, x_train, run["batch_size"], order)
+        train_terms = train_epoch(model, step, x_train, run.batch_size, order)
         test_terms = evaluate_loss(model, x_test, beta, gamma)
         seconds += time.perf_counter() - start
         row = {
             "epoch": epoch,
-            **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist())},
-            **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist())},
+            **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist(), strict=True)},
+            **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist(), strict=True)},
             "seconds": seconds,
         }
         if not all(math.isfinite(v) for v in row.values()):
@@ -228,10 +228,10 @@ def train(
         load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}
     )
 
-    n_trained = len(history) * (len(x_train) // run["batch_size"]) * run["batch_size"]
+    n_trained = len(history) * (len(x_train) // run.batch_size) * run.batch_size
     summary = {
         "config": config_name,
-        "run": run,
+        "run": run.params(),
         "status": status,
         "diverged_epoch": diverged_epoch,
         "epochs_completed": len(history),
@@ -247,49 +247,57 @@ def train(
         "state_dict": None
         if last_good is None
         else {k: v.cpu() for k, v in last_good["model"].items()},
-        "dataset": {
-            k: data.meta[k]
-            for k in (
-                "config",
-                "variant",
-                "channels",
-                "units",
-                "timesteps",
-                "link_lengths",
-                "seed",
-                "n_trajectories",
-                "mean",
-                "std",
-            )
-        },
+        "dataset": {k: data.meta[k] for k in DATASET_KEYS},
     }
-    write_outputs(outputs, checkpoint, history, summary)
+    write_outputs(files, checkpoint, history, summary)
     resume_path.unlink(missing_ok=True)
     return summary
 
 
-def write_outputs(outputs: dict, checkpoint: dict, history: list, summary: dict) -> None:
+def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dict) -> None:
     """Write the model, history and summary, each under a temporary name until all are done."""
     columns = ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds"]
-    with replacing(outputs["model"]) as model_tmp, replacing(outputs["history"]) as history_tmp:
+    with replacing(files.model) as model_tmp, replacing(files.history) as history_tmp:
         torch.save(checkpoint, model_tmp)
         pd.DataFrame(history, columns=columns).to_csv(history_tmp, index=False)
-        write_json(summary, outputs["summary"])
+        write_json(summary, files.summary)
 
 
-def load_trained(path) -> tuple[TrajectoryAutoencoder | None, dict]:
-    """A trained model (eval mode, on the CPU) and its checkpoint; the model is None if the run
-    diverged before its first epoch finished."""
+@dataclass(frozen=True)
+class Trained:
+    """A trained run as its model.pt holds it."""
+
+    model: TrajectoryAutoencoder | None  # eval mode, on the CPU; None if it diverged at once
+    run: Run
+    config: str  # the name of the config that trained it
+    status: str  # "completed" or "diverged"
+    epochs_completed: int
+    diverged_epoch: int | None
+    dataset: dict  # the dataset's metadata (DATASET_KEYS)
+
+
+def load_trained(path) -> Trained:
+    """The trained run in ``path``; the model is None if the run diverged before its first
+    epoch finished."""
     try:
         checkpoint = torch.load(path, map_location="cpu", weights_only=False)
-        if checkpoint["state_dict"] is None:
-            return None, checkpoint
-        model = TrajectoryAutoencoder(**checkpoint["model_kwargs"])
-        model.load_state_dict(checkpoint["state_dict"])
+        model = None
+        if checkpoint["state_dict"] is not None:
+            model = TrajectoryAutoencoder(**checkpoint["model_kwargs"])
+            model.load_state_dict(checkpoint["state_dict"])
+            model.eval()
+        trained = Trained(
+            model,
+            Run.from_params(checkpoint["run"]),
+            **{
+                k: checkpoint[k] for k in ("config", "status", "epochs_completed", "diverged_epoch")
+            },
+            dataset=checkpoint["dataset"],
+        )
     except Exception as err:
         raise ValueError(
             f"{path} is not a readable model checkpoint of this version of armvae "
             f"({type(err).__name__}: {err}); re-train it, e.g. `snakemake --cores 2 "
             f"--forcerun {path}`"
         ) from err
-    return model.eval(), checkpoint
+    return trained

@@ -14,7 +14,7 @@ import time
 import pandas as pd
 import pytest
 import yaml
-from conftest import ROOT, SMOKE, assert_same_weights, job_counts, snakemake, snakemake_command
+from helpers import ROOT, SMOKE, assert_same_weights, job_counts, snakemake, snakemake_command
 
 pytestmark = pytest.mark.slurm
 

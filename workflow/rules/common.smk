@@ -6,9 +6,11 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 
 from armvae.dataset import FILES as DATASET_FILES
-from armvae.study import expand_runs, model_name
+from armvae.study import MODEL_PATTERN, RUN_FOLDER, RunFiles, expand_runs, model_name
 
 RESULTS = config["results"]
+# The study's one software environment, for `--software-deployment-method conda` (every rule)
+ENVIRONMENT = os.path.join(workflow.basedir, "environment.yaml")
 NOTEBOOKS = os.path.join(workflow.basedir, "notebooks")
 
 
@@ -65,16 +67,22 @@ def executed_notebook(name):
 
 
 # --- training runs: the grid expanded once (armvae.study), keyed by (variant, model, seed) ---
-RUNS = {run.key: run for run in expand_runs(config)}
+GRID = expand_runs(config)  # run -> the families it belongs to
+RUNS = {run.key: run for run in GRID}
 
 
 wildcard_constraints:
-    model=r"ae|vae_beta[^/_]+_gamma[^/_]+",
+    model=MODEL_PATTERN,
     seed=r"\d+",
 
 
 def run_dir(variant, model, seed):
-    return f"{RESULTS}/runs/{variant}/{model}/seed{seed}"
+    return f"{RESULTS}/runs/{RUN_FOLDER.format(variant=variant, model=model, seed=seed)}"
+
+
+def run_file(name, variant="{variant}", model="{model}", seed="{seed}"):
+    """One of a run's files by its armvae.study.RunFiles name; the rule's wildcards by default."""
+    return str(getattr(RunFiles.in_folder(run_dir(variant, model, seed)), name))
 
 
 def grid_run(wildcards):
@@ -88,39 +96,24 @@ def grid_run(wildcards):
 
 
 def run_params(wildcards):
-    """One run's own parameters: what it trains with, and nothing else (so that a change to
-    another run, or to a later stage, re-trains nothing)."""
-    run = grid_run(wildcards)
-    t = config["training"]
-    return {
-        "variant": run.variant,
-        "model": run.model,
-        "beta": run.beta,
-        "gamma": run.gamma,
-        "seed": run.seed,
-        "epochs": t["epochs"],
-        "batch_size": t["batch_size"],
-        "learning_rate": t["learning_rate"],
-        "compile": t["compile"],
-        "hidden": list(config["model"]["hidden"]),
-        "latent_dim": config["model"]["latent_dim"],
-    }
+    """One run's own parameters (armvae.study.Run): what it trains with, and nothing else."""
+    return grid_run(wildcards).params()
 
 
 def evaluation_params(wildcards):
     """What a run's metrics depend on besides its model: its families and the metric settings."""
-    return {"families": list(grid_run(wildcards).families), "settings": dict(config["evaluation"])}
+    return {"families": list(GRID[grid_run(wildcards)]), "settings": dict(config["evaluation"])}
 
 
 def metrics_files():
-    return [f"{run_dir(*key)}/metrics.json" for key in RUNS]
+    return [run_file("metrics", *key) for key in RUNS]
 
 
 METRICS_TABLE = f"{RESULTS}/metrics.csv"  # one row per run, scalar metrics
 METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
 
 
-# --- results (study.md §4) ---
+# --- results (docs/method.md §7) ---
 FIRST_SEED = config["training"]["seeds"][0]
 SELECTED = [model_name(float(b), float(g)) for b, g in config["figures"]["selected"]]
 _outside = [m for m in SELECTED if (config["variants"][0], m, FIRST_SEED) not in RUNS]
@@ -137,12 +130,12 @@ def table1(variant, ext):
 
 def selected_files(model, name):
     """One file of a selected model's first-seed run, for every variant."""
-    return [f"{run_dir(v, model, FIRST_SEED)}/{name}" for v in config["variants"]]
+    return [run_file(name, v, model, FIRST_SEED) for v in config["variants"]]
 
 
 def selected_label(model):
     run = RUNS[(config["variants"][0], model, FIRST_SEED)]
-    return model if run.beta is None else f"{'/'.join(run.families)} ({run.beta:g}, {run.gamma:g})"
+    return model if run.beta is None else f"{'/'.join(GRID[run])} ({run.beta:g}, {run.gamma:g})"
 
 
 def final_outputs():

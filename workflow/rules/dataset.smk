@@ -1,4 +1,4 @@
-# Stage 1 (study.md §1): the trajectory datasets and the dataset notebook (figures 1 and 2).
+# Stage 1 (docs/method.md §3): the trajectory datasets and the dataset notebook (figures 1 and 2).
 
 
 rule dataset:
@@ -9,6 +9,8 @@ rule dataset:
         f"{RESULTS}/logs/dataset/{{variant}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/dataset/{{variant}}.tsv"
+    conda:
+        ENVIRONMENT
     threads: 1
     params:
         spec=lambda wildcards: dataset_params(wildcards.variant),
@@ -40,6 +42,8 @@ rule dataset_notebook:
         fig2_pdf=figure("fig2_arm_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/dataset_{{variant}}.log",
+    conda:
+        ENVIRONMENT
     params:
         parameters=lambda wildcards, output: notebook_parameters(
             dataset_dir=dataset_dir(wildcards.variant),

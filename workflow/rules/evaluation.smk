@@ -1,4 +1,4 @@
-# Stage 3 (study.md §3): the metrics of every run on its test split, then one table of all runs.
+# Stage 3 (docs/method.md §6): the metrics of every run on its test split, then one table of all runs.
 
 
 rule evaluate:
@@ -7,11 +7,13 @@ rule evaluate:
         **dataset_files("{variant}"),
         model=rules.train.output.model,
     output:
-        metrics=f"{run_dir('{variant}', '{model}', '{seed}')}/metrics.json",
+        metrics=run_file("metrics"),
     log:
-        f"{RESULTS}/logs/evaluate/{{variant}}/{{model}}/seed{{seed}}.log",
+        f"{RESULTS}/logs/evaluate/{RUN_FOLDER}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/evaluate/{{variant}}/{{model}}/seed{{seed}}.tsv"
+        f"{RESULTS}/benchmarks/evaluate/{RUN_FOLDER}.tsv"
+    conda:
+        ENVIRONMENT
     threads: 1
     params:
         evaluation=evaluation_params,
@@ -28,5 +30,7 @@ rule aggregate:
         runs=METRICS_JSON,
     log:
         f"{RESULTS}/logs/aggregate.log",
+    conda:
+        ENVIRONMENT
     script:
         "../scripts/aggregate.py"

@@ -1,4 +1,4 @@
-# Stage 4 (study.md §4): Table 1, figures 3 to 5 and the training curves, by papermill notebooks.
+# Stage 4 (docs/method.md §7): Table 1, figures 3 to 5 and the training curves, by papermill notebooks.
 
 
 rule results_notebook:
@@ -32,6 +32,8 @@ rule results_notebook:
         fig4_pdf=figure("fig4_sweeps_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
+    conda:
+        ENVIRONMENT
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             metrics_json=input.runs,
@@ -47,8 +49,8 @@ rule results_notebook:
 rule trajectories_notebook:
     """Figure 5 for one selected model: traversals of its three highest-scoring latents, per variant."""
     input:
-        models=lambda wildcards: selected_files(wildcards.model, "model.pt"),
-        metrics=lambda wildcards: selected_files(wildcards.model, "metrics.json"),
+        models=lambda wildcards: selected_files(wildcards.model, "model"),
+        metrics=lambda wildcards: selected_files(wildcards.model, "metrics"),
         datasets=[dataset_files(v)["meta"] for v in config["variants"]],
         notebook=f"{NOTEBOOKS}/trajectories.ipynb",
     output:
@@ -62,6 +64,8 @@ rule trajectories_notebook:
         fig5_pdf=figure("fig5_traversals_{model}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
+    conda:
+        ENVIRONMENT
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             runs={
@@ -81,7 +85,7 @@ rule training_curves_notebook:
     """The loss terms per epoch of the selected models of one variant."""
     input:
         histories=lambda wildcards: [
-            f"{run_dir(wildcards.variant, m, FIRST_SEED)}/history.csv" for m in SELECTED
+            run_file("history", wildcards.variant, m, FIRST_SEED) for m in SELECTED
         ],
         notebook=f"{NOTEBOOKS}/training_curves.ipynb",
     output:
@@ -95,6 +99,8 @@ rule training_curves_notebook:
         curves_pdf=figure("training_curves_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
+    conda:
+        ENVIRONMENT
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             histories={selected_label(m): h for m, h in zip(SELECTED, input.histories)},

@@ -1,4 +1,4 @@
-# Stage 2 (study.md §2): one training job per (variant, model, seed) of the grid.
+# Stage 2 (docs/method.md §4-5): one training job per (variant, model, seed) of the grid.
 
 
 rule train:
@@ -6,17 +6,18 @@ rule train:
     input:
         **dataset_files("{variant}"),
     output:
-        model=f"{run_dir('{variant}', '{model}', '{seed}')}/model.pt",
-        history=f"{run_dir('{variant}', '{model}', '{seed}')}/history.csv",
-        summary=f"{run_dir('{variant}', '{model}', '{seed}')}/run.json",
+        model=run_file("model"),
+        history=run_file("history"),
+        summary=run_file("summary"),
     log:
-        f"{RESULTS}/logs/train/{{variant}}/{{model}}/seed{{seed}}.log",
+        f"{RESULTS}/logs/train/{RUN_FOLDER}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/train/{{variant}}/{{model}}/seed{{seed}}.tsv"
+        f"{RESULTS}/benchmarks/train/{RUN_FOLDER}.tsv"
+    conda:
+        ENVIRONMENT
     threads: config["training"]["threads"]
     params:
         run=run_params,
         config_name=config["name"],
-        resume=lambda wildcards: f"{run_dir(wildcards.variant, wildcards.model, wildcards.seed)}/resume.pt",
     script:
         "../scripts/train.py"

@@ -4,14 +4,13 @@ from armvae.evaluation import aggregate, scalar_table
 from armvae.files import replacing, write_json
 from armvae.workflow import logged
 
-sm = snakemake  # noqa: F821 (injected by Snakemake)
-with logged(sm.log[0]):
-    results = aggregate(sm.input)
+with logged(snakemake.log[0]):
+    results = aggregate(snakemake.input)
     table = scalar_table(results)
-    with replacing(sm.output.table) as tmp:
+    with replacing(snakemake.output.table) as tmp:
         table.to_csv(tmp, index=False)
-    write_json(results, sm.output.runs)
+    write_json(results, snakemake.output.runs)
     print(
         f"{len(table)} runs ({(table['status'] == 'completed').sum()} completed) -> "
-        f"{sm.output.table}, {sm.output.runs}"
+        f"{snakemake.output.table}, {snakemake.output.runs}"
     )

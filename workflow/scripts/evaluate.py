@@ -7,13 +7,15 @@ from armvae.evaluation import evaluate
 from armvae.files import write_json
 from armvae.workflow import logged
 
-sm = snakemake  # noqa: F821 (injected by Snakemake)
-with logged(sm.log[0]):
-    params = sm.params.evaluation
+with logged(snakemake.log[0]):
+    params = snakemake.params.evaluation
     result = evaluate(
-        sm.input.model, load(Path(sm.input.meta).parent), params["settings"], params["families"]
+        snakemake.input.model,
+        load(Path(snakemake.input.meta).parent),
+        params["settings"],
+        params["families"],
     )
-    write_json(result, sm.output.metrics)
+    write_json(result, snakemake.output.metrics)
     print(
         f"{result['variant']}/{result['model']}/seed{result['seed']}: {result['status']}, "
         f"mean_corr {result.get('mean_corr')}, recon_mae {result.get('recon_mae')}"

@@ -5,16 +5,16 @@ from pathlib import Path
 from armvae.dataset import DatasetSpec, generate
 from armvae.workflow import logged
 
-with logged(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    params = snakemake.params.spec  # noqa: F821
+with logged(snakemake.log[0]):
+    params = snakemake.params.spec
     spec = DatasetSpec(**{**params, "link_lengths": tuple(params["link_lengths"])})
     meta = generate(
         Path(snakemake.output.meta).parent,
-        spec,  # noqa: F821
-        config_name=snakemake.params.config_name,  # noqa: F821
+        spec,
+        config_name=snakemake.params.config_name,
         workers=snakemake.threads,
         progress=True,
-    )  # noqa: F821
+    )
     print(
         f"wrote {meta['n_train']} train + {meta['n_test']} test {spec.variant} trajectories "
         f"(config {meta['config']}, seed {spec.seed})"

@@ -3,19 +3,17 @@
 from pathlib import Path
 
 from armvae.dataset import load
+from armvae.study import Run, RunFiles
 from armvae.training import train
 from armvae.workflow import logged
 
-sm = snakemake  # noqa: F821 (injected by Snakemake)
-with logged(sm.log[0]):
-    data = load(Path(sm.input.meta).parent)
+with logged(snakemake.log[0]):
     summary = train(
-        sm.params.run,
-        data,
-        {"model": sm.output.model, "history": sm.output.history, "summary": sm.output.summary},
-        Path(sm.params.resume),
-        config_name=sm.params.config_name,
-        threads=sm.threads,
+        Run.from_params(snakemake.params.run),
+        load(Path(snakemake.input.meta).parent),
+        RunFiles.in_folder(Path(snakemake.output.model).parent),
+        config_name=snakemake.params.config_name,
+        threads=snakemake.threads,
     )
     print(
         f"{summary['status']} after {summary['epochs_completed']} epochs "

@@ -1,0 +1,40 @@
+"""The metrics table's one schema: one row per run (results/metrics.json, and its scalars as
+results/metrics.csv). Evaluation writes the rows and results reads them through these names.
+"""
+
+import pandas as pd
+
+# Who a row is: the run, the families it belongs to, and how its training ended
+IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "status",
+            "epochs_completed", "diverged_epoch")  # fmt: skip
+# A configuration: the rows that differ only in their seed, summarised together
+CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
+# Metrics with one value per factor or latent: in metrics.json, not in the CSV
+PER_LATENT = ("corr_matrix", "traversal_scores")
+FAMILY_SEPARATOR = ";"  # a run's families in one cell: "VAE;beta-VAE;Decorr VAE"
+
+
+def encode_families(families) -> str:
+    return FAMILY_SEPARATOR.join(families)
+
+
+def decode_families(cell: str) -> list[str]:
+    return cell.split(FAMILY_SEPARATOR)
+
+
+def runs_frame(rows: list[dict]) -> pd.DataFrame:
+    """Every run's metrics as one frame: the identity columns first (families encoded), then every
+    metric in the order the rows name them."""
+    frame = pd.DataFrame(rows)
+    frame["families"] = frame["families"].map(encode_families)
+    return frame[[*IDENTITY, *(c for c in frame.columns if c not in IDENTITY)]]
+
+
+def scalars(frame: pd.DataFrame) -> pd.DataFrame:
+    """The frame without its per-latent metrics."""
+    return frame.drop(columns=[c for c in PER_LATENT if c in frame.columns])
+
+
+def metric_columns(frame: pd.DataFrame) -> list[str]:
+    """The scalar metrics of a frame, in its column order."""
+    return [c for c in frame.columns if c not in IDENTITY and c not in PER_LATENT]

@@ -1,0 +1,55 @@
+"""What several test modules share: the project's paths, running its workflow, comparing runs."""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import torch
+import yaml
+from snakemake.utils import update_config
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "configs" / "smoke.yaml"
+
+
+def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
+    """The command and environment that run this project's workflow in ``workdir`` with the
+    snakemake of this environment."""
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    snakefile = ["--snakefile", str(ROOT / "Snakefile"), "--directory", str(workdir)]
+    return [sys.executable, "-m", "snakemake", *snakefile, *args], env
+
+
+def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
+    cmd, env = snakemake_command(workdir, *args)
+    return subprocess.run(cmd, capture_output=True, text=True, env=env)
+
+
+def assert_same_weights(a: Path, b: Path):
+    """Two model.pt files hold exactly the same weights."""
+    wa = torch.load(a, weights_only=False)["state_dict"]
+    wb = torch.load(b, weights_only=False)["state_dict"]
+    assert wa.keys() == wb.keys()
+    for key in wa:
+        assert torch.equal(wa[key], wb[key]), (a, key)
+
+
+def job_counts(log: str) -> dict:
+    """Rule -> job count from the job-stats table that Snakemake prints before it runs."""
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", log, re.M) if m[1] != "total"}
+
+
+def planned_jobs(result: subprocess.CompletedProcess) -> dict:
+    """Rule -> job count of a dry run."""
+    assert result.returncode == 0, result.stderr
+    return job_counts(result.stdout)
+
+
+def merged_config(*overlays: Path) -> dict:
+    """config.yaml with each ``--configfile`` overlay merged into it, as Snakemake does."""
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    for overlay in overlays:
+        update_config(config, yaml.safe_load(Path(overlay).read_text()))
+    return config
