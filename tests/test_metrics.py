@@ -72,21 +72,12 @@ def test_sap_high_for_identity_and_near_zero_for_noise(planted):
 
 
 def test_dci_disentanglement_high_for_identity_low_for_noise(planted):
-    half = N // 2
-    good = metrics.dci(
-        planted.factors[:half],
-        planted.identity[:half],
-        planted.factors[half:],
-        planted.identity[half:],
-        trees=10,
-    )
-    bad = metrics.dci(
-        planted.factors[:half],
-        planted.noise[:half],
-        planted.factors[half:],
-        planted.noise[half:],
-        trees=10,
-    )
+    def dci(codes):  # regressors fitted on the first half, scored on the second
+        half = N // 2
+        f = planted.factors
+        return metrics.dci(f[:half], codes[:half], f[half:], codes[half:], trees=10)
+
+    good, bad = dci(planted.identity), dci(planted.noise)
     assert good["dci_disentanglement"] > 0.9 and good["dci_completeness"] > 0.9
     assert good["dci_informativeness"] > 0.95
     assert bad["dci_disentanglement"] < 0.2 and bad["dci_informativeness"] < 0.05
