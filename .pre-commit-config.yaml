@@ -1,5 +1,5 @@
-# The lint gate of `make lint`, before every commit: `pre-commit install` once (inside .venv,
-# after `make lint` has installed the dev tools). Local hooks run the pinned tools of .venv, so
+# The lint gate of `make lint`, before every commit: `pre-commit install` once, with .venv
+# activated after `make lint` has installed the dev tools. The hooks run those pinned tools, so
 # the verdict is the same as CI's.
 repos:
   - repo: local

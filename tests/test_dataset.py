@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from armvae import dataset
-from armvae.dataset import FILES, DatasetSpec, generate, load
+from armvae.dataset import DatasetSpec, generate, load
 from armvae.kinematics import forward_kinematics
+from armvae.layout import DATASET_FILES
 
 SPEC = DatasetSpec(
     "3d", n_trajectories=1000, train_fraction=0.7, timesteps=100, link_lengths=(0.5, 0.5), seed=3
@@ -29,7 +30,7 @@ def data2d(tmp_path_factory):
 
 
 def file_bytes(directory: Path) -> dict:
-    return {name: (directory / name).read_bytes() for name in FILES}
+    return {name: (directory / name).read_bytes() for name in DATASET_FILES}
 
 
 def test_same_seed_and_n_give_identical_bytes_whatever_the_threads(tmp_path):

@@ -11,7 +11,7 @@ from helpers import ROOT
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.evaluation import aggregate, evaluate, scalar_table
 from armvae.files import write_json
-from armvae.study import RunFiles
+from armvae.layout import RunFiles
 from armvae.training import train
 
 SETTINGS = {

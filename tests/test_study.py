@@ -1,6 +1,9 @@
 import re
+import subprocess
+import sys
 
 import pytest
+from helpers import ROOT
 
 from armvae.study import MODEL_PATTERN, Run, expand_runs, model_families, model_name
 
@@ -59,3 +62,22 @@ def test_every_model_name_matches_the_workflows_wildcard_pattern(config):
     assert all(re.fullmatch(MODEL_PATTERN, name) for name in names)
     for other in ("vae_beta5", "ae2", "vae_beta1_gamma0/seed0", "vae_beta_1_gamma0"):
         assert not re.fullmatch(MODEL_PATTERN, other), other
+
+
+IMPORTS_WITHOUT_NUMPY = """
+import sys
+sys.modules["numpy"] = None  # any import of numpy now fails
+import armvae.layout, armvae.study
+"""
+
+
+def test_the_snakefiles_imports_need_only_the_standard_library():
+    """The Snakefile imports armvae.layout and armvae.study in whatever environment runs
+    Snakemake; with --software-deployment-method conda that one need not have numpy."""
+    result = subprocess.run([sys.executable, "-c", IMPORTS_WITHOUT_NUMPY], capture_output=True)
+    assert result.returncode == 0, result.stderr.decode()
+    smk = "".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
+    assert set(re.findall(r"^from (armvae\.\w+) import", smk, re.M)) == {
+        "armvae.layout",
+        "armvae.study",
+    }

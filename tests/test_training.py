@@ -14,8 +14,8 @@ import torch
 from helpers import assert_same_weights
 
 from armvae.dataset import DatasetSpec, generate, load
+from armvae.layout import RunFiles
 from armvae.models import TERMS
-from armvae.study import RunFiles
 from armvae.training import load_trained, train
 
 
@@ -82,7 +82,8 @@ def test_compiled_training_is_deterministic_and_learns_as_eager_does(data_dir, t
 TRAIN_SCRIPT = """
 import json, sys
 from armvae.dataset import load
-from armvae.study import Run, RunFiles
+from armvae.layout import RunFiles
+from armvae.study import Run
 from armvae.training import train
 data_dir, folder, params = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 train(Run.from_params(params), load(data_dir), RunFiles.in_folder(folder), config_name="test",

@@ -23,12 +23,11 @@ from tqdm import tqdm
 
 from .files import replacing
 from .kinematics import FACTOR_NAMES, FACTOR_RANGE, N_FACTORS, forward_kinematics, joint_angles
+from .layout import DATASET_FILES
 
 CHANNELS = {"2d": ("x", "y", "q1", "q2", "q3"), "3d": ("x", "y", "z", "q1", "q2", "q3")}
 UNITS = {"x": "m", "y": "m", "z": "m", "q1": "rad", "q2": "rad", "q3": "rad"}
 SPATIAL = ("x", "y", "z")  # the end-effector coordinates; the rest are joint angles
-ARRAYS = ("train", "test", "train_factors", "test_factors")
-FILES = tuple(f"{name}.npy" for name in ARRAYS) + ("meta.json",)
 DTYPE = np.float32
 CHUNK_SIZE = 2048  # trajectories per chunk: ~5 MB at T = 100, D = 6, so that it stays in cache
 
@@ -174,7 +173,10 @@ def generate(
     directory = Path(directory)
     with contextlib.ExitStack() as stack:
         # entered meta.json first, so that it is renamed last: a folder with meta.json is complete
-        tmp = {name: stack.enter_context(replacing(directory / name)) for name in reversed(FILES)}
+        tmp = {
+            name: stack.enter_context(replacing(directory / name))
+            for name in reversed(DATASET_FILES)
+        }
         train_factors, test_factors = split_factors(spec)
         moments = write_trajectories(
             tmp["train.npy"], train_factors, spec, chunk_size, workers, progress
@@ -234,7 +236,7 @@ class Dataset:
 def load(directory: Path, mmap: bool = True) -> Dataset:
     """Open a dataset folder, checking that every file is there and agrees with ``meta.json``."""
     directory = Path(directory)
-    missing = [name for name in FILES if not (directory / name).is_file()]
+    missing = [name for name in DATASET_FILES if not (directory / name).is_file()]
     if missing:
         raise FileNotFoundError(
             f"dataset {directory} is incomplete: missing {', '.join(missing)}; "

@@ -7,12 +7,11 @@ what it trains, so it is not part of the run).
 """
 
 from dataclasses import asdict, dataclass
-from pathlib import Path
-from typing import NamedTuple
+
+from .layout import RUN_FOLDER
 
 # The model folder names that ``model_name`` writes: the workflow's wildcard constraint
 MODEL_PATTERN = r"ae|vae_beta[^/_]+_gamma[^/_]+"
-RUN_FOLDER = "{variant}/{model}/seed{seed}"  # below the results' runs/ folder
 
 
 def model_name(beta: float | None, gamma: float | None) -> str:
@@ -65,23 +64,6 @@ class Run:
         if params.get("model", run.model) != run.model:
             raise ValueError(f"params name model {params['model']!r} but describe {run.model!r}")
         return run
-
-
-class RunFiles(NamedTuple):
-    """A run's files: its three training outputs, its metrics, and the resume checkpoint (not a
-    declared output, so that Snakemake leaves it in place for a restarted job)."""
-
-    model: Path
-    history: Path
-    summary: Path
-    metrics: Path
-    resume: Path
-
-    @classmethod
-    def in_folder(cls, folder) -> "RunFiles":
-        folder = Path(folder)
-        names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt")
-        return cls(*(folder / name for name in names))
 
 
 def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:

@@ -18,8 +18,9 @@ from tqdm import tqdm
 
 from .dataset import Dataset
 from .files import replacing, write_json
+from .layout import RunFiles
 from .models import TERMS, TrajectoryAutoencoder, loss_terms
-from .study import Run, RunFiles
+from .study import Run
 
 EVAL_BATCH = 4096  # rows per forward pass outside training: bounds memory on large splits
 # What model.pt keeps of the dataset's metadata: enough to map decodings back to physical units

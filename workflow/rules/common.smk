@@ -5,8 +5,8 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from armvae.dataset import FILES as DATASET_FILES
-from armvae.study import MODEL_PATTERN, RUN_FOLDER, RunFiles, expand_runs, model_name
+from armvae.layout import DATASET_FILES, RUN_FOLDER, RunFiles
+from armvae.study import MODEL_PATTERN, expand_runs, model_name
 
 RESULTS = config["results"]
 # The study's one software environment, for `--software-deployment-method conda` (every rule)
@@ -81,7 +81,7 @@ def run_dir(variant, model, seed):
 
 
 def run_file(name, variant="{variant}", model="{model}", seed="{seed}"):
-    """One of a run's files by its armvae.study.RunFiles name; the rule's wildcards by default."""
+    """One of a run's files by its armvae.layout.RunFiles name; the rule's wildcards by default."""
     return str(getattr(RunFiles.in_folder(run_dir(variant, model, seed)), name))
 
 

@@ -3,7 +3,8 @@
 from pathlib import Path
 
 from armvae.dataset import load
-from armvae.study import Run, RunFiles
+from armvae.layout import RunFiles
+from armvae.study import Run
 from armvae.training import train
 from armvae.workflow import logged
 

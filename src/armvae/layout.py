@@ -1,0 +1,27 @@
+"""Where the study's files are, by name. Standard library only: the Snakefile reads these in
+whatever environment runs Snakemake (with `--software-deployment-method conda`, one without numpy).
+"""
+
+from pathlib import Path
+from typing import NamedTuple
+
+DATASET_ARRAYS = ("train", "test", "train_factors", "test_factors")  # each a .npy file
+DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + ("meta.json",)
+RUN_FOLDER = "{variant}/{model}/seed{seed}"  # a run's folder, below the results' runs/
+
+
+class RunFiles(NamedTuple):
+    """A run's files: its three training outputs, its metrics, and the resume checkpoint (not a
+    declared output, so that Snakemake leaves it in place for a restarted job)."""
+
+    model: Path
+    history: Path
+    summary: Path
+    metrics: Path
+    resume: Path
+
+    @classmethod
+    def in_folder(cls, folder) -> "RunFiles":
+        folder = Path(folder)
+        names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt")
+        return cls(*(folder / name for name in names))
