@@ -4,6 +4,8 @@
 #   snakemake -n                                          what would run, and why
 import sys
 
+import yaml
+from snakemake.common.configfile import load_configfile
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -15,11 +17,21 @@ LIBRARY = os.path.join(workflow.basedir, "src")
 sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
+from armvae.config import raise_if, replace_families, size_problems, value_problems
+
 
 configfile: os.path.join(workflow.basedir, "config.yaml")
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+# a scale file names its families: they replace config.yaml's
+replace_families(config, [load_configfile(f) for f in workflow.config_settings.configfiles])
+
+# Before any job: what the schema cannot see, the schema itself, then the sizes the config implies
+SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
+with open(SCHEMA) as schema:
+    raise_if(value_problems(config, yaml.safe_load(schema)), config.get("name"))
+validate(config, SCHEMA)
+raise_if(size_problems(config), config["name"])
 
 
 include: "workflow/rules/common.smk"

@@ -10,6 +10,8 @@ import torch
 import yaml
 from snakemake.utils import update_config
 
+from armvae.config import replace_families
+
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
 
@@ -48,8 +50,10 @@ def planned_jobs(result: subprocess.CompletedProcess) -> dict:
 
 
 def merged_config(*overlays: Path) -> dict:
-    """config.yaml with each ``--configfile`` overlay merged into it, as Snakemake does."""
+    """config.yaml with the ``--configfile`` overlays, as the Snakefile sees it."""
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
-    for overlay in overlays:
-        update_config(config, yaml.safe_load(Path(overlay).read_text()))
+    loaded = [yaml.safe_load(Path(overlay).read_text()) for overlay in overlays]
+    for overlay in loaded:
+        update_config(config, overlay)
+    replace_families(config, loaded)
     return config

@@ -11,9 +11,11 @@ differ only in whether ``z`` is observed.
 """
 
 import contextlib
+import dataclasses
 import functools
 import json
 import os
+import shutil
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -21,7 +23,8 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from .files import replacing
+from .config import split_sizes
+from .files import free_space, gib, nearest_existing, replacing
 from .kinematics import FACTOR_NAMES, FACTOR_RANGE, N_FACTORS, forward_kinematics, joint_angles
 from .layout import DATASET_FILES
 
@@ -50,7 +53,7 @@ class DatasetSpec:
 
     @property
     def n_train(self) -> int:
-        return round(self.train_fraction * self.n_trajectories)
+        return split_sizes(self.n_trajectories, self.train_fraction)[0]
 
     @property
     def channels(self) -> tuple[str, ...]:
@@ -139,7 +142,7 @@ def write_trajectories(
             channels = trajectory_channels(factors[start : start + chunk_size], spec)
             block = np.stack(channels, axis=-1)
             if os.pwrite(fh.fileno(), block.data, offset + start * row_bytes) != block.nbytes:
-                raise OSError(f"short write to {path}: is the disk full?")
+                raise OSError(f"short write to {path} ({free_space(path)} free on its disk)")
             return ChannelMoments.of(channels)
 
         with ThreadPoolExecutor(max(1, workers)) as pool:
@@ -154,6 +157,43 @@ def write_trajectories(
                 )
             )
     return functools.reduce(ChannelMoments.merge, chunks)
+
+
+def available_memory() -> int | None:
+    """Bytes of memory available to a new allocation (Linux's MemAvailable), None if unknown."""
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def required_resources(spec: DatasetSpec, chunk_size: int, workers: int) -> tuple[int, int]:
+    """(disk, memory) in bytes that generating ``spec`` takes: the float32 files, and at the peak
+    the float64 draw of all factors beside their float32 copy and split, the permutation and the
+    chunks in flight."""
+    n, row = spec.n_trajectories, spec.timesteps * len(spec.channels) * np.dtype(DTYPE).itemsize
+    disk = n * (row + N_FACTORS * np.dtype(DTYPE).itemsize)
+    memory = n * (N_FACTORS * (8 + 4 + 4) + 8) + 3 * max(1, workers) * chunk_size * row
+    return disk, memory
+
+
+def check_resources(directory: Path, spec: DatasetSpec, chunk_size: int, workers: int) -> None:
+    """Refuse, with the numbers, a dataset that this machine cannot hold, before any work."""
+    disk, memory = required_resources(spec, chunk_size, workers)
+    free, available = shutil.disk_usage(nearest_existing(directory)).free, available_memory()
+    short = []
+    if disk > free:
+        short.append(f"{gib(disk)} of disk in {directory} ({gib(free)} free)")
+    if available is not None and memory > available:
+        short.append(f"{gib(memory)} of memory ({gib(available)} available)")
+    if short:
+        raise MemoryError(
+            f"a {spec.variant} dataset of dataset.n_trajectories {spec.n_trajectories:,} needs "
+            f"{' and '.join(short)}: lower dataset.n_trajectories"
+        )
 
 
 def generate(
@@ -171,6 +211,7 @@ def generate(
     ``meta.json`` last, so an interrupted run never leaves a dataset that looks finished.
     """
     directory = Path(directory)
+    check_resources(directory, spec, chunk_size, workers)
     with contextlib.ExitStack() as stack:
         # entered meta.json first, so that it is renamed last: a folder with meta.json is complete
         tmp = {
@@ -215,6 +256,12 @@ class Dataset:
     test: np.ndarray
     train_factors: np.ndarray
     test_factors: np.ndarray
+
+    @property
+    def spec(self) -> DatasetSpec:
+        """What made this dataset's bytes, from its metadata."""
+        fields = {f.name: self.meta[f.name] for f in dataclasses.fields(DatasetSpec)}
+        return DatasetSpec(**{**fields, "link_lengths": tuple(fields["link_lengths"])})
 
     @property
     def mean(self) -> np.ndarray:

@@ -3,7 +3,25 @@
 import contextlib
 import json
 import os
+import shutil
 from pathlib import Path
+
+
+def gib(n_bytes: float) -> str:
+    return f"{n_bytes / 2**30:.1f} GiB"
+
+
+def nearest_existing(path) -> Path:
+    """``path``, or its nearest parent that exists (where a new file's disk can be asked)."""
+    path = Path(path).absolute()
+    while not path.exists():
+        path = path.parent
+    return path
+
+
+def free_space(path) -> str:
+    """The free space of the disk that holds ``path``."""
+    return gib(shutil.disk_usage(nearest_existing(path)).free)
 
 
 @contextlib.contextmanager

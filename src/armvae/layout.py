@@ -11,17 +11,18 @@ RUN_FOLDER = "{variant}/{model}/seed{seed}"  # a run's folder, below the results
 
 
 class RunFiles(NamedTuple):
-    """A run's files: its three training outputs, its metrics, and the resume checkpoint (not a
-    declared output, so that Snakemake leaves it in place for a restarted job)."""
+    """A run's files: its three training outputs, its metrics, and the resume checkpoint and the
+    training lock (not declared outputs, so that Snakemake leaves them to a restarted job)."""
 
     model: Path
     history: Path
     summary: Path
     metrics: Path
     resume: Path
+    lock: Path  # held by the one process that trains the run
 
     @classmethod
     def in_folder(cls, folder) -> "RunFiles":
         folder = Path(folder)
-        names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt")
+        names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt", "train.lock")
         return cls(*(folder / name for name in names))

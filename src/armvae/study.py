@@ -14,9 +14,16 @@ from .layout import RUN_FOLDER
 MODEL_PATTERN = r"ae|vae_beta[^/_]+_gamma[^/_]+"
 
 
+def number_name(x: float) -> str:
+    """A hyper-parameter in a folder name: short (``5``, ``0.1``, ``1e-05``), and exact where the
+    short form would round (``0.10000001``), so that distinct values never share a folder."""
+    short = f"{x:g}"
+    return short if float(short) == x else repr(float(x))
+
+
 def model_name(beta: float | None, gamma: float | None) -> str:
-    """Folder name of a model: ``ae``, or ``vae_beta5_gamma0.1`` (numbers as Python's ``g``)."""
-    return "ae" if beta is None else f"vae_beta{beta:g}_gamma{gamma:g}"
+    """Folder name of a model: ``ae``, or ``vae_beta5_gamma0.1``."""
+    return "ae" if beta is None else f"vae_beta{number_name(beta)}_gamma{number_name(gamma)}"
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,12 @@ atomically; a killed job started again continues from it and ends with the same 
 uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged``.
 """
 
+import contextlib
+import fcntl
 import math
+import os
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +20,7 @@ import torch
 from tqdm import tqdm
 
 from .dataset import Dataset
-from .files import replacing, write_json
+from .files import free_space, replacing, write_json
 from .layout import RunFiles
 from .models import TERMS, TrajectoryAutoencoder, loss_terms
 from .study import Run
@@ -116,30 +119,55 @@ def evaluate_loss(model, x: torch.Tensor, beta: float, gamma: float) -> torch.Te
     return sums / len(x)
 
 
-def load_resume(path: Path, run: Run) -> dict | None:
-    """The resume checkpoint of this exact run, or None (missing, unreadable, or another run's)."""
+def resume_identity(run: Run, data: Dataset) -> dict:
+    """What a resume checkpoint must match to be continued: the run, and the dataset it trains on
+    (everything that determines the dataset's bytes)."""
+    return {"run": run.params(), "dataset": asdict(data.spec)}
+
+
+def load_resume(path: Path, identity: dict) -> dict | None:
+    """The resume checkpoint of this exact run and dataset, or None (missing, unreadable, or
+    another run's or dataset's: it only costs the epochs it held)."""
     if not path.is_file():
         return None
     try:
         state = torch.load(path, map_location="cpu", weights_only=False)
-    except Exception as err:  # a corrupt checkpoint only costs the epochs it held
+    except Exception as err:
         print(f"ignoring unreadable resume checkpoint {path}: {err}")
         return None
-    if state.get("run") != run.params():
-        print(f"ignoring resume checkpoint {path}: it belongs to other run parameters")
-        return None
+    held = state.get("identity") or {}
+    for part in ("run", "dataset"):
+        if held.get(part) != identity[part]:
+            print(f"ignoring resume checkpoint {path}: it belongs to another {part} "
+                  f"({held.get(part)}, not {identity[part]})")  # fmt: skip
+            return None
     return state
 
 
+def save_checkpoint(obj, path: Path) -> None:
+    """torch.save, whose failure to write (a full disk) is an OSError like any other write's."""
+    try:
+        torch.save(obj, path)
+    except RuntimeError as err:
+        raise OSError(f"cannot write {path} ({free_space(path)} free on its disk): {err}") from err
+
+
 def save_resume(
-    path: Path, run: Run, epoch: int, model, optimizer, order_rng, history: list, seconds: float
+    path: Path,
+    identity: dict,
+    epoch: int,
+    model,
+    optimizer,
+    order_rng,
+    history: list,
+    seconds: float,
 ) -> None:
     """Everything needed to continue after ``epoch`` exactly as if never stopped."""
     cuda = next(model.parameters()).is_cuda
     with replacing(path) as tmp:
-        torch.save(
+        save_checkpoint(
             {
-                "run": run.params(),
+                "identity": identity,
                 "epoch": epoch,
                 "model": model.state_dict(),
                 "optimizer": optimizer.state_dict(),
@@ -164,6 +192,29 @@ def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float]
     return state["history"], state["epoch"] + 1, state["seconds"]
 
 
+@contextlib.contextmanager
+def exclusive(lock: Path, what: str):
+    """Hold ``lock`` (an flock, which ends with its process however it ends) while training
+    ``what``; refuse, naming the holder, if another process holds it."""
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock, "a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            raise RuntimeError(
+                f"{what} is being trained by process {handle.read().strip() or '?'}, which holds "
+                f"{lock}: let it finish or stop it, then run again"
+            ) from None
+        handle.truncate(0)
+        handle.write(f"{os.getpid()}\n")
+        handle.flush()
+        try:
+            yield
+        finally:
+            lock.unlink(missing_ok=True)
+
+
 def train(
     run: Run,
     data: Dataset,
@@ -174,92 +225,100 @@ def train(
     device: torch.device | None = None,
     progress: bool = True,
 ) -> dict:
-    """Train one run and write its model, history and summary files; return the summary."""
-    torch.set_num_threads(threads)
-    device = device or pick_device()
-    resume_path = files.resume
-    x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
-    beta, gamma = loss_weights(run)
+    """Train one run and write its model, history and summary files; return the summary.
 
-    torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
-    order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
-    model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
-    optimizer = make_optimizer(model, run.learning_rate)
-    step = make_step(model, optimizer, beta, gamma, compile=run.compile)
-    history, first_epoch, seconds = [], 1, 0.0
+    One process at a time: a second one for the same run (say, a job left running by a killed
+    Snakemake) is refused while the first holds the run's lock.
+    """
+    with exclusive(files.lock, run.folder):
+        torch.set_num_threads(threads)
+        device = device or pick_device()
+        resume_path = files.resume
+        x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
+        beta, gamma = loss_weights(run)
 
-    state = load_resume(resume_path, run)
-    if state is not None:
-        history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
-        print(f"resuming {run.folder} after epoch {state['epoch']}")
+        torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
+        order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
+        model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
+        optimizer = make_optimizer(model, run.learning_rate)
+        step = make_step(model, optimizer, beta, gamma, compile=run.compile)
+        history, first_epoch, seconds = [], 1, 0.0
 
-    status, diverged_epoch = "completed", None
-    bar = tqdm(
-        range(first_epoch, run.epochs + 1),
-        initial=first_epoch - 1,
-        total=run.epochs,
-        desc=run.folder,
-        unit="epoch",
-        disable=not progress,
-        mininterval=2.0,
-        ascii=True,
-    )
-    for epoch in bar:
-        start = time.perf_counter()
-        order = torch.randperm(len(x_train), generator=order_rng).to(device)
-        train_terms = train_epoch(model, step, x_train, run.batch_size, order)
-        test_terms = evaluate_loss(model, x_test, beta, gamma)
-        seconds += time.perf_counter() - start
-        row = {
-            "epoch": epoch,
-            **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist(), strict=True)},
-            **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist(), strict=True)},
-            "seconds": seconds,
+        identity = resume_identity(run, data)
+        state = load_resume(resume_path, identity)
+        if state is not None:
+            history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
+            print(f"resuming {run.folder} after epoch {state['epoch']}")
+
+        status, diverged_epoch = "completed", None
+        bar = tqdm(
+            range(first_epoch, run.epochs + 1),
+            initial=first_epoch - 1,
+            total=run.epochs,
+            desc=run.folder,
+            unit="epoch",
+            disable=not progress,
+            mininterval=2.0,
+            ascii=True,
+        )
+        for epoch in bar:
+            start = time.perf_counter()
+            order = torch.randperm(len(x_train), generator=order_rng).to(device)
+            train_terms = train_epoch(model, step, x_train, run.batch_size, order)
+            test_terms = evaluate_loss(model, x_test, beta, gamma)
+            seconds += time.perf_counter() - start
+            row = {
+                "epoch": epoch,
+                **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist(), strict=True)},
+                **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist(), strict=True)},
+                "seconds": seconds,
+            }
+            if not all(math.isfinite(v) for v in row.values()):
+                status, diverged_epoch = "diverged", epoch
+                print(f"diverged at epoch {epoch}: non-finite loss {row}")
+                break
+            history.append(row)
+            bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
+            save_resume(resume_path, identity, epoch, model, optimizer, order_rng, history, seconds)
+        bar.close()
+        # a diverged run keeps the weights of its last finite epoch (None if it never had one)
+        last_good = (
+            load_resume(resume_path, identity)
+            if status == "diverged"
+            else {"model": model.state_dict()}
+        )
+
+        n_trained = len(history) * (len(x_train) // run.batch_size) * run.batch_size
+        summary = {
+            "config": config_name,
+            "run": run.params(),
+            "status": status,
+            "diverged_epoch": diverged_epoch,
+            "epochs_completed": len(history),
+            "device": device.type,
+            "threads": threads,
+            "train_seconds": seconds,
+            "samples_per_second": n_trained / seconds if seconds else None,
+            "final": history[-1] if history else None,
         }
-        if not all(math.isfinite(v) for v in row.values()):
-            status, diverged_epoch = "diverged", epoch
-            print(f"diverged at epoch {epoch}: non-finite loss {row}")
-            break
-        history.append(row)
-        bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
-        save_resume(resume_path, run, epoch, model, optimizer, order_rng, history, seconds)
-    bar.close()
-    # a diverged run keeps the weights of its last finite epoch (None if it never had one)
-    last_good = (
-        load_resume(resume_path, run) if status == "diverged" else {"model": model.state_dict()}
-    )
-
-    n_trained = len(history) * (len(x_train) // run.batch_size) * run.batch_size
-    summary = {
-        "config": config_name,
-        "run": run.params(),
-        "status": status,
-        "diverged_epoch": diverged_epoch,
-        "epochs_completed": len(history),
-        "device": device.type,
-        "threads": threads,
-        "train_seconds": seconds,
-        "samples_per_second": n_trained / seconds if seconds else None,
-        "final": history[-1] if history else None,
-    }
-    checkpoint = {
-        **summary,
-        "model_kwargs": model_kwargs(run, x_train.shape[1]),
-        "state_dict": None
-        if last_good is None
-        else {k: v.cpu() for k, v in last_good["model"].items()},
-        "dataset": {k: data.meta[k] for k in DATASET_KEYS},
-    }
-    write_outputs(files, checkpoint, history, summary)
-    resume_path.unlink(missing_ok=True)
-    return summary
+        checkpoint = {
+            **summary,
+            "model_kwargs": model_kwargs(run, x_train.shape[1]),
+            "state_dict": None
+            if last_good is None
+            else {k: v.cpu() for k, v in last_good["model"].items()},
+            "dataset": {k: data.meta[k] for k in DATASET_KEYS},
+        }
+        write_outputs(files, checkpoint, history, summary)
+        resume_path.unlink(missing_ok=True)
+        return summary
 
 
 def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dict) -> None:
     """Write the model, history and summary, each under a temporary name until all are done."""
     columns = ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds"]
     with replacing(files.model) as model_tmp, replacing(files.history) as history_tmp:
-        torch.save(checkpoint, model_tmp)
+        save_checkpoint(checkpoint, model_tmp)
         pd.DataFrame(history, columns=columns).to_csv(history_tmp, index=False)
         write_json(summary, files.summary)
 

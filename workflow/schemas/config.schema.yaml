@@ -54,7 +54,7 @@ properties:
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
-      batch_size: {type: integer, minimum: 1}
+      batch_size: {type: integer, minimum: 2, description: "At least 2: BatchNorm needs two samples."}
       learning_rate: {type: number, exclusiveMinimum: 0}
       compile:
         type: boolean

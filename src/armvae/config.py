@@ -1,0 +1,96 @@
+"""Checks of a study config that its JSON schema cannot make, run by the Snakefile before any job.
+
+The schema checks keys, types and ranges; these catch what passes it and fails later: NaN and
+infinity, a float where a count belongs, a number that YAML read as text, and sizes that leave a
+split empty or smaller than a batch. Standard library only, like everything the Snakefile imports.
+"""
+
+import copy
+import math
+
+
+class ConfigError(ValueError):
+    """A config value that cannot work; the message names every such key."""
+
+
+def replace_families(config: dict, overlays: list[dict]) -> None:
+    """A scale file names exactly the families it runs: the last of the ``--configfile`` overlays
+    (in order) that names ``families`` replaces config.yaml's, where Snakemake would merge them
+    key by key (as it merges the rest)."""
+    named = [overlay["families"] for overlay in overlays if "families" in overlay]
+    if named:
+        config["families"] = copy.deepcopy(named[-1])
+
+
+def split_sizes(n_trajectories: int, train_fraction: float) -> tuple[int, int]:
+    """(train, test) sizes of a dataset: the first round(fraction * N) go to train."""
+    n_train = round(train_fraction * n_trajectories)
+    return n_train, n_trajectories - n_train
+
+
+def _leaves(value, schema: dict, key: str):
+    """(key, value, schema) of every scalar of the config, with the schema that describes it;
+    parts whose shape the schema does not expect are left to the schema's own validation."""
+    if isinstance(value, dict):
+        for name, item in value.items():
+            sub = schema.get("properties", {}).get(name, schema.get("additionalProperties"))
+            if isinstance(sub, dict):
+                yield from _leaves(item, sub, f"{key}.{name}" if key else str(name))
+    elif isinstance(value, list):
+        if isinstance(schema.get("items"), dict):
+            for i, item in enumerate(value):
+                yield from _leaves(item, schema["items"], f"{key}[{i}]")
+    else:
+        yield key, value, schema
+
+
+def _number_text(value) -> bool:
+    try:
+        float(value)
+    except ValueError:
+        return False
+    return True
+
+
+def value_problems(config: dict, schema: dict) -> list[str]:
+    """What is wrong with single values: numbers written as text, non-finite numbers, fractions
+    where a whole number is expected."""
+    problems = []
+    for key, value, spec in _leaves(config, schema, ""):
+        wanted = spec.get("type")
+        if wanted in ("number", "integer") and isinstance(value, str) and _number_text(value):
+            problems.append(
+                f"{key}: {value!r} is text, not a number (YAML reads an exponent without a "
+                f"decimal point and a sign as a string): write it as e.g. 1.0e-3"
+            )
+        elif isinstance(value, float) and not math.isfinite(value):
+            problems.append(f"{key}: {value} is not a finite number")
+        elif wanted == "integer" and isinstance(value, float):
+            problems.append(f"{key}: {value!r} must be a whole number, written without a point")
+    return problems
+
+
+def size_problems(config: dict) -> list[str]:
+    """What is wrong with the sizes the config implies (after the schema has passed)."""
+    data, training = config["dataset"], config["training"]
+    n_train, n_test = split_sizes(data["n_trajectories"], data["train_fraction"])
+    problems = []
+    if n_test < 2:
+        problems.append(
+            f"dataset.n_trajectories {data['n_trajectories']} with dataset.train_fraction "
+            f"{data['train_fraction']} leaves {n_test} test trajectories; the metrics need two"
+        )
+    if n_train < training["batch_size"]:
+        problems.append(
+            f"dataset.n_trajectories {data['n_trajectories']} with dataset.train_fraction "
+            f"{data['train_fraction']} leaves {n_train} training trajectories, fewer than one "
+            f"batch (training.batch_size {training['batch_size']}): nothing would be trained"
+        )
+    return problems
+
+
+def raise_if(problems: list[str], config_name: str) -> None:
+    if problems:
+        raise ConfigError(
+            f"config {config_name!r} cannot run:\n" + "\n".join(f"  - {p}" for p in problems)
+        )
