@@ -2,17 +2,20 @@
 that names the value or file, before expensive work starts, or the workflow recovers from it.
 The README's "Reliability" table lists every case and the test here that holds it."""
 
+import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import torch
 import yaml
 from helpers import ROOT, SMOKE, assert_same_weights, merged_config, planned_jobs, snakemake
 
-from armvae import training
+from armvae import results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
 from armvae.dataset import DatasetSpec, generate, load
+from armvae.evaluation import aggregate
 from armvae.layout import RunFiles
 from armvae.study import expand_runs
 from armvae.training import load_trained, train
@@ -233,3 +236,105 @@ def test_a_dataset_too_large_for_the_machine_is_refused_with_the_numbers(tmp_pat
     with pytest.raises(MemoryError, match=r"n_trajectories 1,000,000,000 needs .* GiB of disk"):
         generate(tmp_path / "data", spec, config_name="test")
     assert not (tmp_path / "data").exists()
+
+
+# --- results when the grid is small or every run diverged ---
+
+FAMILIES = {"ae": ["AE"], "vae_beta1_gamma0": ["VAE", "beta-VAE", "Decorr VAE"],
+            "vae_beta5_gamma0": ["beta-VAE"], "vae_beta5_gamma1": ["beta-Decorr VAE"]}  # fmt: skip
+
+
+def metrics_row(model: str, completed: bool = True) -> dict:
+    """One run's metrics.json as evaluation writes it (planted values)."""
+    beta, gamma = (None, None) if model == "ae" else map(float, model[8:].split("_gamma"))
+    row = {
+        "config": "planted",
+        "variant": "3d",
+        "model": model,
+        "beta": beta,
+        "gamma": gamma,
+        "seed": 0,
+        "families": FAMILIES[model],
+        "status": "completed" if completed else "diverged",
+        "epochs_completed": 1 if completed else 0,
+        "diverged_epoch": None if completed else 1,
+    }
+    if completed:
+        row.update(
+            {
+                "recon_mae": 0.2 + (beta or 0) / 10,
+                "kl_latent": None if beta is None else 9.0,
+                "decorrelation": 0.1,
+                "mean_corr": 0.3,
+                "corr_matrix": [[0.3] * 15] * 15,
+                "traversal_scores": [0.1] * 15,
+            }
+        )
+    return row
+
+
+PLANTED = {  # the runs, and the rows of Table 1 that can only say "no completed run"
+    "every-run-diverged": ([metrics_row(m, completed=False) for m in FAMILIES], 11),
+    "no-family-with-two-configurations": (
+        [metrics_row(m) for m in ("ae", "vae_beta1_gamma0")]
+        + [metrics_row(m, completed=False) for m in ("vae_beta5_gamma0", "vae_beta5_gamma1")],
+        3,  # beta-Decorr VAE under each criterion; (1, 0) stands for beta-VAE and Decorr VAE
+    ),
+}
+
+
+@pytest.mark.parametrize("case", PLANTED)
+def test_table1_is_written_whatever_completed(tmp_path, case):
+    rows, empty = PLANTED[case]
+    table = results.write_table1(results.runs_frame(rows), "3d", tmp_path / "table1_3d")
+    assert list(table["model"][:2]) == ["AE", "VAE"] and len(table) == 2 + 3 * 3
+    assert (table["note"] == "no completed run").sum() == empty
+    assert "no completed run" in (tmp_path / "table1_3d.csv").read_text()
+    assert "–" in (tmp_path / "table1_3d.md").read_text()
+    assert "\\bottomrule" in (tmp_path / "table1_3d.tex").read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", PLANTED)
+def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
+    (tmp_path / "metrics.json").write_text(json.dumps(PLANTED[case][0]))
+    stems = {"correlations_figure": tmp_path / "fig3", "sweeps_figure": tmp_path / "fig4"}
+    parameters = {"metrics_json": str(tmp_path / "metrics.json"), "variant": "3d",
+                  **{k: str(v) for k, v in stems.items()}}  # fmt: skip
+    result = subprocess.run(
+        [sys.executable, "-m", "papermill", str(ROOT / "notebooks" / "results.ipynb"),
+         str(tmp_path / "out.ipynb"), "-k", "python3", "--no-progress-bar",
+         "-y", json.dumps(parameters)],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-3000:]
+    for stem in stems.values():
+        assert Path(f"{stem}.png").stat().st_size > 1000 and Path(f"{stem}.pdf").is_file()
+
+
+@pytest.mark.slow
+def test_table1_is_a_job_of_its_own_that_no_figure_can_fail(tmp_path):
+    target = "results/smoke/tables/table1_2d.md"  # before --configfile, which takes what follows
+    jobs = planned_jobs(snakemake(tmp_path, "-n", target, "--configfile", str(SMOKE)))
+    assert jobs["results_table"] == 1 and "results_notebook" not in jobs
+
+
+# --- damaged files are named ---
+
+
+def test_a_damaged_metrics_file_is_named_when_gathering(tmp_path):
+    good, bad = tmp_path / "good.json", tmp_path / "bad.json"
+    good.write_text(json.dumps(metrics_row("ae")))
+    bad.write_text('{"config": "planted", "vari')
+    with pytest.raises(ValueError, match=f"{bad} is not valid JSON"):
+        aggregate([good, bad])
+    (tmp_path / "metrics.json").write_text("[{")
+    with pytest.raises(ValueError, match="metrics.json is not valid JSON"):
+        results.load_runs(tmp_path / "metrics.json")
+
+
+def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):
+    broken = tmp_path / "model.pt"
+    broken.write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match=r"--forcerun .*model\.pt`, with the --configfile"):
+        load_trained(broken)

@@ -1,5 +1,6 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
+import copy
 import json
 from pathlib import Path
 
@@ -24,7 +25,8 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
     assert jobs["dataset"] == jobs["dataset_notebook"] == variants and jobs["all"] == 1
     assert jobs["train"] == jobs["evaluate"] == runs == variants * 48  # one job per unique run
     assert jobs["aggregate"] == 1
-    assert jobs["results_notebook"] == jobs["training_curves_notebook"] == variants
+    assert jobs["results_table"] == jobs["results_notebook"] == variants
+    assert jobs["training_curves_notebook"] == variants
     assert jobs["trajectories_notebook"] == len(default_config["figures"]["selected"])
 
 
@@ -192,15 +194,23 @@ def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
         assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15
 
 
+def with_beta_vae_20(families: dict) -> dict:
+    grown = copy.deepcopy(families)
+    grown["beta-VAE"]["beta"].append(20)
+    return grown
+
+
 @pytest.mark.workflow
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "extension, new_runs",
     [
-        # one beta value: a run per variant
-        ("families: {beta-VAE: {beta: [1, 5, 20], gamma: [0]}}", len(VARIANTS)),
+        # one more beta value: a run per variant (a scale file's families replace the others,
+        # so it names them all)
+        (f"families: {json.dumps(with_beta_vae_20(SMOKE_CONFIG['families']))}", len(VARIANTS)),
         ("training: {seeds: [0, 1]}", len(SMOKE_RUNS)),  # a second seed of every run
     ],
+    ids=["beta-value", "seed"],
 )
 def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
     extra = tmp_path / "extra.yaml"
@@ -210,7 +220,8 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
         "train": new_runs,
         "evaluate": new_runs,
         "aggregate": 1,
-        "results_notebook": 2,
+        "results_table": len(VARIANTS),
+        "results_notebook": len(VARIANTS),
         "all": 1,
     }
 

@@ -5,9 +5,7 @@ Metrics whose cost grows faster than linearly (MIG, DCI) use seeded subsamples w
 in the config (``evaluation``).
 """
 
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -15,6 +13,7 @@ import torch
 
 from . import metrics, table
 from .dataset import Dataset, spatial_channels
+from .files import read_json
 from .models import decov, kl_standard_normal
 from .training import chunked, flat_normalised, load_trained
 
@@ -136,7 +135,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
 
 def aggregate(paths) -> list[dict]:
     """Every run's metrics in one list, in the order of ``paths``."""
-    return [json.loads(Path(path).read_text()) for path in paths]
+    return [read_json(path) for path in paths]
 
 
 def scalar_table(results: list[dict]) -> pd.DataFrame:

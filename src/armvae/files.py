@@ -38,6 +38,17 @@ def replacing(path):
         tmp.unlink(missing_ok=True)
 
 
+def read_json(path):
+    """A JSON file's content; a file that is not JSON (cut short, overwritten) is named."""
+    try:
+        return json.loads(Path(path).read_text())
+    except json.JSONDecodeError as err:
+        raise ValueError(
+            f"{path} is not valid JSON ({err}): it is damaged; delete it and run the workflow "
+            "again to rebuild it"
+        ) from err
+
+
 def write_json(obj, path) -> None:
     with replacing(path) as tmp:
         tmp.write_text(json.dumps(obj, indent=2) + "\n")

@@ -145,6 +145,8 @@ def arm_pose(q, link_lengths):
 @styled
 def correlation_matrices(matrices: dict, factor_names, title: str = ""):
     """Figure 3: |correlation| matrices (factors x latents), one panel each, one colour scale."""
+    if not matrices:
+        return message([title, "no completed run: no correlation matrix to draw"])
     fig, axes = plt.subplots(
         1,
         len(matrices),
@@ -195,6 +197,8 @@ def sweep_scatter(sweeps: dict, title: str = ""):
     """Figure 4: per family (a row each; ``sweeps[family]`` its configurations) its sweep: MAE vs
     mean corr, MAE vs KL, mean corr vs KL, then each hyper-parameter that varies in the family
     (log axis) against KL, MAE and decorrelation."""
+    if not sweeps:
+        return message([title, "no family with two or more completed configurations to draw"])
     rows = [
         (family, data, [h for h in ("beta", "gamma") if data[h].nunique() > 1])
         for family, data in sweeps.items()

@@ -4,12 +4,12 @@ Runs are first summarised over seeds (mean and standard deviation of each metric
 configuration); selections use the mean. Diverged runs never enter a selection.
 """
 
-import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from .files import read_json, replacing
 from .table import CONFIGURATION, decode_families, metric_columns, runs_frame
 
 BASELINES = ("AE", "VAE")
@@ -26,7 +26,7 @@ SELECTIONS = {
 
 def load_runs(path) -> pd.DataFrame:
     """Every run's full metrics (``results/metrics.json``) as one frame (armvae.table)."""
-    return runs_frame(json.loads(Path(path).read_text()))
+    return runs_frame(read_json(path))
 
 
 def completed(table: pd.DataFrame) -> pd.DataFrame:
@@ -55,7 +55,10 @@ def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:
 
 def best(summary: pd.DataFrame, family: str, criterion: str) -> pd.Series | None:
     """The family's best configuration by the criterion's mean, or None if it has none completed."""
-    rows = members(summary, family).dropna(subset=[criterion])
+    rows = members(summary, family)
+    if criterion not in rows.columns:  # no run completed: no metric at all
+        return None
+    rows = rows.dropna(subset=[criterion])
     if rows.empty:
         return None
     pick = rows[criterion].idxmax() if CRITERIA[criterion] == "max" else rows[criterion].idxmin()
@@ -158,6 +161,26 @@ def to_latex(t1: pd.DataFrame, caption: str) -> str:
         column_format="ll" + "r" * 5,
         label="tab:results",
     )
+
+
+def write_table1(runs: pd.DataFrame, variant: str, stem: Path) -> pd.DataFrame:
+    """Table 1 of one variant as ``stem``.csv, .md and .tex (each written whole, the config's
+    name in each); returns it."""
+    table = table1(runs, variant)
+    config_name = runs["config"].iloc[0]
+    table.insert(0, "config", config_name)
+    caption = (
+        f"Table 1 ({variant} variant, config {config_name}): "
+        "baselines and the best configuration of each family per criterion."
+    )
+    for suffix, text in (
+        (".csv", table.to_csv(index=False)),
+        (".md", f"{caption}\n\n{to_markdown(table)}"),
+        (".tex", to_latex(table, caption)),
+    ):
+        with replacing(f"{stem}{suffix}") as tmp:
+            tmp.write_text(text)
+    return table
 
 
 def mean_matrix(runs: pd.DataFrame, config: pd.Series) -> np.ndarray:

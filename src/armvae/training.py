@@ -357,7 +357,7 @@ def load_trained(path) -> Trained:
     except Exception as err:
         raise ValueError(
             f"{path} is not a readable model checkpoint of this version of armvae "
-            f"({type(err).__name__}: {err}); re-train it, e.g. `snakemake --cores 2 "
-            f"--forcerun {path}`"
+            f"({type(err).__name__}: {err}); re-train it: `snakemake --cores 2 --forcerun {path}`"
+            ", with the --configfile of its scale (configs/<scale>.yaml) unless it is the default"
         ) from err
     return trained

@@ -144,6 +144,7 @@ def final_outputs():
     return [
         *[executed_notebook(f"dataset_{v}") for v in variants],
         METRICS_TABLE,
+        *[table1(v, "md") for v in variants],
         *[executed_notebook(f"results_{v}") for v in variants],
         *[executed_notebook(f"trajectories_{m}") for m in SELECTED],
         *[executed_notebook(f"training_curves_{v}") for v in variants],

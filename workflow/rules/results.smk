@@ -1,13 +1,12 @@
 # Stage 4 (docs/method.md §7): Table 1, figures 3 to 5 and the training curves, by papermill notebooks.
 
 
-rule results_notebook:
-    """Table 1 (CSV, Markdown, LaTeX), figure 3 and figure 4 of one variant."""
+rule results_table:
+    """Table 1 of one variant (CSV, Markdown, LaTeX): a job of its own, so that a figure that
+    fails cannot take the table with it."""
     input:
         runs=METRICS_JSON,
-        notebook=f"{NOTEBOOKS}/results.ipynb",
     output:
-        notebook=executed_notebook("results_{variant}"),
         table=report(
             table1("{variant}", "csv"),
             caption="../report/table1.rst",
@@ -16,6 +15,23 @@ rule results_notebook:
         ),
         table_md=table1("{variant}", "md"),
         table_tex=table1("{variant}", "tex"),
+    log:
+        f"{RESULTS}/logs/tables/table1_{{variant}}.log",
+    conda:
+        ENVIRONMENT
+    params:
+        variant="{variant}",
+    script:
+        "../scripts/table1.py"
+
+
+rule results_notebook:
+    """Figure 3 and figure 4 of one variant (and Table 1, shown)."""
+    input:
+        runs=METRICS_JSON,
+        notebook=f"{NOTEBOOKS}/results.ipynb",
+    output:
+        notebook=executed_notebook("results_{variant}"),
         fig3=report(
             figure("fig3_correlations_{variant}"),
             caption="../report/fig3.rst",
@@ -38,7 +54,6 @@ rule results_notebook:
         parameters=lambda wildcards, input, output: notebook_parameters(
             metrics_json=input.runs,
             variant=wildcards.variant,
-            table_stem=stem(output.table),
             correlations_figure=stem(output.fig3),
             sweeps_figure=stem(output.fig4),
         ),

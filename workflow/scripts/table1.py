@@ -1,0 +1,15 @@
+"""Rule `results_table`: Table 1 of one variant as CSV, Markdown and LaTeX."""
+
+from pathlib import Path
+
+from armvae.results import load_runs, write_table1
+from armvae.workflow import logged
+
+with logged(snakemake.log[0]):
+    table = write_table1(
+        load_runs(snakemake.input.runs),
+        snakemake.params.variant,
+        Path(snakemake.output.table).with_suffix(""),
+    )
+    completed = table["note"].isna().sum()
+    print(f"Table 1 ({snakemake.params.variant}): {len(table)} rows, {completed} with a run")
