@@ -40,6 +40,8 @@ def test_every_shipped_config_is_valid(default_config):
         (lambda c: c.update(epochs=3), ["epochs"]),
         (lambda c: c["dataset"].pop("seed"), ["seed"]),
         (lambda c: c["training"].update(compile="yes"), ["compile", "boolean"]),
+        (lambda c: c["training"].update(seeds=[0, 0]), ["seeds", "non-unique"]),
+        (lambda c: c["families"]["beta-VAE"].update(beta=[5, 5]), ["beta-VAE", "non-unique"]),
     ],
     ids=[
         "wrong-type",
@@ -56,6 +58,8 @@ def test_every_shipped_config_is_valid(default_config):
         "unknown-top-key",
         "missing-key",
         "non-boolean-compile",
+        "duplicate-seed",
+        "duplicate-beta",
     ],
 )
 def test_bad_values_fail_naming_the_key(config, mutate, names):

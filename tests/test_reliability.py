@@ -3,14 +3,27 @@ that names the value or file, before expensive work starts, or the workflow reco
 The README's "Reliability" table lists every case and the test here that holds it."""
 
 import json
+import os
+import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import pandas as pd
 import pytest
 import torch
 import yaml
-from helpers import ROOT, SMOKE, assert_same_weights, merged_config, planned_jobs, snakemake
+from helpers import (
+    ROOT,
+    SMOKE,
+    assert_same_weights,
+    merged_config,
+    planned_jobs,
+    snakemake,
+    snakemake_command,
+)
 
 from armvae import results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
@@ -338,3 +351,35 @@ def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):
     broken.write_bytes(b"not a checkpoint")
     with pytest.raises(ValueError, match=r"--forcerun .*model\.pt`, with the --configfile"):
         load_trained(broken)
+
+
+# --- the snakemake process itself killed ---
+
+
+@pytest.mark.slow
+def test_after_snakemake_is_killed_unlock_and_rerun_resume_the_training(tmp_path):
+    """A lost terminal: Snakemake and its training job are killed mid-run. `--unlock`, then the
+    same command with --rerun-incomplete, continues that run from its resume checkpoint."""
+    longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
+    folder = tmp_path / "results/smoke/runs/3d/vae_beta1_gamma0/seed0"
+    args = [str(folder.relative_to(tmp_path) / "model.pt"), "--cores", "1",
+            "--configfile", str(SMOKE), longer]  # fmt: skip
+    cmd, env = snakemake_command(tmp_path, *args)
+    first = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             start_new_session=True)  # fmt: skip
+    deadline = time.monotonic() + 300
+    while not (folder / "resume.pt").exists():
+        assert first.poll() is None and time.monotonic() < deadline, "no checkpoint was written"
+        time.sleep(0.2)
+    os.killpg(first.pid, signal.SIGKILL)  # Snakemake and the job it started
+    first.wait()
+    assert not (folder / "model.pt").exists()
+
+    assert snakemake(tmp_path, *args, "--unlock").returncode == 0
+    rerun = snakemake(tmp_path, *args, "--rerun-incomplete")
+    assert rerun.returncode == 0, rerun.stderr
+    log = (tmp_path / "results/smoke/logs/train/3d/vae_beta1_gamma0/seed0.log").read_text()
+    assert re.search(r"resuming 3d/vae_beta1_gamma0/seed0 after epoch \d+", log)
+    history = pd.read_csv(folder / "history.csv")
+    assert list(history["epoch"]) == list(range(1, 31))
+    assert not (folder / "resume.pt").exists() and not (folder / "train.lock").exists()

@@ -16,7 +16,7 @@ from helpers import assert_same_weights
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.layout import RunFiles
 from armvae.models import TERMS
-from armvae.training import load_trained, train
+from armvae.training import load_trained, resume_identity, train
 
 
 @pytest.fixture(scope="module")
@@ -126,7 +126,8 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, m
 def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path, make_run):
     (tmp_path / "b").mkdir()
     other = make_run(beta=9.0)
-    torch.save({"run": other.params(), "epoch": 1}, tmp_path / "b" / "resume.pt")
+    identity = resume_identity(other, load(data_dir))
+    torch.save({"identity": identity, "epoch": 1}, tmp_path / "b" / "resume.pt")
     summary = run_in_process(data_dir, tmp_path / "b", make_run(epochs=1))
     assert summary["epochs_completed"] == 1
     run_in_process(data_dir, tmp_path / "c", make_run(epochs=1))
