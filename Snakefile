@@ -48,9 +48,11 @@ rule all:
 
 
 onsuccess:
-    tables = ", ".join(table1(v, "md") for v in config["variants"])
-    print(
-        f"\nThe study is complete. Table 1: {tables} (also .csv and .tex); figures in "
-        f"{RESULTS}/figures/, executed notebooks in {RESULTS}/notebooks/. "
-        f"Report: snakemake --report {RESULTS}/report.html"
-    )
+    # only when the whole study is there: a run of one target says nothing of the rest
+    if all(os.path.exists(path) for path in final_outputs()):
+        tables = ", ".join(table1(v, "md") for v in config["variants"])
+        print(
+            f"\nThe study is complete. Table 1: {tables} (also .csv and .tex); figures in "
+            f"{RESULTS}/figures/, executed notebooks in {RESULTS}/notebooks/. "
+            f"Report: snakemake --report {RESULTS}/report.html"
+        )
