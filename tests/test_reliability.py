@@ -172,33 +172,25 @@ def interrupted_after_first_epoch(run, data, files, monkeypatch):
     assert files.resume.is_file() and not files.model.exists()
 
 
-def test_a_checkpoint_of_another_dataset_is_ignored(
-    two_datasets, make_run, tmp_path, monkeypatch, capsys
+@pytest.mark.parametrize(
+    "then_on, says",
+    [(1, "ignoring resume checkpoint"), (0, "resuming 3d/vae_beta1_gamma1/seed7 after epoch 1")],
+    ids=["another-dataset-ignored", "same-dataset-resumed"],
+)
+def test_a_checkpoint_is_resumed_only_on_its_own_dataset(
+    two_datasets, make_run, tmp_path, monkeypatch, capsys, then_on, says
 ):
-    old, new = two_datasets
-    run = make_run(epochs=2)
+    """Interrupted on the seed-0 dataset, trained again on the seed-0 or the seed-1 one (as after
+    a change of dataset.seed): the same weights as a fresh run on that dataset either way."""
+    run, data = make_run(epochs=2), two_datasets[then_on]
     files = RunFiles.in_folder(tmp_path / "run")
-    interrupted_after_first_epoch(run, old, files, monkeypatch)
-    train(run, new, files, config_name="test", progress=False)
-    assert "ignoring resume checkpoint" in capsys.readouterr().out
-    fresh = RunFiles.in_folder(tmp_path / "fresh")
-    train(run, new, fresh, config_name="test", progress=False)
-    assert_same_weights(files.model, fresh.model)
-    assert load_trained(files.model).dataset["seed"] == 1
-
-
-def test_a_checkpoint_of_the_same_run_and_dataset_is_resumed(
-    two_datasets, make_run, tmp_path, monkeypatch, capsys
-):
-    data = two_datasets[0]
-    run = make_run(epochs=2)
-    files = RunFiles.in_folder(tmp_path / "run")
-    interrupted_after_first_epoch(run, data, files, monkeypatch)
+    interrupted_after_first_epoch(run, two_datasets[0], files, monkeypatch)
     train(run, data, files, config_name="test", progress=False)
-    assert "resuming 3d/vae_beta1_gamma1/seed7 after epoch 1" in capsys.readouterr().out
+    assert says in capsys.readouterr().out
     fresh = RunFiles.in_folder(tmp_path / "fresh")
     train(run, data, fresh, config_name="test", progress=False)
     assert_same_weights(files.model, fresh.model)
+    assert load_trained(files.model).dataset["seed"] == then_on
 
 
 HOLD_THE_LOCK = """
