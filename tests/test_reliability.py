@@ -349,9 +349,11 @@ def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):
 
 
 @pytest.mark.slow
-def test_after_snakemake_is_killed_unlock_and_rerun_resume_the_training(tmp_path):
-    """A lost terminal: Snakemake and its training job are killed mid-run. `--unlock`, then the
-    same command with --rerun-incomplete, continues that run from its resume checkpoint."""
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "killed"])
+def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_path, stop):
+    """Ctrl-C, or a lost terminal (SIGKILL), while a training job runs: the job stops with nothing
+    half-written; after a kill `--unlock` first; then the same command (with --rerun-incomplete)
+    continues that run from its resume checkpoint."""
     longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
     folder = tmp_path / "results/smoke/runs/3d/vae_beta1_gamma0/seed0"
     args = [str(folder.relative_to(tmp_path) / "model.pt"), "--cores", "1",
@@ -363,11 +365,13 @@ def test_after_snakemake_is_killed_unlock_and_rerun_resume_the_training(tmp_path
     while not (folder / "resume.pt").exists():
         assert first.poll() is None and time.monotonic() < deadline, "no checkpoint was written"
         time.sleep(0.2)
-    os.killpg(first.pid, signal.SIGKILL)  # Snakemake and the job it started
-    first.wait()
-    assert not (folder / "model.pt").exists()
+    os.killpg(first.pid, stop)  # Snakemake and the job it started, as a terminal does
+    assert first.wait(timeout=120) != 0
+    assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
+    assert not list(folder.glob(".*.tmp"))
 
-    assert snakemake(tmp_path, *args, "--unlock").returncode == 0
+    if stop == signal.SIGKILL:  # Snakemake had no time to release its lock on the directory
+        assert snakemake(tmp_path, *args, "--unlock").returncode == 0
     rerun = snakemake(tmp_path, *args, "--rerun-incomplete")
     assert rerun.returncode == 0, rerun.stderr
     log = (tmp_path / "results/smoke/logs/train/3d/vae_beta1_gamma0/seed0.log").read_text()
