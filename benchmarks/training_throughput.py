@@ -1,13 +1,15 @@
-"""Benchmark: training throughput per core against the matmul-only ceiling; two jobs side by side.
+"""Benchmark: training throughput per core against the matmul-only ceilings; two jobs side by side.
 
-Prints, measured in this one run on this machine:
-  1. the ceiling: samples/s if a training step did nothing but its sgemm calls (forward and
-     backward at the model's own layer shapes, batch 256, one thread);
-  2. the real training loop (armvae.training.train_epoch, one thread) in samples/s, and its ratio
-     to the ceiling (goal: >= 0.65), eager (the default) and compiled (``training.compile``, as
-     configs/paper.yaml trains), all three measured in alternation so that they see the same
-     machine (its speed drifts by 10 % or more from minute to minute);
-  3. two 1-thread (eager) training processes at once against one alone (goal: >= 1.9 x one job).
+Prints, measured in this one run on this machine, every figure in alternation round by round so
+that all see the same machine (its speed drifts by 10 % or more from minute to minute):
+  1. the ceilings: samples/s if a training step did nothing but its matrix products (forward and
+     backward at the model's own layer shapes, batch 256, one thread), in fp32 and in bf16;
+  2. the real training loop (armvae.training.train_epoch, one thread) in samples/s: eager fp32,
+     eager bf16 (``training.precision: bf16``, what ``auto`` picks on a CPU with AMX or
+     AVX512-BF16) and compiled bf16 (``training.compile``), each against both ceilings;
+  3. two 1-thread training processes of the default loop (``precision: auto``) at once against
+     one alone;
+and last one line: ``bf16_vs_fp32_eager=<x> step_vs_bf16_ceiling=<y> two_jobs=<z>``.
 
     python benchmarks/training_throughput.py [--variant 3d] [--seconds 20]
 """
@@ -27,13 +29,24 @@ import torch  # noqa: E402
 
 from armvae.dataset import CHANNELS  # noqa: E402
 from armvae.models import TrajectoryAutoencoder  # noqa: E402
-from armvae.training import make_optimizer, make_step, train_epoch  # noqa: E402
+from armvae.training import (  # noqa: E402
+    make_optimizer,
+    make_step,
+    resolve_precision,
+    train_epoch,
+)
 
 BATCH, TIMESTEPS = 256, 100
-LOOPS = ("eager", "compiled")
+PRECISIONS = {"fp32": torch.float32, "bf16": torch.bfloat16}
+LOOPS = {
+    "eager fp32": (False, "fp32"),
+    "eager bf16": (False, "bf16"),
+    "compiled bf16": (True, "bf16"),
+}
+DEFAULT = resolve_precision("auto", torch.device("cpu"))  # the default loop's precision here
 
 
-def matmul_ops(input_dim: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
+def matmul_ops(input_dim: int, dtype: torch.dtype) -> list[tuple[torch.Tensor, torch.Tensor]]:
     """The step's matmuls, at the shapes of the VAE's own Linear layers: forward y = x W^T,
     backward dW = dy^T x and dx = dy W (none for the first layer, whose input needs no gradient)."""
     layers = [
@@ -41,11 +54,9 @@ def matmul_ops(input_dim: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
     ]
     ops = []
     for i, layer in enumerate(layers):
-        x, w = (
-            torch.randn(BATCH, layer.in_features),
-            torch.randn(layer.out_features, layer.in_features),
-        )
-        dy = torch.randn(BATCH, layer.out_features)
+        x = torch.randn(BATCH, layer.in_features, dtype=dtype)
+        w = torch.randn(layer.out_features, layer.in_features, dtype=dtype)
+        dy = torch.randn(BATCH, layer.out_features, dtype=dtype)
         ops += [(x, w.T), (dy.T, x)] + ([(dy, w)] if i else [])
     return ops
 
@@ -60,13 +71,14 @@ def ceiling_rate(ops, seconds: float) -> float:
     return steps * BATCH / (time.perf_counter() - start)
 
 
-def training_setup(input_dim: int, compile: bool = False):
+def training_setup(input_dim: int, compile: bool = False, precision: str = "fp32"):
     """The real training loop (a VAE with beta = gamma = 1) on random data: a callable that runs
     one epoch and returns its samples/s."""
     torch.manual_seed(0)
     x = torch.randn(BATCH * 40, input_dim)
     model = TrajectoryAutoencoder(input_dim)
-    step = make_step(model, make_optimizer(model, 1e-3), 1.0, 1.0, compile=compile)
+    optimizer = make_optimizer(model, 1e-3)
+    step = make_step(model, optimizer, 1.0, 1.0, compile=compile, precision=precision)
 
     def epoch() -> float:
         start = time.perf_counter()
@@ -78,20 +90,22 @@ def training_setup(input_dim: int, compile: bool = False):
 
 
 def interleaved(input_dim: int, seconds: float) -> dict[str, list[float]]:
-    """Alternate one epoch of each training loop with as long a burst of the matmuls alone, so
-    that all see the same machine; returns the per-round rates of each."""
-    ops = matmul_ops(input_dim)
-    loops = {mode: training_setup(input_dim, compile=mode == "compiled") for mode in LOOPS}
-    rates, start = {name: [] for name in ("ceiling", *LOOPS)}, time.perf_counter()
-    while time.perf_counter() - start < seconds or len(rates["ceiling"]) < 5:
-        for mode, epoch in loops.items():
-            rates[mode].append(epoch())
-        rates["ceiling"].append(ceiling_rate(ops, BATCH * 40 / rates["eager"][-1]))
+    """Alternate one epoch of each training loop with as long a burst of each ceiling's matmuls,
+    so that all see the same machine; returns the per-round rates of each."""
+    ops = {name: matmul_ops(input_dim, dtype) for name, dtype in PRECISIONS.items()}
+    loops = {name: training_setup(input_dim, *setup) for name, setup in LOOPS.items()}
+    rates = {name: [] for name in (*ops, *loops)}
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds or len(rates["fp32"]) < 5:
+        for name, epoch in loops.items():
+            rates[name].append(epoch())
+        for name, matmuls in ops.items():
+            rates[name].append(ceiling_rate(matmuls, BATCH * 40 / rates["eager fp32"][-1]))
     return rates
 
 
 def training_throughput(input_dim: int, seconds: float) -> float:
-    epoch, rates, start = training_setup(input_dim), [], time.perf_counter()
+    epoch, rates, start = training_setup(input_dim, precision=DEFAULT), [], time.perf_counter()
     while time.perf_counter() - start < seconds:
         rates.append(epoch())
     return statistics.median(rates)
@@ -102,6 +116,12 @@ def side_by_side(variant: str, seconds: float, jobs: int) -> float:
     cmd = [sys.executable, __file__, "--variant", variant, "--seconds", str(seconds), "--worker"]
     procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(jobs)]
     return sum(json.loads(p.communicate()[0])["samples_per_second"] for p in procs)
+
+
+def ratio(rates: dict, a: str, b: str) -> tuple[float, float, float]:
+    """Median, lowest and highest round-by-round ratio of ``a`` to ``b``."""
+    ratios = [x / y for x, y in zip(rates[a], rates[b], strict=True)]
+    return statistics.median(ratios), min(ratios), max(ratios)
 
 
 def main() -> None:
@@ -121,23 +141,30 @@ def main() -> None:
     minutes = (time.perf_counter() - start) / 60
     one = side_by_side(args.variant, args.seconds, 1)
     two = side_by_side(args.variant, args.seconds, 2)
-    ceiling = statistics.median(rates["ceiling"])
     print(
         f"{args.variant} (input {input_dim}), batch {BATCH}, torch {torch.__version__}; medians of "
-        f"{len(rates['ceiling'])} interleaved rounds ({minutes:.1f} min with the compilation)"
+        f"{len(rates['fp32'])} interleaved rounds ({minutes:.1f} min with the compilation); "
+        f"precision auto is {DEFAULT} here"
     )
-    print(f"matmul-only ceiling, 1 thread   {ceiling:9,.0f} samples/s")
-    for mode in LOOPS:
-        ratios = [t / c for t, c in zip(rates[mode], rates["ceiling"], strict=True)]
+    for name in PRECISIONS:
         print(
-            f"training loop, {mode:8s} 1 thr {statistics.median(rates[mode]):9,.0f} samples/s  = "
-            f"{statistics.median(ratios):.2f} x ceiling (rounds {min(ratios):.2f} to "
-            f"{max(ratios):.2f}; goal >= 0.65)"
+            f"matmul-only ceiling, {name}, 1 thr {statistics.median(rates[name]):9,.0f} samples/s"
         )
-    print(f"one 1-thread job alone          {one:9,.0f} samples/s")
+    print(f"bf16 ceiling / fp32 ceiling             {ratio(rates, 'bf16', 'fp32')[0]:9.2f}")
+    for name in LOOPS:
+        vs = {c: ratio(rates, name, c) for c in PRECISIONS}
+        print(
+            f"training loop, {name:13s} 1 thread {statistics.median(rates[name]):9,.0f} samples/s"
+            f"  = {vs['fp32'][0]:.2f} x fp32 ceiling, {vs['bf16'][0]:.2f} x bf16 ceiling "
+            f"(rounds {vs['bf16'][1]:.2f} to {vs['bf16'][2]:.2f}), "
+            f"{ratio(rates, name, 'eager fp32')[0]:.2f} x eager fp32"
+        )
+    print(f"one 1-thread job alone ({DEFAULT})      {one:9,.0f} samples/s")
+    print(f"two 1-thread jobs side by side       {two:9,.0f} samples/s  = {two / one:.2f} x one")
+    default = f"eager {DEFAULT}"
     print(
-        f"two 1-thread jobs side by side  {two:9,.0f} samples/s  = {two / one:.2f} x one job"
-        " (goal >= 1.9)"
+        f"bf16_vs_fp32_eager={ratio(rates, 'eager bf16', 'eager fp32')[0]:.2f} "
+        f"step_vs_bf16_ceiling={ratio(rates, default, 'bf16')[0]:.2f} two_jobs={two / one:.2f}"
     )
 
 

@@ -1,5 +1,6 @@
 """The training job: determinism, resume after a real kill, divergence."""
 
+import itertools
 import json
 import os
 import signal
@@ -15,8 +16,19 @@ from helpers import assert_same_weights
 
 from armvae.dataset import DatasetSpec, generate, load
 from armvae.layout import RunFiles
-from armvae.models import TERMS
-from armvae.training import load_trained, resume_identity, train
+from armvae.models import TERMS, TrajectoryAutoencoder
+from armvae.training import (
+    autocast,
+    fast_bf16,
+    flat_normalised,
+    fp32_terms,
+    load_trained,
+    make_optimizer,
+    make_step,
+    resume_identity,
+    train,
+    train_epoch,
+)
 
 
 @pytest.fixture(scope="module")
@@ -53,10 +65,39 @@ def test_outputs_hold_history_weights_config_and_normalisation(data_dir, tmp_pat
     assert not (tmp_path / "resume.pt").exists()
 
 
-def test_same_run_twice_gives_identical_weights(data_dir, tmp_path, run):
+@pytest.mark.parametrize("precision", ["fp32", "bf16"])
+def test_same_run_twice_gives_identical_weights(data_dir, tmp_path, make_run, precision):
+    run = make_run(precision=precision)
     run_in_process(data_dir, tmp_path / "a", run)
     run_in_process(data_dir, tmp_path / "b", run)
     assert_same_weights(tmp_path / "a" / "model.pt", tmp_path / "b" / "model.pt")
+    assert load_trained(tmp_path / "a" / "model.pt").precision == precision
+
+
+def test_auto_precision_is_bf16_exactly_where_it_is_fast(data_dir, tmp_path, make_run):
+    summary = run_in_process(data_dir, tmp_path, make_run(precision="auto", epochs=1))
+    assert summary["precision"] == ("bf16" if fast_bf16(torch.device("cpu")) else "fp32")
+    assert json.loads((tmp_path / "run.json").read_text())["precision"] == summary["precision"]
+    assert load_trained(tmp_path / "model.pt").run.precision == "auto"  # what the config said
+
+
+@pytest.mark.parametrize("beta, gamma", itertools.product((0.1, 100.0), (0.0, 100.0)))
+def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
+    """On a fixed batch, after an epoch of fp32 training at these weights (so that each term has
+    the size it has in such a run), with the same noise drawn."""
+    x = flat_normalised(load(data_dir), "train", torch.device("cpu"))
+    torch.manual_seed(0)
+    model = TrajectoryAutoencoder(600)
+    step = make_step(model, make_optimizer(model, 1e-3), beta, gamma)
+    train_epoch(model, step, x[:2048], 256, torch.randperm(2048))
+    batch, terms = x[2048:2560], {}
+    for precision in ("fp32", "bf16"):
+        torch.manual_seed(1)
+        with torch.no_grad(), autocast(batch.device, precision):
+            out = model(batch)
+        terms[precision] = fp32_terms(batch, out, beta, gamma)
+    assert out.mu.dtype == torch.bfloat16  # the bf16 pass did compute in bf16
+    torch.testing.assert_close(terms["bf16"], terms["fp32"], rtol=0.01, atol=0)
 
 
 def test_another_seed_gives_other_weights(data_dir, tmp_path, make_run):
@@ -92,9 +133,15 @@ train(Run.from_params(params), load(data_dir), RunFiles.in_folder(folder), confi
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("compile", [False, True], ids=["eager", "compiled"])
-def test_killed_job_resumes_and_ends_with_the_same_weights(data_dir, tmp_path, make_run, compile):
-    run = make_run(epochs=6, compile=compile)
+@pytest.mark.parametrize(
+    "compile, precision",
+    [(False, "fp32"), (True, "fp32"), (False, "bf16")],
+    ids=["eager", "compiled", "eager-bf16"],
+)
+def test_killed_job_resumes_and_ends_with_the_same_weights(
+    data_dir, tmp_path, make_run, compile, precision
+):
+    run = make_run(epochs=6, compile=compile, precision=precision)
     run_in_process(data_dir, tmp_path / "uninterrupted", run)
 
     folder = tmp_path / "killed"

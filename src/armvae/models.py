@@ -65,7 +65,10 @@ class TrajectoryAutoencoder(nn.Module):
 
     def forward(self, x: torch.Tensor) -> Output:
         mu, logvar = self.encode(x)
-        z = mu if logvar is None else mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
+        # the noise is drawn in fp32 whatever the compute precision, so that bf16 and fp32 runs of
+        # one seed draw the same numbers
+        noise = None if logvar is None else torch.randn_like(mu, dtype=torch.float32)
+        z = mu if logvar is None else mu + noise * torch.exp(0.5 * logvar)
         return Output(self.decode(z), mu, logvar, z)
 
 

@@ -41,6 +41,7 @@ class Run:
     hidden: tuple[int, ...]  # encoder hidden sizes; the decoder mirrors them
     latent_dim: int
     compile: bool
+    precision: str  # "auto", "bf16" or "fp32" (armvae.training.resolve_precision)
 
     @property
     def model(self) -> str:
@@ -94,6 +95,7 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         "hidden": tuple(model["hidden"]),
         "latent_dim": model["latent_dim"],
         "compile": training["compile"],
+        "precision": training["precision"],
     }
     return {
         Run(variant, beta, gamma, seed, **shared): families

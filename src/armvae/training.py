@@ -22,7 +22,7 @@ from tqdm import tqdm
 from .dataset import Dataset
 from .files import free_space, replacing, write_json
 from .layout import RunFiles
-from .models import TERMS, TrajectoryAutoencoder, loss_terms
+from .models import TERMS, Output, TrajectoryAutoencoder, loss_terms
 from .study import Run
 
 EVAL_BATCH = 4096  # rows per forward pass outside training: bounds memory on large splits
@@ -38,6 +38,34 @@ def chunked(x, size: int = EVAL_BATCH):
 
 def pick_device() -> torch.device:
     return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+
+
+def fast_bf16(device: torch.device) -> bool:
+    """Whether ``device`` computes bf16 matrix products fast: a CPU with AMX or AVX512-BF16
+    (elsewhere oneDNN only emulates bf16, slower than fp32), or a CUDA device with bf16."""
+    if device.type == "cuda":
+        return torch.cuda.is_bf16_supported()
+    return torch.cpu._is_amx_tile_supported() or torch.cpu._is_avx512_bf16_supported()
+
+
+def resolve_precision(precision: str, device: torch.device) -> str:
+    """The precision a run trains in on ``device``: ``auto`` is bf16 where it is fast, else fp32."""
+    if precision == "auto":
+        return "bf16" if fast_bf16(device) else "fp32"
+    return precision
+
+
+def autocast(device: torch.device, precision: str):
+    """The context of a forward pass: bf16 autocast, or nothing for fp32."""
+    return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
+
+
+def fp32_terms(batch: torch.Tensor, out: Output, beta: float, gamma: float) -> torch.Tensor:
+    """The loss terms (``TERMS`` order) reduced in fp32, whatever precision the forward pass ran
+    in: squared errors, KL and the DeCov covariance all accumulate in fp32."""
+    out = Output(*(None if t is None else t.float() for t in out))
+    terms = loss_terms(batch, out, beta, gamma)
+    return torch.stack([terms[t] for t in TERMS])
 
 
 def make_optimizer(model: torch.nn.Module, learning_rate: float) -> torch.optim.Optimizer:
@@ -72,17 +100,25 @@ def flat_normalised(data: Dataset, split: str, device: torch.device, rows=None) 
     return torch.from_numpy(x.reshape(len(x), -1)).to(device)
 
 
-def make_step(model, optimizer, beta: float, gamma: float, compile: bool = False):
+def make_step(
+    model, optimizer, beta: float, gamma: float, compile: bool = False, precision: str = "fp32"
+):
     """One optimisation step on a batch, returning its loss terms (in ``TERMS`` order).
+
+    In ``precision`` bf16 the forward pass runs under autocast (its matrix products in bf16); the
+    weights, their gradients and the optimizer stay fp32, and the loss is reduced in fp32.
 
     With ``compile`` the forward pass, the loss and their backward go through ``torch.compile``:
     that costs about half a minute per job, and pays back where training runs for hours (the
     paper scale), as fused kernels save ~7 % of every step.
     """
 
+    device = next(model.parameters()).device
+
     def terms_of(batch: torch.Tensor) -> torch.Tensor:
-        terms = loss_terms(batch, model(batch), beta, gamma)
-        return torch.stack([terms[t] for t in TERMS])
+        with autocast(device, precision):
+            out = model(batch)
+        return fp32_terms(batch, out, beta, gamma)
 
     if compile:
         terms_of = torch.compile(terms_of)
@@ -109,13 +145,17 @@ def train_epoch(model, step, x: torch.Tensor, batch_size: int, order: torch.Tens
 
 
 @torch.no_grad()
-def evaluate_loss(model, x: torch.Tensor, beta: float, gamma: float) -> torch.Tensor:
-    """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled."""
+def evaluate_loss(
+    model, x: torch.Tensor, beta: float, gamma: float, precision: str = "fp32"
+) -> torch.Tensor:
+    """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled,
+    in the precision the model trains in."""
     model.eval()
     sums = torch.zeros(len(TERMS), device=x.device)
     for batch in chunked(x):
-        terms = loss_terms(batch, model(batch), beta, gamma)
-        sums += torch.stack([terms[t] for t in TERMS]) * len(batch)
+        with autocast(x.device, precision):
+            out = model(batch)
+        sums += fp32_terms(batch, out, beta, gamma) * len(batch)
     return sums / len(x)
 
 
@@ -241,7 +281,8 @@ def train(
         order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
         model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
         optimizer = make_optimizer(model, run.learning_rate)
-        step = make_step(model, optimizer, beta, gamma, compile=run.compile)
+        precision = resolve_precision(run.precision, device)
+        step = make_step(model, optimizer, beta, gamma, compile=run.compile, precision=precision)
         history, first_epoch, seconds = [], 1, 0.0
 
         identity = resume_identity(run, data)
@@ -265,7 +306,7 @@ def train(
             start = time.perf_counter()
             order = torch.randperm(len(x_train), generator=order_rng).to(device)
             train_terms = train_epoch(model, step, x_train, run.batch_size, order)
-            test_terms = evaluate_loss(model, x_test, beta, gamma)
+            test_terms = evaluate_loss(model, x_test, beta, gamma, precision)
             seconds += time.perf_counter() - start
             row = {
                 "epoch": epoch,
@@ -296,6 +337,7 @@ def train(
             "diverged_epoch": diverged_epoch,
             "epochs_completed": len(history),
             "device": device.type,
+            "precision": precision,
             "threads": threads,
             "train_seconds": seconds,
             "samples_per_second": n_trained / seconds if seconds else None,
@@ -331,6 +373,7 @@ class Trained:
     run: Run
     config: str  # the name of the config that trained it
     status: str  # "completed" or "diverged"
+    precision: str  # what the training step computed in: "bf16" or "fp32"
     epochs_completed: int
     diverged_epoch: int | None
     dataset: dict  # the dataset's metadata (DATASET_KEYS)
@@ -350,7 +393,8 @@ def load_trained(path) -> Trained:
             model,
             Run.from_params(checkpoint["run"]),
             **{
-                k: checkpoint[k] for k in ("config", "status", "epochs_completed", "diverged_epoch")
+                k: checkpoint[k]
+                for k in ("config", "status", "precision", "epochs_completed", "diverged_epoch")
             },
             dataset=checkpoint["dataset"],
         )

@@ -50,7 +50,7 @@ properties:
   training:
     type: object
     additionalProperties: false
-    required: [epochs, batch_size, learning_rate, seeds, threads, compile]
+    required: [epochs, batch_size, learning_rate, seeds, threads, compile, precision]
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
@@ -61,6 +61,13 @@ properties:
         description: >
           Train through torch.compile: ~7 % faster steps for ~30 s of compilation per job, so
           worth it only for long runs (configs/paper.yaml).
+      precision:
+        enum: [auto, bf16, fp32]
+        description: >
+          The precision of the training step's matrix products: bf16 (autocast; master weights,
+          the optimizer and the loss terms stay fp32), fp32, or auto: bf16 where the device
+          computes it fast (a CPU with AMX or AVX512-BF16, a CUDA device with bf16), fp32
+          elsewhere. The precision used is recorded in run.json and model.pt.
       seeds:
         type: array
         minItems: 1
