@@ -42,6 +42,8 @@ rule dataset_notebook:
         fig2_pdf=figure("fig2_arm_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/dataset_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/notebooks/dataset_{{variant}}.tsv"
     conda:
         ENVIRONMENT
     params:

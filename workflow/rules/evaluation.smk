@@ -30,6 +30,8 @@ rule aggregate:
         runs=METRICS_JSON,
     log:
         f"{RESULTS}/logs/aggregate.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/aggregate.tsv"
     conda:
         ENVIRONMENT
     script:

@@ -17,6 +17,8 @@ rule results_table:
         table_tex=table1("{variant}", "tex"),
     log:
         f"{RESULTS}/logs/tables/table1_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/tables/table1_{{variant}}.tsv"
     conda:
         ENVIRONMENT
     params:
@@ -48,6 +50,8 @@ rule results_notebook:
         fig4_pdf=figure("fig4_sweeps_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/notebooks/results_{{variant}}.tsv"
     conda:
         ENVIRONMENT
     params:
@@ -79,6 +83,8 @@ rule trajectories_notebook:
         fig5_pdf=figure("fig5_traversals_{model}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/notebooks/trajectories_{{model}}.tsv"
     conda:
         ENVIRONMENT
     params:
@@ -114,6 +120,8 @@ rule training_curves_notebook:
         curves_pdf=figure("training_curves_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/notebooks/training_curves_{{variant}}.tsv"
     conda:
         ENVIRONMENT
     params:
