@@ -359,8 +359,16 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
     args = [str(folder.relative_to(tmp_path) / "model.pt"), "--cores", "1",
             "--configfile", str(SMOKE), longer]  # fmt: skip
     cmd, env = snakemake_command(tmp_path, *args)
-    first = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                             start_new_session=True)  # fmt: skip
+    # its own process group, with Ctrl-C's default effect even where this test runs with SIGINT
+    # ignored (a background job inherits that, and a process that starts so ignores Ctrl-C)
+    first = subprocess.Popen(
+        cmd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 300
     while not (folder / "resume.pt").exists():
         assert first.poll() is None and time.monotonic() < deadline, "no checkpoint was written"
