@@ -271,89 +271,105 @@ def train(
     Snakemake) is refused while the first holds the run's lock.
     """
     with exclusive(files.lock, run.folder):
-        torch.set_num_threads(threads)
-        device = device or pick_device()
-        resume_path = files.resume
-        x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
-        beta, gamma = loss_weights(run)
+        return _train(run, data, files, config_name, threads, device or pick_device(), progress)
 
-        torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
-        order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
-        model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
-        optimizer = make_optimizer(model, run.learning_rate)
-        precision = resolve_precision(run.precision, device)
-        step = make_step(model, optimizer, beta, gamma, compile=run.compile, precision=precision)
-        history, first_epoch, seconds = [], 1, 0.0
 
-        identity = resume_identity(run, data)
-        state = load_resume(resume_path, identity)
-        if state is not None:
-            history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
-            print(f"resuming {run.folder} after epoch {state['epoch']}")
+def history_row(epoch: int, train_terms, test_terms, seconds: float) -> dict:
+    """One epoch's line of history.csv: every loss term on train and test, cumulative seconds."""
+    return {
+        "epoch": epoch,
+        **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist(), strict=True)},
+        **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist(), strict=True)},
+        "seconds": seconds,
+    }
 
-        status, diverged_epoch = "completed", None
-        bar = tqdm(
-            range(first_epoch, run.epochs + 1),
-            initial=first_epoch - 1,
-            total=run.epochs,
-            desc=run.folder,
-            unit="epoch",
-            disable=not progress,
-            mininterval=2.0,
-            ascii=True,
-        )
-        for epoch in bar:
-            start = time.perf_counter()
-            order = torch.randperm(len(x_train), generator=order_rng).to(device)
-            train_terms = train_epoch(model, step, x_train, run.batch_size, order)
-            test_terms = evaluate_loss(model, x_test, beta, gamma, precision)
-            seconds += time.perf_counter() - start
-            row = {
-                "epoch": epoch,
-                **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist(), strict=True)},
-                **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist(), strict=True)},
-                "seconds": seconds,
-            }
-            if not all(math.isfinite(v) for v in row.values()):
-                status, diverged_epoch = "diverged", epoch
-                print(f"diverged at epoch {epoch}: non-finite loss {row}")
-                break
-            history.append(row)
-            bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
-            save_resume(resume_path, identity, epoch, model, optimizer, order_rng, history, seconds)
-        bar.close()
-        # a diverged run keeps the weights of its last finite epoch (None if it never had one)
-        last_good = (
-            load_resume(resume_path, identity)
-            if status == "diverged"
-            else {"model": model.state_dict()}
-        )
 
-        n_trained = len(history) * (len(x_train) // run.batch_size) * run.batch_size
-        summary = {
-            "config": config_name,
-            "run": run.params(),
-            "status": status,
-            "diverged_epoch": diverged_epoch,
-            "epochs_completed": len(history),
-            "device": device.type,
-            "precision": precision,
-            "threads": threads,
-            "train_seconds": seconds,
-            "samples_per_second": n_trained / seconds if seconds else None,
-            "final": history[-1] if history else None,
-        }
-        checkpoint = {
-            **summary,
-            "model_kwargs": model_kwargs(run, x_train.shape[1]),
-            "state_dict": None
-            if last_good is None
-            else {k: v.cpu() for k, v in last_good["model"].items()},
-            "dataset": {k: data.meta[k] for k in DATASET_KEYS},
-        }
-        write_outputs(files, checkpoint, history, summary)
-        resume_path.unlink(missing_ok=True)
-        return summary
+def _train(
+    run: Run,
+    data: Dataset,
+    files: RunFiles,
+    config_name: str,
+    threads: int,
+    device: torch.device,
+    progress: bool,
+) -> dict:
+    """``train``'s work, once its process holds the run's lock."""
+    torch.set_num_threads(threads)
+    x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
+    beta, gamma = loss_weights(run)
+
+    torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
+    order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
+    model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
+    optimizer = make_optimizer(model, run.learning_rate)
+    precision = resolve_precision(run.precision, device)
+    step = make_step(model, optimizer, beta, gamma, compile=run.compile, precision=precision)
+    history, first_epoch, seconds = [], 1, 0.0
+
+    identity = resume_identity(run, data)
+    state = load_resume(files.resume, identity)
+    if state is not None:
+        history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
+        print(f"resuming {run.folder} after epoch {state['epoch']}")
+
+    status, diverged_epoch = "completed", None
+    bar = tqdm(
+        range(first_epoch, run.epochs + 1),
+        initial=first_epoch - 1,
+        total=run.epochs,
+        desc=run.folder,
+        unit="epoch",
+        disable=not progress,
+        mininterval=2.0,
+        ascii=True,
+    )
+    for epoch in bar:
+        start = time.perf_counter()
+        order = torch.randperm(len(x_train), generator=order_rng).to(device)
+        train_terms = train_epoch(model, step, x_train, run.batch_size, order)
+        test_terms = evaluate_loss(model, x_test, beta, gamma, precision)
+        seconds += time.perf_counter() - start
+        row = history_row(epoch, train_terms, test_terms, seconds)
+        if not all(math.isfinite(v) for v in row.values()):
+            status, diverged_epoch = "diverged", epoch
+            print(f"diverged at epoch {epoch}: non-finite loss {row}")
+            break
+        history.append(row)
+        bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
+        save_resume(files.resume, identity, epoch, model, optimizer, order_rng, history, seconds)
+    bar.close()
+    # a diverged run keeps the weights of its last finite epoch (None if it never had one)
+    last_good = (
+        load_resume(files.resume, identity)
+        if status == "diverged"
+        else {"model": model.state_dict()}
+    )
+
+    n_trained = len(history) * (len(x_train) // run.batch_size) * run.batch_size
+    summary = {
+        "config": config_name,
+        "run": run.params(),
+        "status": status,
+        "diverged_epoch": diverged_epoch,
+        "epochs_completed": len(history),
+        "device": device.type,
+        "precision": precision,
+        "threads": threads,
+        "train_seconds": seconds,
+        "samples_per_second": n_trained / seconds if seconds else None,
+        "final": history[-1] if history else None,
+    }
+    checkpoint = {
+        **summary,
+        "model_kwargs": model_kwargs(run, x_train.shape[1]),
+        "state_dict": None
+        if last_good is None
+        else {k: v.cpu() for k, v in last_good["model"].items()},
+        "dataset": {k: data.meta[k] for k in DATASET_KEYS},
+    }
+    write_outputs(files, checkpoint, history, summary)
+    files.resume.unlink(missing_ok=True)
+    return summary
 
 
 def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dict) -> None:
