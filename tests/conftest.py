@@ -2,12 +2,16 @@
 
 import copy
 import dataclasses
+from pathlib import Path
 
 import pytest
 import yaml
-from helpers import ROOT
+from helpers import ROOT, SMOKE, snakemake
 
+from armvae.dataset import DatasetSpec, generate, load
+from armvae.layout import RunFiles
 from armvae.study import Run
+from armvae.training import train
 
 # A small run that trains in seconds: every test that trains builds its runs from this
 SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=64,
@@ -34,3 +38,40 @@ def make_run():
         return dataclasses.replace(SMALL_RUN, **changes)
 
     return build
+
+
+@pytest.fixture(scope="session")
+def data_dir(tmp_path_factory) -> Path:
+    """A 3d dataset of 8,000 trajectories, large enough that an epoch takes a moment."""
+    directory = tmp_path_factory.mktemp("data") / "3d"
+    generate(directory, DatasetSpec("3d", 8000, 0.7, 100, (0.5, 0.5), 0), config_name="test")
+    return directory
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory) -> Path:
+    """The whole smoke DAG, run once in a temporary working directory: its results folder."""
+    workdir = tmp_path_factory.mktemp("smoke")
+    result = snakemake(workdir, "--cores", "2", "--configfile", str(SMOKE))
+    assert result.returncode == 0, result.stdout + result.stderr
+    return workdir / "results" / "smoke"
+
+
+@pytest.fixture(scope="session")
+def trained_2d(tmp_path_factory, make_run):
+    """A small 2d dataset and the model.pt of a VAE, an AE and a run that diverged on it."""
+    root = tmp_path_factory.mktemp("eval")
+    generate(root / "data", DatasetSpec("2d", 1000, 0.7, 100, (0.5, 0.5), 0), config_name="test")
+    data = load(root / "data")
+    vae = make_run(variant="2d", beta=1.0, gamma=0.0, seed=0)
+    paths = {}
+    for name, run in (
+        ("vae", vae),
+        ("ae", make_run(variant="2d", beta=None, gamma=None, seed=0)),
+        ("diverged", make_run(variant="2d", gamma=0.0, seed=0, learning_rate=1e12, epochs=4)),
+    ):
+        files = RunFiles.in_folder(root / name)
+        files.model.parent.mkdir()
+        train(run, data, files, config_name="test", progress=False)
+        paths[name] = files.model
+    return data, paths

@@ -11,9 +11,13 @@ import yaml
 from snakemake.utils import update_config
 
 from armvae.config import replace_families
+from armvae.dataset import load
+from armvae.layout import RunFiles
+from armvae.training import train
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
 
 def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
@@ -57,3 +61,22 @@ def merged_config(*overlays: Path) -> dict:
         update_config(config, overlay)
     replace_families(config, loaded)
     return config
+
+
+def run_in_process(data_dir, folder, run) -> dict:
+    """Train ``run`` on the dataset in ``data_dir`` into ``folder``: its summary."""
+    folder.mkdir(parents=True, exist_ok=True)
+    return train(
+        run, load(data_dir), RunFiles.in_folder(folder), config_name="test", progress=False
+    )
+
+
+SMOKE_CONFIG = merged_config(SMOKE)
+
+# evaluation settings small enough for a test
+EVALUATION_SETTINGS = {
+    **yaml.safe_load((ROOT / "config.yaml").read_text())["evaluation"],
+    "metric_samples": 300,
+    "dci_trees": 5,
+    "prior_samples": 50,
+}

@@ -1,4 +1,3 @@
-import json
 from pathlib import Path
 
 import numpy as np
@@ -105,51 +104,3 @@ def test_metadata_records_what_made_it(data3d):
         100,
     )
     assert meta["link_lengths"] == [0.5, 0.5] and meta["variant"] == "3d"
-
-
-def test_missing_file_is_named(tmp_path):
-    build(tmp_path)
-    (tmp_path / "data" / "test_factors.npy").unlink()
-    with pytest.raises(FileNotFoundError, match="test_factors.npy"):
-        load(tmp_path / "data")
-
-
-def test_truncated_file_is_named(tmp_path):
-    build(tmp_path)
-    path = tmp_path / "data" / "train.npy"
-    path.write_bytes(path.read_bytes()[:5000])
-    with pytest.raises(ValueError, match="train.npy"):
-        load(tmp_path / "data")
-
-
-def test_corrupt_metadata_is_named(tmp_path):
-    build(tmp_path)
-    (tmp_path / "data" / "meta.json").write_text("{not json")
-    with pytest.raises(ValueError, match="meta.json"):
-        load(tmp_path / "data")
-
-
-def test_metadata_from_another_run_is_caught(tmp_path):
-    build(tmp_path)
-    meta_path = tmp_path / "data" / "meta.json"
-    meta = json.loads(meta_path.read_text())
-    meta["n_train"] = 10
-    meta_path.write_text(json.dumps(meta))
-    with pytest.raises(ValueError, match="train.npy .* expects"):
-        load(tmp_path / "data")
-
-
-def test_interrupted_generation_leaves_nothing_behind(tmp_path, monkeypatch):
-    calls = []
-
-    def failing(factors, spec):
-        calls.append(1)
-        if len(calls) > 2:
-            raise KeyboardInterrupt
-        return real(factors, spec)
-
-    real = dataset.trajectory_channels
-    monkeypatch.setattr(dataset, "trajectory_channels", failing)
-    with pytest.raises(KeyboardInterrupt):
-        generate(tmp_path / "data", SPEC, config_name="test", chunk_size=100)
-    assert list((tmp_path / "data").iterdir()) == []

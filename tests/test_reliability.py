@@ -2,9 +2,11 @@
 that names the value or file, before expensive work starts, or the workflow recovers from it.
 The README's "Reliability" table lists every case and the test here that holds it."""
 
+import copy
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -16,24 +18,30 @@ import pytest
 import torch
 import yaml
 from helpers import (
+    EVALUATION_SETTINGS,
     ROOT,
+    SCHEMA,
     SMOKE,
+    SMOKE_CONFIG,
     assert_same_weights,
     merged_config,
     planned_jobs,
+    run_in_process,
     snakemake,
     snakemake_command,
 )
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
 
-from armvae import results, training
+from armvae import dataset, results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
-from armvae.dataset import DatasetSpec, generate, load
-from armvae.evaluation import aggregate
+from armvae.dataset import Dataset, DatasetSpec, generate, load
+from armvae.evaluation import aggregate, evaluate
 from armvae.layout import RunFiles
 from armvae.study import expand_runs
-from armvae.training import load_trained, train
+from armvae.training import load_trained, resume_identity, train
 
-SCHEMA = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+SCHEMA_DATA = yaml.safe_load(SCHEMA.read_text())
 
 
 @pytest.fixture
@@ -47,7 +55,70 @@ def overlay(tmp_path, text: str) -> str:
     return str(path)
 
 
-# --- values the schema cannot judge: non-finite numbers, fractions as counts, numbers as text ---
+# --- the schema: unknown keys, wrong types, sizes, duplicates ---
+
+
+@pytest.mark.parametrize(
+    "mutate, names",
+    [
+        (lambda c: c["dataset"].update(n_trajectories="many"), ["n_trajectories", "integer"]),
+        (lambda c: c["dataset"].update(n_trajectories=0), ["n_trajectories", "minimum"]),
+        (lambda c: c["dataset"].update(n_trajectories=-5), ["n_trajectories"]),
+        (lambda c: c["dataset"].update(link_lengths=[0.5, 0]), ["link_lengths"]),
+        (lambda c: c["training"].update(batch_size=0), ["batch_size"]),
+        (lambda c: c["training"].update(epochs=2.5), ["epochs"]),
+        (lambda c: c["dataset"].update(train_fraction=1.0), ["train_fraction"]),
+        (lambda c: c.update(variants=["2d", "4d"]), ["variants", "4d"]),
+        (
+            lambda c: c["families"]["beta-VAE"].update(beta=[1, "five"]),
+            ["beta-VAE", "beta", "five"],
+        ),
+        (lambda c: c["families"]["Decorr VAE"].update(gamma=[-1]), ["Decorr VAE", "gamma"]),
+        (lambda c: c["training"].update(learning_rat=0.1), ["learning_rat"]),
+        (lambda c: c.update(epochs=3), ["epochs"]),
+        (lambda c: c["dataset"].pop("seed"), ["seed"]),
+        (lambda c: c["training"].update(compile="yes"), ["compile", "boolean"]),
+        (lambda c: c["training"].update(seeds=[0, 0]), ["seeds", "non-unique"]),
+        (lambda c: c["families"]["beta-VAE"].update(beta=[5, 5]), ["beta-VAE", "non-unique"]),
+    ],
+    ids=[
+        "wrong-type",
+        "zero-size",
+        "negative-size",
+        "zero-length",
+        "zero-batch",
+        "float-epochs",
+        "fraction-1",
+        "unknown-variant",
+        "non-numeric-beta",
+        "negative-gamma",
+        "unknown-key",
+        "unknown-top-key",
+        "missing-key",
+        "non-boolean-compile",
+        "duplicate-seed",
+        "duplicate-beta",
+    ],
+)
+def test_bad_values_fail_naming_the_key(config, mutate, names):
+    mutate(config)
+    with pytest.raises(WorkflowError) as err:
+        validate(config, str(SCHEMA))
+    for name in names:
+        assert name in str(err.value)
+
+
+@pytest.mark.slow
+def test_snakefile_rejects_bad_config_before_any_job(tmp_path):
+    result = snakemake(
+        tmp_path, "-n", "--configfile", overlay(tmp_path, "dataset: {n_trajectories: -1}")
+    )
+    assert result.returncode != 0
+    assert "n_trajectories" in result.stdout + result.stderr
+    assert not (tmp_path / "results").exists()
+
+
+# --- what the schema cannot judge: NaN, infinity, counts as fractions, numbers as text, sizes ---
 
 
 @pytest.mark.parametrize(
@@ -72,13 +143,13 @@ def overlay(tmp_path, text: str) -> str:
 )  # fmt: skip
 def test_values_the_schema_lets_through_are_refused_by_key(smoke, change, key, says):
     change(smoke)
-    problems = value_problems(smoke, SCHEMA)
+    problems = value_problems(smoke, SCHEMA_DATA)
     assert len(problems) == 1 and problems[0].startswith(f"{key}: ") and says in problems[0]
 
 
 def test_every_shipped_scale_has_no_value_or_size_problem(smoke):
     for config in (merged_config(), smoke, merged_config(ROOT / "configs" / "paper.yaml")):
-        assert value_problems(config, SCHEMA) == [] and size_problems(config) == []
+        assert value_problems(config, SCHEMA_DATA) == [] and size_problems(config) == []
 
 
 @pytest.mark.parametrize(
@@ -115,7 +186,7 @@ def test_the_snakefile_refuses_them_before_any_job(tmp_path, text, says):
     assert not (tmp_path / "results").exists()
 
 
-# --- nearly equal hyper-parameters are distinct runs ---
+# --- the grid: nearly equal values, a scale file's families, targets outside the grid ---
 
 
 def test_nearly_equal_values_give_distinct_runs_and_folders(smoke):
@@ -123,9 +194,6 @@ def test_nearly_equal_values_give_distinct_runs_and_folders(smoke):
     runs = [r for r in expand_runs(smoke) if r.variant == "2d" and r.variational]
     assert [r.model for r in runs] == ["vae_beta0.1_gamma0", "vae_beta0.10000001_gamma0"]
     assert len({r.folder for r in runs}) == 2
-
-
-# --- a scale file names exactly the families it runs ---
 
 
 @pytest.mark.slow
@@ -144,7 +212,26 @@ def test_a_scale_file_without_families_keeps_them_all(tmp_path):
     assert jobs["train"] == len(expand_runs(merged_config()))
 
 
-# --- training: a checkpoint of another dataset, a second process, a full disk ---
+def test_a_run_outside_the_grid_is_refused_by_name(tmp_path):
+    result = snakemake(tmp_path, "-n", "results/runs/3d/vae_beta7_gamma0/seed0/model.pt")
+    assert result.returncode != 0
+    assert (
+        "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
+    )
+
+
+def test_a_selected_model_outside_the_grid_is_refused_by_name(tmp_path):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text("figures: {selected: [[1, 0], [7, 7]]}\n")
+    result = snakemake(tmp_path, "-n", "--configfile", str(extra))
+    assert result.returncode != 0
+    assert (
+        "figures.selected names models that are not in the grid: vae_beta7_gamma7"
+        in result.stdout + result.stderr
+    )
+
+
+# --- datasets: too large, files missing, truncated, damaged or from another run, interrupted ---
 
 
 @pytest.fixture(scope="module")
@@ -155,6 +242,130 @@ def two_datasets(tmp_path_factory):
         generate(root / f"seed{seed}", DatasetSpec("3d", 1000, 0.7, 100, (0.5, 0.5), seed),
                  config_name="test")  # fmt: skip
     return load(root / "seed0"), load(root / "seed1")
+
+
+def test_a_dataset_too_large_for_the_machine_is_refused_with_the_numbers(tmp_path):
+    spec = DatasetSpec("3d", 10**9, 0.7, 100, (0.5, 0.5), 0)
+    with pytest.raises(MemoryError, match=r"n_trajectories 1,000,000,000 needs .* GiB of disk"):
+        generate(tmp_path / "data", spec, config_name="test")
+    assert not (tmp_path / "data").exists()
+
+
+def copy_of(data: Dataset, tmp_path: Path) -> None:
+    """A copy of a generated dataset in ``tmp_path / "data"``, to damage."""
+    shutil.copytree(data.directory, tmp_path / "data")
+
+
+def test_missing_file_is_named(two_datasets, tmp_path):
+    copy_of(two_datasets[0], tmp_path)
+    (tmp_path / "data" / "test_factors.npy").unlink()
+    with pytest.raises(FileNotFoundError, match="test_factors.npy"):
+        load(tmp_path / "data")
+
+
+def test_truncated_file_is_named(two_datasets, tmp_path):
+    copy_of(two_datasets[0], tmp_path)
+    path = tmp_path / "data" / "train.npy"
+    path.write_bytes(path.read_bytes()[:5000])
+    with pytest.raises(ValueError, match="train.npy"):
+        load(tmp_path / "data")
+
+
+def test_corrupt_metadata_is_named(two_datasets, tmp_path):
+    copy_of(two_datasets[0], tmp_path)
+    (tmp_path / "data" / "meta.json").write_text("{not json")
+    with pytest.raises(ValueError, match="meta.json"):
+        load(tmp_path / "data")
+
+
+def test_metadata_from_another_run_is_caught(two_datasets, tmp_path):
+    copy_of(two_datasets[0], tmp_path)
+    meta_path = tmp_path / "data" / "meta.json"
+    meta = json.loads(meta_path.read_text())
+    meta["n_train"] = 10
+    meta_path.write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match="train.npy .* expects"):
+        load(tmp_path / "data")
+
+
+def test_interrupted_generation_leaves_nothing_behind(two_datasets, tmp_path, monkeypatch):
+    calls = []
+
+    def failing(factors, spec):
+        calls.append(1)
+        if len(calls) > 2:
+            raise KeyboardInterrupt
+        return real(factors, spec)
+
+    real = dataset.trajectory_channels
+    monkeypatch.setattr(dataset, "trajectory_channels", failing)
+    with pytest.raises(KeyboardInterrupt):
+        generate(tmp_path / "data", two_datasets[0].spec, config_name="test", chunk_size=100)
+    assert list((tmp_path / "data").iterdir()) == []
+
+
+# --- training: killed, a stale checkpoint, another dataset, a second process, a full disk, NaN ---
+
+
+TRAIN_SCRIPT = """
+import json, sys
+from armvae.dataset import load
+from armvae.layout import RunFiles
+from armvae.study import Run
+from armvae.training import train
+data_dir, folder, params = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+train(Run.from_params(params), load(data_dir), RunFiles.in_folder(folder), config_name="test",
+      progress=False)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "compile, precision",
+    [(False, "fp32"), (True, "fp32"), (False, "bf16")],
+    ids=["eager", "compiled", "eager-bf16"],
+)
+def test_killed_job_resumes_and_ends_with_the_same_weights(
+    data_dir, tmp_path, make_run, compile, precision
+):
+    run = make_run(epochs=6, compile=compile, precision=precision)
+    run_in_process(data_dir, tmp_path / "uninterrupted", run)
+
+    folder = tmp_path / "killed"
+    folder.mkdir()
+    cmd = [sys.executable, "-c", TRAIN_SCRIPT, str(data_dir), str(folder), json.dumps(run.params())]
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    proc = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    deadline = time.monotonic() + 120
+    while not (folder / "resume.pt").exists():  # the first epoch checkpoint
+        assert proc.poll() is None and time.monotonic() < deadline, "training ended before the kill"
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
+    done = torch.load(folder / "resume.pt", weights_only=False)["epoch"]
+    assert 1 <= done < run.epochs
+
+    restarted = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    assert restarted.returncode == 0, restarted.stderr
+    assert f"after epoch {done}" in restarted.stdout
+    assert_same_weights(tmp_path / "uninterrupted" / "model.pt", folder / "model.pt")
+    history = pd.read_csv(folder / "history.csv")
+    assert list(history["epoch"]) == list(range(1, 7))
+    assert not (folder / "resume.pt").exists()
+
+
+def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path, make_run):
+    (tmp_path / "b").mkdir()
+    other = make_run(beta=9.0)
+    identity = resume_identity(other, load(data_dir))
+    torch.save({"identity": identity, "epoch": 1}, tmp_path / "b" / "resume.pt")
+    summary = run_in_process(data_dir, tmp_path / "b", make_run(epochs=1))
+    assert summary["epochs_completed"] == 1
+    run_in_process(data_dir, tmp_path / "c", make_run(epochs=1))
+    assert_same_weights(tmp_path / "b" / "model.pt", tmp_path / "c" / "model.pt")
 
 
 def interrupted_after_first_epoch(run, data, files, monkeypatch):
@@ -236,14 +447,50 @@ def test_a_full_disk_while_saving_names_the_file_and_the_free_space(
     assert list(files.model.parent.iterdir()) == []  # nothing half-written left
 
 
-def test_a_dataset_too_large_for_the_machine_is_refused_with_the_numbers(tmp_path):
-    spec = DatasetSpec("3d", 10**9, 0.7, 100, (0.5, 0.5), 0)
-    with pytest.raises(MemoryError, match=r"n_trajectories 1,000,000,000 needs .* GiB of disk"):
-        generate(tmp_path / "data", spec, config_name="test")
-    assert not (tmp_path / "data").exists()
+def test_divergence_stops_the_run_cleanly(data_dir, tmp_path, make_run):
+    summary = run_in_process(data_dir, tmp_path, make_run(epochs=5, learning_rate=1e12))
+    assert summary["status"] == "diverged" and 1 <= summary["diverged_epoch"] <= 5
+    assert summary["epochs_completed"] == summary["diverged_epoch"] - 1
+    assert len(pd.read_csv(tmp_path / "history.csv")) == summary["epochs_completed"]
+    assert load_trained(tmp_path / "model.pt").status == "diverged"
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "diverged"
 
 
-# --- results when the grid is small or every run diverged ---
+# --- evaluation and results: damaged or diverged runs, a small grid, a failing figure ---
+
+
+def test_diverged_run_gets_a_file_that_says_so(trained_2d):
+    data, paths = trained_2d
+    result = evaluate(paths["diverged"], data, EVALUATION_SETTINGS, ["VAE"])
+    assert result["status"] == "diverged" and result["diverged_epoch"] >= 1
+    assert "mean_corr" not in result
+
+
+def test_corrupt_checkpoint_is_named(trained_2d, tmp_path):
+    data, paths = trained_2d
+    broken = tmp_path / "model.pt"
+    broken.write_bytes(paths["vae"].read_bytes()[:1000])
+    with pytest.raises(ValueError, match="model.pt is not a readable model checkpoint"):
+        evaluate(broken, data, EVALUATION_SETTINGS, ["VAE"])
+
+
+def test_a_damaged_metrics_file_is_named_when_gathering(tmp_path):
+    good, bad = tmp_path / "good.json", tmp_path / "bad.json"
+    good.write_text(json.dumps(metrics_row("ae")))
+    bad.write_text('{"config": "planted", "vari')
+    with pytest.raises(ValueError, match=f"{bad} is not valid JSON"):
+        aggregate([good, bad])
+    (tmp_path / "metrics.json").write_text("[{")
+    with pytest.raises(ValueError, match="metrics.json is not valid JSON"):
+        results.load_runs(tmp_path / "metrics.json")
+
+
+def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):
+    broken = tmp_path / "model.pt"
+    broken.write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match=r"--forcerun .*model\.pt`, with the --configfile"):
+        load_trained(broken)
+
 
 FAMILIES = {"ae": ["AE"], "vae_beta1_gamma0": ["VAE", "beta-VAE", "Decorr VAE"],
             "vae_beta5_gamma0": ["beta-VAE"], "vae_beta5_gamma1": ["beta-Decorr VAE"]}  # fmt: skip
@@ -324,28 +571,7 @@ def test_table1_is_a_job_of_its_own_that_no_figure_can_fail(tmp_path):
     assert jobs["results_table"] == 1 and "results_notebook" not in jobs
 
 
-# --- damaged files are named ---
-
-
-def test_a_damaged_metrics_file_is_named_when_gathering(tmp_path):
-    good, bad = tmp_path / "good.json", tmp_path / "bad.json"
-    good.write_text(json.dumps(metrics_row("ae")))
-    bad.write_text('{"config": "planted", "vari')
-    with pytest.raises(ValueError, match=f"{bad} is not valid JSON"):
-        aggregate([good, bad])
-    (tmp_path / "metrics.json").write_text("[{")
-    with pytest.raises(ValueError, match="metrics.json is not valid JSON"):
-        results.load_runs(tmp_path / "metrics.json")
-
-
-def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):
-    broken = tmp_path / "model.pt"
-    broken.write_bytes(b"not a checkpoint")
-    with pytest.raises(ValueError, match=r"--forcerun .*model\.pt`, with the --configfile"):
-        load_trained(broken)
-
-
-# --- the snakemake process itself killed ---
+# --- the workflow: Snakemake stopped, its lock, a read-only folder, incremental reruns ---
 
 
 @pytest.mark.slow
@@ -387,3 +613,86 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
     history = pd.read_csv(folder / "history.csv")
     assert list(history["epoch"]) == list(range(1, 31))
     assert not (folder / "resume.pt").exists() and not (folder / "train.lock").exists()
+
+
+def test_a_second_snakemake_on_the_same_folder_is_refused_naming_the_unlock(tmp_path):
+    longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
+    cmd, env = snakemake_command(tmp_path, "--cores", "1", "--configfile", str(SMOKE), longer)
+    first = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             start_new_session=True)  # fmt: skip
+    try:
+        deadline = time.monotonic() + 120
+        while not list((tmp_path / ".snakemake" / "locks").glob("*")):
+            assert first.poll() is None and time.monotonic() < deadline, "no lock was taken"
+            time.sleep(0.1)
+        os.killpg(first.pid, signal.SIGSTOP)  # holds its lock for as long as the test needs
+        second = snakemake(tmp_path, "--cores", "1", "--configfile", str(SMOKE), longer)
+    finally:
+        os.killpg(first.pid, signal.SIGKILL)
+        first.wait()
+    assert second.returncode != 0
+    said = second.stdout + second.stderr
+    assert "LockException" in said and str(tmp_path) in said and "--unlock" in said
+
+
+def unprivileged() -> list[str]:
+    """A command prefix under which root, too, obeys file permissions, as any other user does."""
+    if os.geteuid() != 0:
+        return []
+    capabilities = "-dac_override,-dac_read_search,-fowner"
+    return ["setpriv", "--bounding-set", capabilities, "--inh-caps", capabilities]
+
+
+def test_a_read_only_results_folder_is_named_and_left_as_it_was(tmp_path):
+    results_dir = tmp_path / "results" / "smoke"
+    results_dir.mkdir(parents=True)
+    results_dir.chmod(0o555)
+    cmd, env = snakemake_command(tmp_path, "--cores", "1", "--configfile", str(SMOKE))
+    result = subprocess.run(unprivileged() + cmd, env=env, capture_output=True, text=True)
+    assert result.returncode != 0
+    said = result.stdout + result.stderr
+    assert "Failed to create output directory results/smoke/" in said
+    assert "Permission denied: 'results/smoke/" in said
+    assert list(results_dir.iterdir()) == []
+
+
+def with_beta_vae_20(families: dict) -> dict:
+    grown = copy.deepcopy(families)
+    grown["beta-VAE"]["beta"].append(20)
+    return grown
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "extension, new_runs",
+    [
+        # one more beta value: a run per variant (a scale file's families replace the others,
+        # so it names them all)
+        (
+            f"families: {json.dumps(with_beta_vae_20(SMOKE_CONFIG['families']))}",
+            len(SMOKE_CONFIG["variants"]),
+        ),
+        ("training: {seeds: [0, 1]}", len(expand_runs(SMOKE_CONFIG))),  # a second seed of every run
+    ],
+    ids=["beta-value", "seed"],
+)
+def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text(extension + "\n")
+    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
+    assert planned_jobs(result) == {
+        "train": new_runs,
+        "evaluate": new_runs,
+        "aggregate": 1,
+        "results_table": len(SMOKE_CONFIG["variants"]),
+        "results_notebook": len(SMOKE_CONFIG["variants"]),
+        "all": 1,
+    }
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_completed_run_has_nothing_left_to_do(smoke_run):
+    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE))
+    assert result.returncode == 0 and "Nothing to be done" in result.stdout + result.stderr

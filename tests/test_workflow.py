@@ -1,17 +1,14 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
-import copy
 import json
-from pathlib import Path
 
 import pandas as pd
 import pytest
-from helpers import SMOKE, merged_config, planned_jobs, snakemake
+from helpers import SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 
 from armvae.study import expand_runs, model_name
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
-SMOKE_CONFIG = merged_config(SMOKE)
 VARIANTS = SMOKE_CONFIG["variants"]
 SMOKE_RUNS = expand_runs(SMOKE_CONFIG)  # run -> its families
 SELECTED = [model_name(float(b), float(g)) for b, g in SMOKE_CONFIG["figures"]["selected"]]
@@ -36,33 +33,6 @@ def test_one_run_is_trained_alone_when_targeted(tmp_path):
         snakemake(tmp_path, "-n", "results/runs/3d/vae_beta5_gamma0/seed0/model.pt")
     )
     assert jobs == {"dataset": 1, "train": 1}
-
-
-def test_a_run_outside_the_grid_is_refused_by_name(tmp_path):
-    result = snakemake(tmp_path, "-n", "results/runs/3d/vae_beta7_gamma0/seed0/model.pt")
-    assert result.returncode != 0
-    assert (
-        "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
-    )
-
-
-def test_a_selected_model_outside_the_grid_is_refused_by_name(tmp_path):
-    extra = tmp_path / "extra.yaml"
-    extra.write_text("figures: {selected: [[1, 0], [7, 7]]}\n")
-    result = snakemake(tmp_path, "-n", "--configfile", str(extra))
-    assert result.returncode != 0
-    assert (
-        "figures.selected names models that are not in the grid: vae_beta7_gamma7"
-        in result.stdout + result.stderr
-    )
-
-
-@pytest.fixture(scope="module")
-def smoke_run(tmp_path_factory) -> Path:
-    workdir = tmp_path_factory.mktemp("smoke")
-    result = snakemake(workdir, "--cores", "2", "--configfile", str(SMOKE))
-    assert result.returncode == 0, result.stdout + result.stderr
-    return workdir / "results" / "smoke"
 
 
 @pytest.mark.workflow
@@ -192,42 +162,3 @@ def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
             (smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json").read_text()
         )
         assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15
-
-
-def with_beta_vae_20(families: dict) -> dict:
-    grown = copy.deepcopy(families)
-    grown["beta-VAE"]["beta"].append(20)
-    return grown
-
-
-@pytest.mark.workflow
-@pytest.mark.slow
-@pytest.mark.parametrize(
-    "extension, new_runs",
-    [
-        # one more beta value: a run per variant (a scale file's families replace the others,
-        # so it names them all)
-        (f"families: {json.dumps(with_beta_vae_20(SMOKE_CONFIG['families']))}", len(VARIANTS)),
-        ("training: {seeds: [0, 1]}", len(SMOKE_RUNS)),  # a second seed of every run
-    ],
-    ids=["beta-value", "seed"],
-)
-def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
-    extra = tmp_path / "extra.yaml"
-    extra.write_text(extension + "\n")
-    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
-    assert planned_jobs(result) == {
-        "train": new_runs,
-        "evaluate": new_runs,
-        "aggregate": 1,
-        "results_table": len(VARIANTS),
-        "results_notebook": len(VARIANTS),
-        "all": 1,
-    }
-
-
-@pytest.mark.workflow
-@pytest.mark.slow
-def test_completed_run_has_nothing_left_to_do(smoke_run):
-    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE))
-    assert result.returncode == 0 and "Nothing to be done" in result.stdout + result.stderr
