@@ -24,7 +24,7 @@ training:
   seeds: [0]                 # several seeds per configuration: [0, 1, 2]
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
   compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
-  precision: fp32            # auto: bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast
+  precision: auto            # bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast, else fp32
 
 # docs/method.md §5: each family is the product of its beta and gamma lists; a (beta, gamma) pair
 # that several families share is trained once. The AE baseline is always trained besides.

@@ -6,8 +6,9 @@ import numpy as np
 import pandas as pd
 from helpers import EVALUATION_SETTINGS
 
-from armvae.evaluation import aggregate, evaluate, scalar_table
+from armvae.evaluation import aggregate, evaluate
 from armvae.files import write_json
+from armvae.table import scalar_table
 
 
 def test_completed_run_gets_every_metric(trained_2d):

@@ -8,10 +8,9 @@ in the config (``evaluation``).
 import math
 
 import numpy as np
-import pandas as pd
 import torch
 
-from . import metrics, table
+from . import metrics
 from .dataset import Dataset, spatial_channels
 from .files import read_json
 from .models import decov, kl_standard_normal
@@ -136,8 +135,3 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
 def aggregate(paths) -> list[dict]:
     """Every run's metrics in one list, in the order of ``paths``."""
     return [read_json(path) for path in paths]
-
-
-def scalar_table(results: list[dict]) -> pd.DataFrame:
-    """One row per run: its identity and every scalar metric (armvae.table's schema)."""
-    return table.scalars(table.runs_frame(results))

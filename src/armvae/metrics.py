@@ -63,13 +63,15 @@ def mig(factors: np.ndarray, codes: np.ndarray, bins: int = 20) -> float:
     """Mutual information gap: per factor, the gap between the two latents that inform it most,
     over the factor's entropy; averaged over factors (both sides histogram-binned)."""
     f, z = discretize(factors, bins), discretize(codes, bins)
-    mi = np.array(
-        [
-            [mutual_info_score(f[:, k], z[:, j]) for j in range(z.shape[1])]
-            for k in range(f.shape[1])
-        ]
-    )
-    entropy = np.array([mutual_info_score(f[:, k], f[:, k]) for k in range(f.shape[1])])
+
+    def information(a: np.ndarray, b: np.ndarray) -> float:
+        # scikit-learn's mutual information of the bins' contingency table, counted here with
+        # one bincount (its own label checks cost 30 times the computation)
+        table = np.bincount(a * bins + b, minlength=bins * bins).reshape(bins, bins)
+        return mutual_info_score(None, None, contingency=table)
+
+    mi = np.array([[information(fk, zj) for zj in z.T] for fk in f.T])
+    entropy = np.array([information(fk, fk) for fk in f.T])
     top = np.sort(mi, axis=1)[:, ::-1]
     return float(np.mean((top[:, 0] - top[:, 1]) / entropy))
 

@@ -11,7 +11,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import seaborn as sns
 from cycler import cycler
-from matplotlib.ticker import NullFormatter
+from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator, NullFormatter
 
 from .dataset import spatial_channels
 from .files import replacing
@@ -40,11 +41,13 @@ def styled(draw):
 
 @styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
 def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
-    """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed."""
+    """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed;
+    cropped to what is drawn, except a panel grid, which has its margins (and would take long)."""
     paths = [Path(f"{stem}.{fmt}") for fmt in formats]
+    crop = None if fig.get_gid() == PANEL_GRID else "tight"
     for path, fmt in zip(paths, formats, strict=True):
         with replacing(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
+            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches=crop)
     return paths
 
 
@@ -63,39 +66,107 @@ def message(lines):
     return fig
 
 
-def draw_path(ax, path: np.ndarray, size: float = 4.0) -> None:
-    """Scatter an end-effector path (T, 2 or 3): start point green, end point red."""
-    ax.scatter(*path[1:-1].T, s=size, color=PATH, linewidths=0)
-    ax.scatter(*path[0], s=6 * size, color=START, zorder=3, label="start")
-    ax.scatter(*path[-1], s=6 * size, color=END, zorder=3, label="end")
+def draw_path(ax, path: np.ndarray, size: float = 2.0) -> None:
+    """An end-effector path (T, 2 or 3) as points: start green, end red (markers, not a scatter
+    collection: as clear, and far cheaper to draw in many panels)."""
+    ax.plot(*path[1:-1].T, ".", markersize=size, color=PATH, markeredgewidth=0)
+    ax.plot(*path[:1].T, "o", markersize=1.6 * size, color=START, label="start")
+    ax.plot(*path[-1:].T, "o", markersize=1.6 * size, color=END, label="end")
+
+
+# The panel grids of figures 1 and 5, in inches: laid out by hand because a layout engine or a
+# tight bounding box measures every tick label of every panel, tens of seconds for 60 panels
+CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.35, 0.2, 0.38, 1.15, 0.15, 0.45, 0.45
+PANEL_GRID = "armvae-panel-grid"  # the gid that marks such a figure
+
+
+def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
+    """A figure of blocks, each (title, rows, dims): a title line over a rows x cols grid of
+    square panels, 3D where dims is 3. Returns the figure and one (rows, cols) axes array per
+    block."""
+    heights = [TITLE + rows * (CELL + ROW_GAP) + BOTTOM for _, rows, _ in blocks]
+    width, height = LEFT + cols * CELL + (cols - 1) * COL_GAP + RIGHT, sum(heights)
+    fig = plt.figure(figsize=(width, height))
+    fig.set_gid(PANEL_GRID)
+    grids, top = [], height
+    for (title, rows, dims), block_height in zip(blocks, heights, strict=True):
+        fig.text(0.5, (top - TITLE / 2) / height, title, ha="center", va="center", fontsize=9)
+        grid = fig.add_gridspec(
+            rows, cols, left=LEFT / width, right=1 - RIGHT / width, top=(top - TITLE) / height,
+            bottom=(top - block_height + BOTTOM) / height, wspace=COL_GAP / CELL,
+            hspace=ROW_GAP / CELL,
+        )  # fmt: skip
+        projection = "3d" if dims == 3 else None
+        grids.append(np.array([[fig.add_subplot(grid[r, c], projection=projection)
+                                for c in range(cols)] for r in range(rows)]))  # fmt: skip
+        top -= block_height
+    handles = [Line2D([], [], marker="o", linestyle="", color=c, label=n)
+               for n, c in (("start", START), ("end", END))]  # fmt: skip
+    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0, 1 - TITLE / height),
+               fontsize=7, frameon=False)  # fmt: skip
+    return fig, grids
+
+
+def common_limits(paths) -> tuple[float, float]:
+    """One (low, high) range that holds every path on every axis, with a small margin."""
+    paths = list(paths)
+    lo, hi = min(p.min() for p in paths), max(p.max() for p in paths)
+    margin = 0.05 * (hi - lo) or 0.05
+    return lo - margin, hi + margin
+
+
+def path_panel(ax, path: np.ndarray, limits: tuple[float, float], first_column: bool,
+               last_row: bool) -> None:  # fmt: skip
+    """One panel of a grid: ``path`` in metres on equal axes ``limits``, three ticks per axis,
+    tick labels and axis names on the grid's outer panels only."""
+    draw_path(ax, path)
+    for name in "xyz"[: path.shape[-1]]:
+        getattr(ax, f"set_{name}lim")(limits)
+        getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
+    ax.tick_params(labelsize=5, pad=0)
+    if path.shape[-1] == 3:
+        ax.set_box_aspect((1, 1, 1))
+        if first_column:
+            ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
+            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+                axis.label.set_size(5)
+                axis.labelpad = -6
+        else:
+            ax.set(xticklabels=[], yticklabels=[], zticklabels=[])
+        return
+    ax.set_aspect("equal")
+    ax.tick_params(labelleft=first_column, labelbottom=last_row)
+    if first_column:
+        ax.set_ylabel("y [m]", fontsize=6, labelpad=1)
+    if last_row:
+        ax.set_xlabel("x [m]", fontsize=6, labelpad=1)
+
+
+def row_label(ax, text: str) -> None:
+    """A row's label, left of its first panel."""
+    ax.annotate(text, xy=(0, 0.5), xycoords="axes fraction", xytext=(-32, 0),
+                textcoords="offset points", ha="right", va="center", fontsize=7)  # fmt: skip
 
 
 @styled
 def trajectory_examples(splits: dict, channels, examples: int, seed: int):
-    """Figure 1: ``examples`` random trajectories of each split (a row each), one panel each."""
+    """Figure 1: ``examples`` random trajectories of each split (a row each), one panel each, on
+    one scale."""
     rng = np.random.default_rng(seed)
     spatial = spatial_channels(channels)
-    projection = "3d" if len(spatial) == 3 else None
-    fig, axes = plt.subplots(
-        len(splits),
-        examples,
-        figsize=(2.0 * examples, 2.3 * len(splits)),
-        subplot_kw={"projection": projection},
-        squeeze=False,
-        layout="constrained",
-    )
-    for row, (split, data) in zip(axes, splits.items(), strict=True):
-        for ax, index in zip(
-            row, np.sort(rng.choice(len(data), examples, replace=False)), strict=True
-        ):
-            draw_path(ax, np.asarray(data[index])[:, spatial])
-            ax.set_title(f"{split} #{index}", fontsize=7)
-            ax.tick_params(labelsize=5)
-    axes[0, 0].legend(fontsize=6, loc="best")
-    fig.suptitle(
-        f"{examples} random trajectories per split, "
-        f"path of ({', '.join(channels[i] for i in spatial)})"
-    )
+    names = ", ".join(channels[i] for i in spatial)
+    title = f"{examples} random trajectories per split: the end-effector path ({names})"
+    fig, (axes,) = panel_grids([(title, len(splits), len(spatial))], examples)
+    chosen = {split: np.sort(rng.choice(len(data), examples, replace=False))
+              for split, data in splits.items()}  # fmt: skip
+    paths = {split: [np.asarray(data[i])[:, spatial] for i in chosen[split]]
+             for split, data in splits.items()}  # fmt: skip
+    limits = common_limits(p for split_paths in paths.values() for p in split_paths)
+    for r, (row, split) in enumerate(zip(axes, splits, strict=True)):
+        for c, (ax, index, path) in enumerate(zip(row, chosen[split], paths[split], strict=True)):
+            path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
+            ax.set_title(f"#{index}", fontsize=6, pad=2)
+        row_label(row[0], split)
     return fig
 
 
@@ -241,45 +312,21 @@ def sweep_scatter(sweeps: dict, title: str = ""):
 @styled
 def traversals(blocks: dict, values):
     """Figure 5: one block per variant; in it a row per latent with its decoded end-effector paths
-    at each value (left to right), start green and end red.
+    at each value (left to right), start green and end red, all on one scale per block.
 
     ``blocks[title] = (paths, scores)`` with ``paths[latent]`` (V, T, C) in metres and
     ``scores[latent]`` that latent's traversal score.
     """
-    rows = sum(len(paths) for paths, _ in blocks.values())
-    fig = plt.figure(
-        figsize=(1.7 * len(values), 1.9 * rows + 0.4 * len(blocks)), layout="constrained"
-    )
-    subfigs = np.atleast_1d(
-        fig.subfigures(len(blocks), 1, height_ratios=[len(p) for p, _ in blocks.values()])
-    )
-    for subfig, (title, (paths, scores)) in zip(subfigs, blocks.items(), strict=True):
-        dims = next(iter(paths.values())).shape[-1]
-        axes = subfig.subplots(
-            len(paths),
-            len(values),
-            squeeze=False,
-            subplot_kw={"projection": "3d" if dims == 3 else None},
-        )
-        lo = min(p.min() for p in paths.values())
-        hi = max(p.max() for p in paths.values())
-        for row, (latent, latent_paths) in zip(axes, paths.items(), strict=True):
-            for ax, value, path in zip(row, values, latent_paths, strict=True):
-                draw_path(ax, path, size=2.0)
-                ax.set(xlim=(lo, hi), ylim=(lo, hi), **({"zlim": (lo, hi)} if dims == 3 else {}))
-                ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6)
-                ax.tick_params(labelsize=4)
-            row[0].annotate(
-                f"latent {latent + 1}\ns = {scores[latent]:.3f}",
-                xy=(0, 0.5),
-                xycoords="axes fraction",
-                xytext=(-30, 0),
-                textcoords="offset points",
-                ha="right",
-                va="center",
-                fontsize=7,
-            )
-        subfig.suptitle(title, fontsize=9)
+    layout = [(title, len(paths), next(iter(paths.values())).shape[-1])
+              for title, (paths, _) in blocks.items()]  # fmt: skip
+    fig, grids = panel_grids(layout, len(values))
+    for axes, (paths, scores) in zip(grids, blocks.values(), strict=True):
+        limits = common_limits(p for latent_paths in paths.values() for p in latent_paths)
+        for r, (row, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
+            for c, (ax, value, path) in enumerate(zip(row, values, latent_paths, strict=True)):
+                path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
+                ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6, pad=2)
+            row_label(row[0], f"latent {latent + 1}\ns = {scores[latent]:.3f}")
     return fig
 
 

@@ -35,6 +35,11 @@ def scalars(frame: pd.DataFrame) -> pd.DataFrame:
     return frame.drop(columns=[c for c in PER_LATENT if c in frame.columns])
 
 
+def scalar_table(rows: list[dict]) -> pd.DataFrame:
+    """One row per run: its identity and every scalar metric (metrics.csv)."""
+    return scalars(runs_frame(rows))
+
+
 def metric_columns(frame: pd.DataFrame) -> list[str]:
     """The scalar metrics of a frame, in its column order."""
     return [c for c in frame.columns if c not in IDENTITY and c not in PER_LATENT]

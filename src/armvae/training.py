@@ -7,6 +7,7 @@ uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged
 """
 
 import contextlib
+import csv
 import fcntl
 import math
 import os
@@ -15,7 +16,6 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import torch
 from tqdm import tqdm
 
@@ -377,7 +377,10 @@ def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dic
     columns = ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds"]
     with replacing(files.model) as model_tmp, replacing(files.history) as history_tmp:
         save_checkpoint(checkpoint, model_tmp)
-        pd.DataFrame(history, columns=columns).to_csv(history_tmp, index=False)
+        with open(history_tmp, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
+            writer.writeheader()
+            writer.writerows(history)
         write_json(summary, files.summary)
 
 
