@@ -1,6 +1,6 @@
 # Default scale: the full grid on both variants, sized so that `snakemake --cores 2` finishes the
-# whole study on a 2-core laptop in about 20 minutes. The other scales (configs/paper.yaml,
-# configs/smoke.yaml) override only what differs: `snakemake --cores 2 --configfile configs/paper.yaml`.
+# whole study in about 11 minutes on a 2-core machine with fast bf16 (18 in fp32). The other scales
+# (configs/paper.yaml, configs/smoke.yaml) override only what differs: `snakemake --cores 2 --configfile configs/paper.yaml`.
 # Every key is documented in workflow/schemas/config.schema.yaml, which the Snakefile validates.
 name: default
 results: results
