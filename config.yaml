@@ -38,6 +38,7 @@ evaluation:                  # docs/method.md §6, on each variant's test split
   seed: 0                    # subsamples, prior draws
   metric_samples: 3000       # subsample for MIG and DCI, whose cost grows faster than linearly
   mig_bins: 20               # histogram bins per factor and latent for MIG
+  active_threshold: 0.01     # a latent is active where Var_x(mu) exceeds this (active_units)
   dci_trees: 10              # extra-trees regressor per factor for DCI
   prior_samples: 1000        # z ~ N(0, I) decodings for the kinematic error of the prior
   traversal_values: 10       # latent traversals (figure 5): values in [-range, range]

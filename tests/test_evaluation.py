@@ -27,6 +27,7 @@ def test_completed_run_gets_every_metric(trained_2d):
         "kl_aggregate",
         "decorrelation",
         "mean_corr",
+        "mean_corr_active",
         "mean_corr_max",
         "mig",
         "sap",
@@ -42,6 +43,8 @@ def test_completed_run_gets_every_metric(trained_2d):
     assert np.array(result["corr_matrix"]).shape == (15, 15)
     assert len(result["traversal_scores"]) == 15
     assert 0 <= result["mean_corr"] <= result["mean_corr_max"] <= 1
+    assert 0 <= result["mean_corr_active"] <= result["mean_corr"]
+    assert result["active_units"] == len(result["active_latents"]) <= 15
     json.dumps(result, allow_nan=False)  # strict JSON: no NaN or infinity
 
 

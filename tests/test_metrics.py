@@ -54,6 +54,35 @@ def test_mixed_codes_score_between(planted, rng):
     assert 0.1 < value < 0.9
 
 
+def test_active_units_count_the_latents_the_encoder_varies(planted, rng):
+    """Five latents carry factors at full scale; five are the other factors shrunk a hundredfold
+    (|r| = 1, yet nearly constant: collapsed); five are constant."""
+    codes = np.concatenate(
+        [planted.identity[:, :5], 0.01 * planted.identity[:, 5:10], np.ones((N, 5))], axis=1
+    )
+    active = metrics.active_latents(codes, threshold=0.01)
+    assert active.tolist() == [True] * 5 + [False] * 10
+    corr = metrics.abs_correlation(planted.factors, codes)
+    # Pearson ignores scale: the shrunk latents score as well as the full ones
+    assert metrics.mean_corr(corr) == pytest.approx(10 / 15)
+    assert metrics.mean_corr_active(corr, active) == pytest.approx(5 / 15)
+
+
+def test_every_latent_of_identity_codes_is_active_and_counts(planted):
+    corr = metrics.abs_correlation(planted.factors, planted.identity)
+    active = metrics.active_latents(planted.identity)
+    assert active.all()
+    assert metrics.mean_corr_active(corr, active) == pytest.approx(metrics.mean_corr(corr))
+
+
+def test_channel_mae_holds_its_digits_over_many_trajectories():
+    """A constant error of 0.04 on 100,000 trajectories: a float32 mean over the two strided axes
+    reads 0.0383; accumulated in float64 it is 0.04."""
+    truth = np.zeros((100_000, 100, 2), dtype=np.float32)
+    error = metrics.channel_mae(truth + np.float32(0.04), truth)
+    np.testing.assert_allclose(error, 0.04, rtol=1e-6)
+
+
 def test_constant_latent_correlates_with_nothing(planted):
     codes = planted.identity.copy()
     codes[:, 0] = 1.0

@@ -518,7 +518,10 @@ def metrics_row(model: str, completed: bool = True) -> dict:
                 "kl_latent": None if beta is None else 9.0,
                 "decorrelation": 0.1,
                 "mean_corr": 0.3,
+                "mean_corr_active": 0.3,
+                "active_units": 15,
                 "corr_matrix": [[0.3] * 15] * 15,
+                "active_latents": list(range(15)),
                 "traversal_scores": [0.1] * 15,
             }
         )

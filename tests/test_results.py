@@ -35,6 +35,9 @@ def run(beta, gamma, seed, mean_corr, kl, mae, status="completed"):
         row.update(
             {
                 "mean_corr": mean_corr,
+                # a model that collapsed (beta 5 here) keeps 5 of its 15 latents
+                "mean_corr_active": mean_corr / 3 if beta == 5.0 else mean_corr,
+                "active_units": 5 if beta == 5.0 else 15,
                 "kl_latent": kl,
                 "recon_mae": mae,
                 "mig": 0.1,
@@ -78,8 +81,21 @@ def test_table1_rows_and_columns(runs):
         "recon_mae_std",
         "kl_latent",
         "mean_corr",
+        "mean_corr_active",
+        "active_units",
         "seeds",
     } <= set(t1.columns)
+
+
+def test_table1_shows_the_active_units_beside_the_mean_correlation(runs):
+    t1 = results.table1(runs, "3d").set_index(["selection", "model"])
+    collapsed = t1.loc[("best mean corr.", "beta-VAE")]  # beta 5, two seeds
+    assert collapsed["active_units"] == 5 and collapsed["mean_corr_active"] == pytest.approx(
+        0.55 / 3
+    )
+    assert t1.loc[("baseline", "AE"), "active_units"] == 15
+    md = results.to_markdown(t1.reset_index())
+    assert "| Mean corr. (active) | Active units |" in md and "| 5 ± 0 |" in md
 
 
 def test_selection_uses_the_mean_over_seeds_and_skips_diverged_runs(runs):

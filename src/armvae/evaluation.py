@@ -85,8 +85,9 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     mu, logvar = encode(model, x)
     reconstruction = decode(model, mu, data)
     rng = np.random.default_rng(settings["seed"])
-    physical_error = np.abs(reconstruction - np.asarray(data.test)).mean(axis=(0, 1))
+    physical_error = metrics.channel_mae(reconstruction, np.asarray(data.test))
     corr = metrics.abs_correlation(data.test_factors, mu)
+    active = metrics.active_latents(mu, settings["active_threshold"])
 
     pick = subsample(len(mu), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
@@ -98,7 +99,9 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     result.update(
         {
             "recon_mae": float(
-                np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean()
+                np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean(
+                    dtype=np.float64
+                )
             ),
             **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error, strict=True)},
             "kl_latent": None
@@ -107,6 +110,8 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
             "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
             "decorrelation": float(decov(torch.from_numpy(mu))),
             "mean_corr": metrics.mean_corr(corr),
+            "mean_corr_active": metrics.mean_corr_active(corr, active),
+            "active_units": int(active.sum()),
             "mean_corr_max": metrics.mean_corr_max(corr),
             "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
             "sap": metrics.sap(factors, mu),
@@ -123,6 +128,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
             ),
             "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
             "corr_matrix": corr.tolist(),
+            "active_latents": [int(i) for i in np.flatnonzero(active)],
             "traversal_scores": [
                 metrics.traversal_score(traversal_paths(model, data, i, values))
                 for i in range(mu.shape[1])

@@ -45,6 +45,25 @@ def mean_corr(corr: np.ndarray) -> float:
     return float(corr[rows, cols].mean())
 
 
+def active_latents(codes: np.ndarray, threshold: float = 0.01) -> np.ndarray:
+    """Which latents are active: their variance over the data, Var_x(mu), exceeds ``threshold``
+    (the active-unit criterion of Burda et al. 2016). A latent the encoder leaves almost constant
+    carries nothing the decoder can use, whatever its correlation with a factor."""
+    return np.asarray(codes, dtype=np.float64).var(axis=0) > threshold
+
+
+def mean_corr_active(corr: np.ndarray, active: np.ndarray) -> float:
+    """``mean_corr`` with the inactive latents' correlations counted as 0: a model cannot score
+    with latents it does not use."""
+    return mean_corr(np.where(active[np.newaxis, :], corr, 0.0))
+
+
+def channel_mae(trajectories: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    """Mean absolute error per channel of (n, T, D) trajectories, accumulated in float64 (a
+    float32 mean over two strided axes loses several per cent at 100,000 trajectories)."""
+    return np.abs(trajectories - truth).mean(axis=(0, 1), dtype=np.float64)
+
+
 def mean_corr_max(corr: np.ndarray) -> float:
     """Mean over factors of the best |correlation| any latent reaches (latents may repeat)."""
     return float(corr.max(axis=1).mean())
@@ -142,4 +161,4 @@ def traversal_score(paths: np.ndarray) -> float:
     the spread across the values (std over V, averaged over timesteps and coordinates) divided by
     the largest absolute coordinate of any of the paths. A latent that moves nothing scores 0.
     """
-    return float(paths.std(axis=0).mean() / np.abs(paths).max())
+    return float(paths.std(axis=0, dtype=np.float64).mean() / np.abs(paths).max())

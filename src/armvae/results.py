@@ -16,7 +16,12 @@ BASELINES = ("AE", "VAE")
 # Table 1's selection criteria: metric -> which end is best
 CRITERIA = {"mean_corr": "max", "kl_latent": "min", "recon_mae": "min"}
 TABLE_METRICS = ("recon_mae", "kl_latent", "mean_corr")
-LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr."}
+# Shown beside them, never a criterion: how many latents the model uses, and the mean correlation
+# that counts the unused ones as 0
+SHOWN = ("mean_corr_active", "active_units")
+LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr.",
+          "mean_corr_active": "Mean corr. (active)", "active_units": "Active units"}  # fmt: skip
+DIGITS = {"active_units": ".3g"}  # a count: "5", or "5.33 ± 0.577" over seeds
 SELECTIONS = {
     "mean_corr": "best mean corr.",
     "kl_latent": "best latent KL",
@@ -82,7 +87,7 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
             rows.append({**entry, "note": "no completed run"})
             continue
         entry.update({"beta": row["beta"], "gamma": row["gamma"], "seeds": int(row["seeds"])})
-        for metric in TABLE_METRICS:
+        for metric in (*TABLE_METRICS, *SHOWN):
             entry[metric], entry[f"{metric}_std"] = row[metric], row[f"{metric}_std"]
         rows.append(entry)
     columns = [
@@ -90,7 +95,7 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
         "model",
         "beta",
         "gamma",
-        *[f"{m}{s}" for m in TABLE_METRICS for s in ("", "_std")],
+        *[f"{m}{s}" for m in (*TABLE_METRICS, *SHOWN) for s in ("", "_std")],
         "seeds",
         "note",
     ]
@@ -110,14 +115,11 @@ def _missing(latex: bool) -> str:
     return "--" if latex else "–"
 
 
-def _cell(value, spread, bold: bool, latex: bool) -> str:
+def _cell(value, spread, bold: bool, latex: bool, digits: str = ".3f") -> str:
     if pd.isna(value):
         return _missing(latex)
-    text = (
-        f"{value:.3f}"
-        if pd.isna(spread)
-        else (f"{value:.3f} $\\pm$ {spread:.3f}" if latex else f"{value:.3f} ± {spread:.3f}")
-    )
+    plus_minus = " $\\pm$ " if latex else " ± "
+    text = f"{value:{digits}}" + ("" if pd.isna(spread) else f"{plus_minus}{spread:{digits}}")
     return (f"\\textbf{{{text}}}" if latex else f"**{text}**") if bold else text
 
 
@@ -136,9 +138,9 @@ def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
             "gamma": [_number(g, latex) for g in t1["gamma"]],
         }
     )
-    for metric in TABLE_METRICS:
+    for metric in (*TABLE_METRICS, *SHOWN):
         out[LABELS[metric]] = [
-            _cell(v, s, highlight.get(metric) == i, latex)
+            _cell(v, s, highlight.get(metric) == i, latex, DIGITS.get(metric, ".3f"))
             for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"], strict=True)
         ]
     return out
@@ -158,7 +160,7 @@ def to_latex(t1: pd.DataFrame, caption: str) -> str:
         index=False,
         escape=False,
         caption=caption,
-        column_format="ll" + "r" * 5,
+        column_format="ll" + "r" * (len(text.columns) - 2),
         label="tab:results",
     )
 

@@ -10,7 +10,7 @@ IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "
 # A configuration: the rows that differ only in their seed, summarised together
 CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV
-PER_LATENT = ("corr_matrix", "traversal_scores")
+PER_LATENT = ("corr_matrix", "traversal_scores", "active_latents")
 FAMILY_SEPARATOR = ";"  # a run's families in one cell: "VAE;beta-VAE;Decorr VAE"
 
 

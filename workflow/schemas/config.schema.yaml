@@ -89,12 +89,18 @@ properties:
   evaluation:
     type: object
     additionalProperties: false
-    required: [seed, metric_samples, mig_bins, dci_trees, prior_samples, traversal_values,
-               traversal_range]
+    required: [seed, metric_samples, mig_bins, active_threshold, dci_trees, prior_samples,
+               traversal_values, traversal_range]
     properties:
       seed: {type: integer, minimum: 0}
       metric_samples: {type: integer, minimum: 10, description: Subsample size for MIG and DCI.}
       mig_bins: {type: integer, minimum: 2}
+      active_threshold:
+        type: number
+        exclusiveMinimum: 0
+        description: >
+          A latent is active where the variance of its mean mu over the test split exceeds this
+          (active_units, mean_corr_active); 0.01 is the usual criterion.
       dci_trees: {type: integer, minimum: 1}
       prior_samples: {type: integer, minimum: 1}
       traversal_values: {type: integer, minimum: 2}
