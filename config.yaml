@@ -22,6 +22,9 @@ training:
   batch_size: 256
   learning_rate: 1.0e-3      # Adam
   seeds: [0]                 # several seeds per configuration: [0, 1, 2]
+  extra_seeds:               # more seeds where the findings rest on them: a spread in Table 1
+    seeds: [1, 2]            # and a yardstick for the claims (armvae.paper)
+    models: [ae, [1, 0]]     # the AE and [beta, gamma] pairs of the grid
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
   compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
   precision: auto            # bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast, else fp32
@@ -43,6 +46,12 @@ evaluation:                  # docs/method.md §6, on each variant's test split
   prior_samples: 1000        # z ~ N(0, I) decodings for the kinematic error of the prior
   traversal_values: 10       # latent traversals (figure 5): values in [-range, range]
   traversal_range: 3.0
+
+# docs/method.md §6: reference encoders scored with exactly the same metrics, each its own job of a
+# few seconds: PCA and FastICA (scikit-learn) of every channel or of the joint angles, random codes
+references:
+  encoders: [pca, pca_joints, ica, ica_joints, random]
+  fit_samples: 20000         # training trajectories each is fitted on (a seeded subsample)
 
 figures:
   seed: 0          # picks the trajectories drawn in figure 1

@@ -7,6 +7,7 @@ dataset:
 training:
   epochs: 1
   batch_size: 64
+  extra_seeds: {seeds: [1], models: [ae]}   # one more AE seed: the seed spread path, cheaply
 families:
   VAE:             {beta: [1], gamma: [0]}
   beta-VAE:        {beta: [1, 5], gamma: [0]}

@@ -202,7 +202,8 @@ def test_a_scale_file_can_drop_families(tmp_path):
         tmp_path, "families: {VAE: {beta: [1], gamma: [0]}}\nfigures: {selected: [[1, 0]]}\n"
     )
     jobs = planned_jobs(snakemake(tmp_path, "-n", "--configfile", str(SMOKE), only_vae))
-    assert jobs["train"] == 2 * 2  # the AE and the VAE, for both variants
+    # the AE (with the smoke scale's extra seed) and the VAE, for both variants
+    assert jobs["train"] == len(expand_runs(merged_config(SMOKE, only_vae))) == 2 * 3
     assert merged_config(SMOKE, only_vae)["families"] == {"VAE": {"beta": [1], "gamma": [0]}}
 
 
@@ -217,6 +218,16 @@ def test_a_run_outside_the_grid_is_refused_by_name(tmp_path):
     assert result.returncode != 0
     assert (
         "vae_beta7_gamma0/seed0 is not a run of config 'default'" in result.stdout + result.stderr
+    )
+
+
+def test_extra_seeds_for_a_model_outside_the_grid_are_refused_by_name(tmp_path):
+    extra = overlay(tmp_path, "training: {extra_seeds: {seeds: [1], models: [ae, [7, 7]]}}")
+    result = snakemake(tmp_path, "-n", "--configfile", extra)
+    assert result.returncode != 0
+    assert (
+        "training.extra_seeds.models names models that are not in the grid: vae_beta7_gamma7"
+        in (result.stdout + result.stderr)
     )
 
 
@@ -676,19 +687,25 @@ def with_beta_vae_20(families: dict) -> dict:
             f"families: {json.dumps(with_beta_vae_20(SMOKE_CONFIG['families']))}",
             len(SMOKE_CONFIG["variants"]),
         ),
-        ("training: {seeds: [0, 1]}", len(expand_runs(SMOKE_CONFIG))),  # a second seed of every run
+        # a second seed of every run (some have it already: training.extra_seeds)
+        ("training: {seeds: [0, 1]}", None),
     ],
     ids=["beta-value", "seed"],
 )
 def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extension, new_runs):
     extra = tmp_path / "extra.yaml"
     extra.write_text(extension + "\n")
+    if new_runs is None:
+        new_runs = len(
+            set(expand_runs(merged_config(SMOKE, extra))) - set(expand_runs(SMOKE_CONFIG))
+        )
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
     assert planned_jobs(result) == {
         "train": new_runs,
         "evaluate": new_runs,
         "aggregate": 1,
         "results_table": len(SMOKE_CONFIG["variants"]),
+        "paper_tables": len(SMOKE_CONFIG["variants"]),
         "results_notebook": len(SMOKE_CONFIG["variants"]),
         "all": 1,
     }

@@ -25,6 +25,7 @@ def test_default_grid_trains_each_shared_pair_once(default_config):
 
 def test_runs_cover_variants_and_seeds(config):
     config["training"]["seeds"] = [0, 1]
+    config["training"]["extra_seeds"]["seeds"] = []
     runs = expand_runs(config)
     assert len(runs) == 2 * 2 * 48
     assert len({run.key for run in runs}) == len(runs)
@@ -81,3 +82,13 @@ def test_the_snakefiles_imports_need_only_the_standard_library():
         "armvae.layout",
         "armvae.study",
     }
+
+
+def test_extra_seeds_train_the_named_models_again_and_only_them(config):
+    config["training"]["seeds"] = [0, 1]
+    config["training"]["extra_seeds"] = {"seeds": [1, 2, 3], "models": ["ae", [5, 0]]}
+    seeds = {}
+    for run in expand_runs(config):
+        seeds.setdefault((run.variant, run.model), []).append(run.seed)
+    assert seeds[("3d", "ae")] == seeds[("3d", "vae_beta5_gamma0")] == [0, 1, 2, 3]  # no twice
+    assert seeds[("3d", "vae_beta1_gamma0")] == [0, 1]

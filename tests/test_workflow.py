@@ -7,10 +7,12 @@ import pytest
 from helpers import SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 
 from armvae.study import expand_runs, model_name
+from armvae.table import REFERENCES
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
 VARIANTS = SMOKE_CONFIG["variants"]
 SMOKE_RUNS = expand_runs(SMOKE_CONFIG)  # run -> its families
+SMOKE_REFERENCES = SMOKE_CONFIG["references"]["encoders"]
 SELECTED = [model_name(float(b), float(g)) for b, g in SMOKE_CONFIG["figures"]["selected"]]
 
 
@@ -20,7 +22,10 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
     runs = len(expand_runs(default_config))  # the AE and each unique (beta, gamma), per variant
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == jobs["dataset_notebook"] == variants and jobs["all"] == 1
-    assert jobs["train"] == jobs["evaluate"] == runs == variants * 48  # one job per unique run
+    extra = default_config["training"]["extra_seeds"]
+    per_variant = 48 + len(extra["models"]) * len(extra["seeds"])  # unique pairs, extra seeds
+    assert jobs["train"] == jobs["evaluate"] == runs == variants * per_variant  # one job per run
+    assert jobs["reference"] == variants * len(default_config["references"]["encoders"])
     assert jobs["aggregate"] == 1
     assert jobs["results_table"] == jobs["results_notebook"] == variants
     assert jobs["training_curves_notebook"] == variants
@@ -84,11 +89,20 @@ def test_smoke_run_executes_every_notebook_without_error(smoke_run, name):
 def test_smoke_run_writes_table1_per_variant(smoke_run):
     for variant in ("2d", "3d"):
         table = pd.read_csv(smoke_run / "tables" / f"table1_{variant}.csv")
+        references = [REFERENCES[name] for name in SMOKE_REFERENCES]
         assert (
             list(table["model"])
-            == ["AE", "VAE"] + ["beta-VAE", "Decorr VAE", "beta-Decorr VAE"] * 3
+            == ["AE", "VAE"]
+            + [
+                "beta-VAE",
+                "Decorr VAE",
+                "beta-Decorr VAE",
+            ]
+            * 3
+            + references
         )
         assert list(table["selection"][:3]) == ["baseline", "baseline", "best mean corr."]
+        assert (table["selection"][-len(references) :] == "reference").all()
         assert {"config", "beta", "gamma", "recon_mae", "kl_latent", "mean_corr"} <= set(
             table.columns
         )
@@ -138,10 +152,15 @@ def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
 
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_smoke_run_gathers_one_metrics_row_per_run(smoke_run):
-    table = pd.read_csv(smoke_run / "metrics.csv")
+def test_smoke_run_gathers_one_metrics_row_per_run_and_reference(smoke_run):
+    everything = pd.read_csv(smoke_run / "metrics.csv")
+    assert (everything["status"] == "completed").all() and (everything["config"] == "smoke").all()
+    references = everything[everything["families"] == "references"]
+    assert len(references) == len(VARIANTS) * len(SMOKE_REFERENCES)
+    assert set(references["model"]) == set(SMOKE_REFERENCES)
+    assert references["kl_latent"].isna().all() and references["mean_corr"].notna().all()
+    table = everything[everything["families"] != "references"]
     assert len(table) == len(SMOKE_RUNS) and set(table["variant"]) == set(VARIANTS)
-    assert (table["status"] == "completed").all() and (table["config"] == "smoke").all()
     assert table.loc[table["model"] == "ae", "kl_latent"].isna().all()
     assert table.loc[table["model"] != "ae", "kl_latent"].notna().all()
     for metric in (

@@ -6,6 +6,8 @@ in the config (``evaluation``).
 """
 
 import math
+from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import torch
@@ -13,32 +15,59 @@ import torch
 from . import metrics
 from .dataset import Dataset, spatial_channels
 from .files import read_json
-from .models import decov, kl_standard_normal
+from .models import TrajectoryAutoencoder, decov, kl_standard_normal
 from .training import chunked, flat_normalised, load_trained
 
 
-@torch.no_grad()
-def encode(model, x: torch.Tensor) -> tuple[np.ndarray, np.ndarray | None]:
-    """Latent means (and log-variances, None for the AE) of ``x``, as float64 arrays."""
-    parts = [model.encode(batch) for batch in chunked(x)]
-    mu = torch.cat([p[0] for p in parts]).double().numpy()
-    logvar = None if parts[0][1] is None else torch.cat([p[1] for p in parts]).double().numpy()
-    return mu, logvar
+class Coder(Protocol):
+    """What evaluation scores: an encoder to ``latent_dim`` codes and a decoder back to the whole
+    trajectory, both on normalised, flattened (n, T*D) arrays. A trained autoencoder is one
+    (``ModelCoder``), and so is each reference encoder (armvae.references)."""
+
+    latent_dim: int
+
+    def encode(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Float64 codes ``mu`` (n, latent_dim) and, for a VAE, the log-variances, else None."""
+        ...
+
+    def decode(self, z: np.ndarray) -> np.ndarray:
+        """Normalised flattened trajectories (n, T*D) of the codes ``z``."""
+        ...
 
 
-@torch.no_grad()
-def decode(model, z: np.ndarray, data: Dataset) -> np.ndarray:
-    """Decode latents to trajectories (n, T, D) in physical units."""
-    batches = (torch.as_tensor(batch, dtype=torch.float32) for batch in chunked(z))
-    flat = torch.cat([model.decode(batch) for batch in batches]).numpy()
-    return data.denormalise(flat.reshape(len(z), data.meta["timesteps"], -1))
+@dataclass(frozen=True)
+class ModelCoder:
+    """A trained autoencoder (in eval mode) as a Coder, in batches of ``EVAL_BATCH`` rows."""
+
+    model: TrajectoryAutoencoder
+
+    @property
+    def latent_dim(self) -> int:
+        return self.model.latent_dim
+
+    @torch.no_grad()
+    def encode(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        parts = [self.model.encode(torch.as_tensor(batch)) for batch in chunked(x)]
+        mu = torch.cat([p[0] for p in parts]).double().numpy()
+        logvar = None if parts[0][1] is None else torch.cat([p[1] for p in parts]).double().numpy()
+        return mu, logvar
+
+    @torch.no_grad()
+    def decode(self, z: np.ndarray) -> np.ndarray:
+        batches = (torch.as_tensor(batch, dtype=torch.float32) for batch in chunked(z))
+        return torch.cat([self.model.decode(batch) for batch in batches]).numpy()
 
 
-def traversal_paths(model, data: Dataset, latent: int, values: np.ndarray) -> np.ndarray:
+def physical(flat: np.ndarray, data: Dataset) -> np.ndarray:
+    """Normalised flattened trajectories -> (n, T, D) in metres and radians."""
+    return data.denormalise(flat.reshape(len(flat), data.meta["timesteps"], -1))
+
+
+def traversal_paths(coder: Coder, data: Dataset, latent: int, values: np.ndarray) -> np.ndarray:
     """End-effector paths (V, T, C) decoded with every latent 0 except ``latent`` = each value."""
-    z = np.zeros((len(values), model.latent_dim))
+    z = np.zeros((len(values), coder.latent_dim))
     z[:, latent] = values
-    return decode(model, z, data)[..., spatial_channels(data.meta["channels"])]
+    return physical(coder.decode(z), data)[..., spatial_channels(data.meta["channels"])]
 
 
 def traversal_values(count: int, limit: float) -> np.ndarray:
@@ -59,7 +88,7 @@ def finite_or_none(value):
 def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     """Every metric of one run; a run that did not complete gets its status and null metrics."""
     trained = load_trained(model_path)
-    model, run = trained.model, trained.run
+    run = trained.run
     result = {
         "config": trained.config,
         "variant": run.variant,
@@ -79,63 +108,66 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
             f"{model_path} is a {run.variant} run but {data.directory} holds "
             f"{data.meta['variant']} data"
         )
+    return result | score(ModelCoder(trained.model), data, settings)
 
+
+def score(coder: Coder, data: Dataset, settings: dict) -> dict:
+    """Every metric of a coder on the dataset's test split (docs/method.md §6)."""
     channels, link_lengths = data.meta["channels"], data.meta["link_lengths"]
-    x = flat_normalised(data, "test", torch.device("cpu"))
-    mu, logvar = encode(model, x)
-    reconstruction = decode(model, mu, data)
+    x = flat_normalised(data, "test", torch.device("cpu")).numpy()
+    mu, logvar = coder.encode(x)
+    decoded = coder.decode(mu)
+    reconstruction = physical(decoded, data)
     rng = np.random.default_rng(settings["seed"])
-    physical_error = metrics.channel_mae(reconstruction, np.asarray(data.test))
     corr = metrics.abs_correlation(data.test_factors, mu)
     active = metrics.active_latents(mu, settings["active_threshold"])
 
     pick = subsample(len(mu), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
-    train_mu, _ = encode(model, flat_normalised(data, "train", torch.device("cpu"), train_pick))
-    factors = np.asarray(data.test_factors, dtype=np.float64)
-    prior = decode(model, rng.standard_normal((settings["prior_samples"], mu.shape[1])), data)
-    values = traversal_values(settings["traversal_values"], settings["traversal_range"])
-
-    result.update(
-        {
-            "recon_mae": float(
-                np.abs(data.normalise(reconstruction).reshape(x.shape) - x.numpy()).mean(
-                    dtype=np.float64
-                )
-            ),
-            **{f"recon_mae_{c}": float(e) for c, e in zip(channels, physical_error, strict=True)},
-            "kl_latent": None
-            if logvar is None
-            else float(kl_standard_normal(torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
-            "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
-            "decorrelation": float(decov(torch.from_numpy(mu))),
-            "mean_corr": metrics.mean_corr(corr),
-            "mean_corr_active": metrics.mean_corr_active(corr, active),
-            "active_units": int(active.sum()),
-            "mean_corr_max": metrics.mean_corr_max(corr),
-            "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
-            "sap": metrics.sap(factors, mu),
-            **metrics.dci(
-                np.asarray(data.train_factors, dtype=np.float64)[train_pick],
-                train_mu,
-                factors[pick],
-                mu[pick],
-                trees=settings["dci_trees"],
-                seed=settings["seed"],
-            ),
-            "kinematic_error_recon": metrics.kinematic_error(
-                reconstruction, channels, link_lengths
-            ),
-            "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
-            "corr_matrix": corr.tolist(),
-            "active_latents": [int(i) for i in np.flatnonzero(active)],
-            "traversal_scores": [
-                metrics.traversal_score(traversal_paths(model, data, i, values))
-                for i in range(mu.shape[1])
-            ],
-        }
+    train_mu, _ = coder.encode(
+        flat_normalised(data, "train", torch.device("cpu"), train_pick).numpy()
     )
-    return result
+    factors = np.asarray(data.test_factors, dtype=np.float64)
+    prior = physical(
+        coder.decode(rng.standard_normal((settings["prior_samples"], mu.shape[1]))), data
+    )
+    values = traversal_values(settings["traversal_values"], settings["traversal_range"])
+    return {
+        "recon_mae": float(np.abs(decoded - x).mean(dtype=np.float64)),
+        **{
+            f"recon_mae_{c}": float(e)
+            for c, e in zip(
+                channels, metrics.channel_mae(reconstruction, np.asarray(data.test)), strict=True
+            )
+        },
+        "kl_latent": None
+        if logvar is None
+        else float(kl_standard_normal(torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
+        "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
+        "decorrelation": float(decov(torch.from_numpy(mu))),
+        "mean_corr": metrics.mean_corr(corr),
+        "mean_corr_active": metrics.mean_corr_active(corr, active),
+        "active_units": int(active.sum()),
+        "mean_corr_max": metrics.mean_corr_max(corr),
+        "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
+        "sap": metrics.sap(factors, mu),
+        **metrics.dci(
+            np.asarray(data.train_factors, dtype=np.float64)[train_pick],
+            train_mu,
+            factors[pick],
+            mu[pick],
+            trees=settings["dci_trees"],
+            seed=settings["seed"],
+        ),
+        "kinematic_error_recon": metrics.kinematic_error(reconstruction, channels, link_lengths),
+        "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
+        "corr_matrix": corr.tolist(),
+        "active_latents": [int(i) for i in np.flatnonzero(active)],
+        "traversal_scores": [
+            metrics.traversal_score(traversal_paths(coder, data, i, values))
+            for i in range(mu.shape[1])
+        ],
+    }
 
 
 def aggregate(paths) -> list[dict]:

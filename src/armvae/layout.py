@@ -8,6 +8,7 @@ from typing import NamedTuple
 DATASET_ARRAYS = ("train", "test", "train_factors", "test_factors")  # each a .npy file
 DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + ("meta.json",)
 RUN_FOLDER = "{variant}/{model}/seed{seed}"  # a run's folder, below the results' runs/
+REFERENCE_METRICS = "{variant}/{reference}/metrics.json"  # below the results' references/
 
 
 class RunFiles(NamedTuple):

@@ -10,7 +10,14 @@ import numpy as np
 import pandas as pd
 
 from .files import read_json, replacing
-from .table import CONFIGURATION, decode_families, metric_columns, runs_frame
+from .table import (
+    CONFIGURATION,
+    REFERENCE_FAMILY,
+    REFERENCES,
+    decode_families,
+    metric_columns,
+    runs_frame,
+)
 
 BASELINES = ("AE", "VAE")
 # Table 1's selection criteria: metric -> which end is best
@@ -49,8 +56,10 @@ def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def family_names(table: pd.DataFrame) -> list[str]:
-    """Every family named in the table, in order of first appearance."""
-    return list(dict.fromkeys(f for cell in table["families"] for f in decode_families(cell)))
+    """Every family of trained models in the table, in order of first appearance (the reference
+    encoders' rows are not a family of the study)."""
+    names = (f for cell in table["families"] for f in decode_families(cell))
+    return [f for f in dict.fromkeys(names) if f != REFERENCE_FAMILY]
 
 
 def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:
@@ -70,6 +79,16 @@ def best(summary: pd.DataFrame, family: str, criterion: str) -> pd.Series | None
     return rows.loc[pick]
 
 
+def reference_picks(summary: pd.DataFrame) -> list[tuple[str, str, pd.Series]]:
+    """Table 1's rows of the reference encoders in the summary, in armvae.table's order."""
+    rows = members(summary, REFERENCE_FAMILY)
+    if rows.empty:
+        return []
+    by_name = rows.set_index("model")
+    return [("reference", label, by_name.loc[name])
+            for name, label in REFERENCES.items() if name in by_name.index]  # fmt: skip
+
+
 def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
     """Table 1 of one variant: the baselines, then each family's best under each criterion."""
     summary = by_configuration(table[table["variant"] == variant])
@@ -80,6 +99,7 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
         for criterion in CRITERIA
         for f in families
     ]
+    picks += reference_picks(summary)
     rows = []
     for selection, family, row in picks:
         entry = {"selection": selection, "model": family}
@@ -103,28 +123,37 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
 
 
 def best_cells(t1: pd.DataFrame) -> dict[str, int]:
-    """Row index of the best value of each criterion column (the cells to highlight)."""
+    """Row index of the best value of each criterion column among the study's models (the cells
+    to highlight; the reference encoders are a yardstick, not contenders)."""
+    models = t1[t1["selection"] != "reference"]
     return {
-        m: (t1[m].idxmax() if CRITERIA[m] == "max" else t1[m].idxmin())
+        m: (models[m].idxmax() if CRITERIA[m] == "max" else models[m].idxmin())
         for m in TABLE_METRICS
-        if t1[m].notna().any()
+        if models[m].notna().any()
     }
 
 
-def _missing(latex: bool) -> str:
+def tex(text: str) -> str:
+    """Plain text made safe for LaTeX: its special characters escaped, ± and – spelled out."""
+    for char in "\\_%&#":
+        text = text.replace(char, "\\" + char if char != "\\" else "\\textbackslash{}")
+    return text.replace("±", "$\\pm$").replace("–", "--")
+
+
+def missing(latex: bool) -> str:
     return "--" if latex else "–"
 
 
-def _cell(value, spread, bold: bool, latex: bool, digits: str = ".3f") -> str:
+def cell(value, spread, bold: bool, latex: bool, digits: str = ".3f") -> str:
     if pd.isna(value):
-        return _missing(latex)
+        return missing(latex)
     plus_minus = " $\\pm$ " if latex else " ± "
     text = f"{value:{digits}}" + ("" if pd.isna(spread) else f"{plus_minus}{spread:{digits}}")
     return (f"\\textbf{{{text}}}" if latex else f"**{text}**") if bold else text
 
 
-def _number(x, latex: bool) -> str:
-    return _missing(latex) if pd.isna(x) else f"{x:g}"
+def number(x, latex: bool) -> str:
+    return missing(latex) if pd.isna(x) else f"{x:g}"
 
 
 def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
@@ -134,23 +163,27 @@ def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
         {
             "Selection": t1["selection"],
             "Model": t1["model"],
-            "beta": [_number(b, latex) for b in t1["beta"]],
-            "gamma": [_number(g, latex) for g in t1["gamma"]],
+            "beta": [number(b, latex) for b in t1["beta"]],
+            "gamma": [number(g, latex) for g in t1["gamma"]],
         }
     )
     for metric in (*TABLE_METRICS, *SHOWN):
         out[LABELS[metric]] = [
-            _cell(v, s, highlight.get(metric) == i, latex, DIGITS.get(metric, ".3f"))
+            cell(v, s, highlight.get(metric) == i, latex, DIGITS.get(metric, ".3f"))
             for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"], strict=True)
         ]
     return out
 
 
-def to_markdown(t1: pd.DataFrame) -> str:
-    text = formatted(t1)
+def markdown_table(text: pd.DataFrame) -> str:
+    """A frame of strings as a Markdown table."""
     lines = ["| " + " | ".join(text.columns) + " |", "|" + "---|" * len(text.columns)]
     lines += ["| " + " | ".join(row) + " |" for row in text.astype(str).itertuples(index=False)]
     return "\n".join(lines) + "\n"
+
+
+def to_markdown(t1: pd.DataFrame) -> str:
+    return markdown_table(formatted(t1))
 
 
 def to_latex(t1: pd.DataFrame, caption: str) -> str:
@@ -173,16 +206,18 @@ def write_table1(runs: pd.DataFrame, variant: str, stem: Path) -> pd.DataFrame:
     table.insert(0, "config", config_name)
     caption = (
         f"Table 1 ({variant} variant, config {config_name}): "
-        "baselines and the best configuration of each family per criterion."
+        "baselines, the best configuration of each family per criterion, and reference encoders."
     )
-    for suffix, text in (
-        (".csv", table.to_csv(index=False)),
-        (".md", f"{caption}\n\n{to_markdown(table)}"),
-        (".tex", to_latex(table, caption)),
-    ):
+    write_formats(stem, table.to_csv(index=False), f"{caption}\n\n{to_markdown(table)}",
+                  to_latex(table, caption))  # fmt: skip
+    return table
+
+
+def write_formats(stem, csv: str, markdown: str, latex: str) -> None:
+    """One table as ``stem``.csv, .md and .tex, each written whole then renamed."""
+    for suffix, text in ((".csv", csv), (".md", markdown), (".tex", latex)):
         with replacing(f"{stem}{suffix}") as tmp:
             tmp.write_text(text)
-    return table
 
 
 def mean_matrix(runs: pd.DataFrame, config: pd.Series) -> np.ndarray:

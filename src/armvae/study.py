@@ -101,5 +101,18 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         Run(variant, beta, gamma, seed, **shared): families
         for variant in config["variants"]
         for (beta, gamma), families in model_families(config["families"]).items()
-        for seed in training["seeds"]
+        for seed in seeds_of((beta, gamma), training)
     }
+
+
+def extra_seed_models(training: dict) -> set[tuple]:
+    """The (beta, gamma) pairs that ``training.extra_seeds`` names, the AE as (None, None)."""
+    return {(None, None) if m == "ae" else (float(m[0]), float(m[1]))
+            for m in training["extra_seeds"]["models"]}  # fmt: skip
+
+
+def seeds_of(pair: tuple, training: dict) -> list[int]:
+    """The seeds a configuration is trained with: ``training.seeds``, and for the configurations
+    that ``training.extra_seeds`` names (those Table 1 and the claims rest on) its seeds too."""
+    extra = training["extra_seeds"]["seeds"] if pair in extra_seed_models(training) else []
+    return list(dict.fromkeys([*training["seeds"], *extra]))

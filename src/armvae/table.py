@@ -12,6 +12,15 @@ CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV
 PER_LATENT = ("corr_matrix", "traversal_scores", "active_latents")
 FAMILY_SEPARATOR = ";"  # a run's families in one cell: "VAE;beta-VAE;Decorr VAE"
+# The reference encoders' rows (armvae.references): their family, and each one's name and label
+REFERENCE_FAMILY = "references"
+REFERENCES = {
+    "pca": "PCA",
+    "pca_joints": "PCA, joint angles",
+    "ica": "FastICA",
+    "ica_joints": "FastICA, joint angles",
+    "random": "random codes",
+}
 
 
 def encode_families(families) -> str:

@@ -5,8 +5,8 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from armvae.layout import DATASET_FILES, RUN_FOLDER, RunFiles
-from armvae.study import MODEL_PATTERN, expand_runs, model_name
+from armvae.layout import DATASET_FILES, REFERENCE_METRICS, RUN_FOLDER, RunFiles
+from armvae.study import MODEL_PATTERN, expand_runs, extra_seed_models, model_name
 
 RESULTS = config["results"]
 # The study's one software environment, for `--software-deployment-method conda` (every rule)
@@ -105,8 +105,32 @@ def evaluation_params(wildcards):
     return {"families": list(GRID[grid_run(wildcards)]), "settings": dict(config["evaluation"])}
 
 
+# --- reference encoders (armvae.references): one job per variant and encoder ---
+REFERENCES = config["references"]["encoders"]
+
+
+wildcard_constraints:
+    reference="|".join(REFERENCES) or "(?!)",  # (?!) matches nothing: no references asked
+
+
+def reference_file(variant="{variant}", reference="{reference}"):
+    return f"{RESULTS}/references/{REFERENCE_METRICS.format(variant=variant, reference=reference)}"
+
+
+def reference_params(wildcards):
+    """What a reference's metrics depend on: its name, its fit and the metric settings."""
+    return {
+        "name": wildcards.reference,
+        "fit_samples": config["references"]["fit_samples"],
+        "latent_dim": config["model"]["latent_dim"],
+        "settings": dict(config["evaluation"]),
+    }
+
+
 def metrics_files():
-    return [run_file("metrics", *key) for key in RUNS]
+    """Every row of the metrics table: each run's, then each reference encoder's."""
+    runs = [run_file("metrics", *key) for key in RUNS]
+    return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCES]
 
 
 METRICS_TABLE = f"{RESULTS}/metrics.csv"  # one row per run, scalar metrics
@@ -122,10 +146,23 @@ if _outside:
         f"figures.selected names models that are not in the grid: {', '.join(_outside)}; "
         "each [beta, gamma] must belong to a family under 'families'"
     )
+_grid_models = {run.model for run in RUNS.values()}
+_extra = [model_name(*pair) for pair in extra_seed_models(config["training"])]
+if set(_extra) - _grid_models:
+    raise WorkflowError(
+        "training.extra_seeds.models names models that are not in the grid: "
+        f"{', '.join(sorted(set(_extra) - _grid_models))}; each [beta, gamma] must belong to a "
+        "family under 'families'"
+    )
 
 
 def table1(variant, ext):
     return f"{RESULTS}/tables/table1_{variant}.{ext}"
+
+
+def paper_table(name, variant, ext):
+    """The comparison with the paper ("paper") or the claims table ("claims") of a variant."""
+    return f"{RESULTS}/tables/{name}_{variant}.{ext}"
 
 
 def selected_files(model, name):
@@ -145,6 +182,7 @@ def final_outputs():
         *[executed_notebook(f"dataset_{v}") for v in variants],
         METRICS_TABLE,
         *[table1(v, "md") for v in variants],
+        *[paper_table(name, v, "md") for name in ("paper", "claims") for v in variants],
         *[executed_notebook(f"results_{v}") for v in variants],
         *[executed_notebook(f"trajectories_{m}") for m in SELECTED],
         *[executed_notebook(f"training_curves_{v}") for v in variants],

@@ -21,6 +21,26 @@ rule evaluate:
         "../scripts/evaluate.py"
 
 
+rule reference:
+    """Fit one reference encoder on the training split; score it with every metric."""
+    input:
+        **dataset_files("{variant}"),
+    output:
+        metrics=reference_file(),
+    log:
+        f"{RESULTS}/logs/references/{{variant}}/{{reference}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/references/{{variant}}/{{reference}}.tsv"
+    conda:
+        ENVIRONMENT
+    threads: 1
+    params:
+        reference=reference_params,
+        config_name=config["name"],
+    script:
+        "../scripts/reference.py"
+
+
 rule aggregate:
     """Gather every run's metrics: all of them as JSON, the scalars as one CSV table."""
     input:

@@ -27,6 +27,39 @@ rule results_table:
         "../scripts/table1.py"
 
 
+rule paper_tables:
+    """The paper's Table 1 beside this run, and the paper's findings judged on it, one variant."""
+    input:
+        runs=METRICS_JSON,
+    output:
+        comparison=report(
+            paper_table("paper", "{variant}", "csv"),
+            caption="../report/paper.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "table": "paper side by side"},
+        ),
+        comparison_md=paper_table("paper", "{variant}", "md"),
+        comparison_tex=paper_table("paper", "{variant}", "tex"),
+        claims=report(
+            paper_table("claims", "{variant}", "csv"),
+            caption="../report/claims.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "table": "claims"},
+        ),
+        claims_md=paper_table("claims", "{variant}", "md"),
+        claims_tex=paper_table("claims", "{variant}", "tex"),
+    log:
+        f"{RESULTS}/logs/tables/paper_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/tables/paper_{{variant}}.tsv"
+    conda:
+        ENVIRONMENT
+    params:
+        variant="{variant}",
+    script:
+        "../scripts/paper_tables.py"
+
+
 rule results_notebook:
     """Figure 3 and figure 4 of one variant (and Table 1, shown)."""
     input:

@@ -5,7 +5,8 @@ description: >
   so a typo fails loudly instead of being ignored.
 type: object
 additionalProperties: false
-required: [name, results, variants, dataset, model, training, families, evaluation, figures]
+required: [name, results, variants, dataset, model, training, families, evaluation, references,
+           figures]
 properties:
   name:
     type: string
@@ -50,7 +51,7 @@ properties:
   training:
     type: object
     additionalProperties: false
-    required: [epochs, batch_size, learning_rate, seeds, threads, compile, precision]
+    required: [epochs, batch_size, learning_rate, seeds, extra_seeds, threads, compile, precision]
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
@@ -73,6 +74,23 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: integer, minimum: 0}
+      extra_seeds:
+        type: object
+        additionalProperties: false
+        required: [seeds, models]
+        description: >
+          More seeds for some configurations of the grid (those Table 1 and the paper's claims
+          rest on), besides training.seeds for all: a spread where it decides.
+        properties:
+          seeds: {type: array, uniqueItems: true, items: {type: integer, minimum: 0}}
+          models:
+            type: array
+            uniqueItems: true
+            items:
+              oneOf:
+                - const: ae
+                - {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0}}
+            description: The AE as "ae", a VAE as its [beta, gamma] (a pair of the grid).
   families:
     type: object
     minProperties: 1
@@ -105,6 +123,22 @@ properties:
       prior_samples: {type: integer, minimum: 1}
       traversal_values: {type: integer, minimum: 2}
       traversal_range: {type: number, exclusiveMinimum: 0}
+  references:
+    type: object
+    additionalProperties: false
+    required: [encoders, fit_samples]
+    properties:
+      encoders:
+        type: array
+        uniqueItems: true
+        items: {enum: [pca, pca_joints, ica, ica_joints, random]}
+        description: >
+          Reference encoders (armvae.references), each fitted on the training split and scored with
+          every metric: PCA or FastICA of every channel or of the joint angles, random codes.
+      fit_samples:
+        type: integer
+        minimum: 100
+        description: At most this many training trajectories (a seeded subsample) fit each one.
   figures:
     type: object
     additionalProperties: false

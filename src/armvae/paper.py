@@ -1,0 +1,203 @@
+"""The published study side by side with a run (docs/method.md §7): its Table 1 at the paper's
+configurations, and the paper's findings as claims, each judged against the run's seed spread.
+
+The paper's values are on its 2D data; they are compared with every variant of the run.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .results import (
+    LABELS,
+    TABLE_METRICS,
+    best,
+    by_configuration,
+    cell,
+    family_names,
+    markdown_table,
+    members,
+    number,
+    tex,
+    write_formats,
+)
+from .study import model_name
+
+PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
+BEST_MEAN_CORR = 0.64  # the paper's best mean correlation (its beta-Decorr VAE and its AE)
+ABOUT = 0.05  # "about 0.64": within this of it
+BARELY = 0.10  # "barely moves": by less than this fraction
+RESOLVE = 2.0  # a margin counts where it exceeds this many seed standard deviations
+
+
+def paper_table1() -> pd.DataFrame:
+    """The published Table 1 (2D data), with the model name of each row's configuration."""
+    table = pd.read_csv(PAPER_TABLE, comment="#")
+    table["run_model"] = [
+        "ae" if family == "AE" else model_name(beta, gamma)
+        for family, beta, gamma in zip(table["model"], table["beta"], table["gamma"], strict=True)
+    ]
+    return table
+
+
+def comparison(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
+    """Each row of the paper's Table 1 beside the same configuration in the run (mean and
+    standard deviation over its completed seeds) and the ratio run / paper of each metric."""
+    summary = by_configuration(runs[runs["variant"] == variant]).set_index("model")
+    rows = []
+    for paper in paper_table1().itertuples(index=False):
+        row = {"selection": paper.selection, "model": paper.model, "beta": paper.beta,
+               "gamma": paper.gamma}  # fmt: skip
+        ran = summary.loc[paper.run_model] if paper.run_model in summary.index else None
+        row["seeds"] = 0 if ran is None else int(ran["seeds"])
+        for metric in TABLE_METRICS:
+            published = getattr(paper, metric)
+            value = np.nan if ran is None else ran[metric]
+            row |= {
+                f"{metric}_paper": published,
+                f"{metric}_run": value,
+                f"{metric}_run_std": np.nan if ran is None else ran[f"{metric}_std"],
+                f"{metric}_ratio": value / published if published else np.nan,
+            }
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def seed_spread(summary: pd.DataFrame, metric: str) -> float:
+    """The largest standard deviation over seeds of ``metric`` among the configurations run with
+    several seeds (NaN if none was): the yardstick of a margin."""
+    spreads = summary.loc[summary["seeds"] > 1, f"{metric}_std"].dropna()
+    return float(spreads.max()) if len(spreads) else np.nan
+
+
+def verdict(margin: float, spread: float) -> str:
+    """ "holds" where the margin exceeds RESOLVE seed standard deviations, "fails" where it falls
+    short by as much, else "not resolved" (always, without a measured spread)."""
+    if np.isnan(margin):
+        return "not evaluable"
+    if np.isnan(spread) or abs(margin) <= RESOLVE * spread:
+        return "not resolved"
+    return "holds" if margin > 0 else "fails"
+
+
+def claims(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
+    """The paper's findings, each as a margin (positive where the run agrees), the seed spread
+    it is judged against, and the verdict."""
+    summary = by_configuration(runs[runs["variant"] == variant])
+    families = family_names(summary)
+    trained = summary[summary["families"].map(lambda cell: cell != "references")]
+
+    def config(beta, gamma):
+        rows = trained[trained["model"] == model_name(beta, gamma)]
+        return rows.iloc[0] if len(rows) else None
+
+    rows = []
+
+    def claim(key, text, measured, margin, metric):
+        yardstick = seed_spread(trained, metric)
+        rows.append({"claim": key, "statement": text, "measured": measured, "margin": margin,
+                     "spread": yardstick, "verdict": verdict(margin, yardstick)})  # fmt: skip
+
+    # (a) with beta: the latent KL falls, the reconstruction error rises (beta-VAE, gamma 0)
+    beta_vae = members(trained, "beta-VAE").sort_values("beta") if "beta-VAE" in families else None
+    if beta_vae is not None and len(beta_vae) > 1:
+        low, high = beta_vae.iloc[0], beta_vae.iloc[-1]
+        steps = f"beta {low['beta']:g} -> {high['beta']:g}"
+        claim("a: KL falls with beta", "latent KL falls as beta grows (beta-VAE)",
+              f"{low['kl_latent']:.3g} -> {high['kl_latent']:.3g} ({steps})",
+              low["kl_latent"] - high["kl_latent"], "kl_latent")  # fmt: skip
+        claim("a: MAE rises with beta", "reconstruction MAE rises as beta grows (beta-VAE)",
+              f"{low['recon_mae']:.3g} -> {high['recon_mae']:.3g} ({steps})",
+              high["recon_mae"] - low["recon_mae"], "recon_mae")  # fmt: skip
+    else:
+        claim("a: KL falls with beta", "latent KL falls as beta grows (beta-VAE)",
+              "fewer than two beta-VAE configurations", np.nan, "kl_latent")  # fmt: skip
+    # (b) with beta fixed at 1, gamma barely moves the reconstruction error (Decorr VAE)
+    decorr = members(trained, "Decorr VAE") if "Decorr VAE" in families else trained.iloc[:0]
+    reference = config(1.0, 0.0)
+    if reference is not None and len(decorr) > 1:
+        moved = (decorr["recon_mae"] - reference["recon_mae"]).abs().max()
+        claim("b: gamma barely moves MAE",
+              f"at beta 1, no gamma moves the MAE by {BARELY:.0%} of its gamma-0 value or more",
+              f"largest change {moved:.3g} of {reference['recon_mae']:.3g}",
+              BARELY * reference["recon_mae"] - moved, "recon_mae")  # fmt: skip
+    else:
+        claim("b: gamma barely moves MAE", "at beta 1, gamma barely moves the MAE",
+              "no Decorr VAE sweep at beta 1", np.nan, "recon_mae")  # fmt: skip
+    # (c) the AE reconstructs best
+    ae = trained[trained["model"] == "ae"]
+    vaes = trained[trained["model"] != "ae"]
+    if len(ae) and len(vaes):
+        lowest = vaes.loc[vaes["recon_mae"].idxmin()]
+        claim("c: AE lowest MAE", "the AE has the lowest reconstruction MAE",
+              f"AE {ae['recon_mae'].iloc[0]:.3g}, best VAE {lowest['recon_mae']:.3g} "
+              f"({lowest['model']})", lowest["recon_mae"] - ae["recon_mae"].iloc[0],
+              "recon_mae")  # fmt: skip
+    # (d) the best beta-Decorr VAE correlates better than the best beta-VAE
+    picks = {f: best(trained, f, "mean_corr") for f in ("beta-VAE", "beta-Decorr VAE")}
+    if all(p is not None for p in picks.values()):
+        a, b = picks["beta-Decorr VAE"], picks["beta-VAE"]
+        claim("d: beta-Decorr above beta-VAE",
+              "the best beta-Decorr VAE has a higher mean correlation than the best beta-VAE",
+              f"{a['mean_corr']:.3f} ({a['model']}) against {b['mean_corr']:.3f} ({b['model']})",
+              a["mean_corr"] - b["mean_corr"], "mean_corr")  # fmt: skip
+    # (e) the best mean correlation is about 0.64
+    if len(trained):
+        top = trained.loc[trained["mean_corr"].idxmax()]
+        claim("e: best mean corr about 0.64",
+              f"the best mean correlation is within {ABOUT} of {BEST_MEAN_CORR}",
+              f"{top['mean_corr']:.3f} ({top['model']})",
+              ABOUT - abs(top["mean_corr"] - BEST_MEAN_CORR), "mean_corr")  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def formatted_comparison(table: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
+    """The comparison as strings: per metric the paper's value, the run's (mean ± std over
+    seeds, "not run" where the run lacks the configuration) and the ratio run / paper."""
+    out = pd.DataFrame({"Selection": table["selection"], "Model": table["model"],
+                        "beta": [number(b, latex) for b in table["beta"]],
+                        "gamma": [number(g, latex) for g in table["gamma"]]})  # fmt: skip
+    for metric in TABLE_METRICS:
+        label = LABELS[metric]
+        out[f"{label}, paper"] = [number(v, latex) for v in table[f"{metric}_paper"]]
+        out[f"{label}, run"] = [
+            "not run" if seeds == 0 else cell(v, s, False, latex)
+            for v, s, seeds in zip(table[f"{metric}_run"], table[f"{metric}_run_std"],
+                                   table["seeds"], strict=True)
+        ]  # fmt: skip
+        out[f"{label}, ratio"] = [cell(r, np.nan, False, latex, ".2f")
+                                  for r in table[f"{metric}_ratio"]]  # fmt: skip
+    return out
+
+
+def formatted_claims(table: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
+    """The claims as strings (LaTeX-safe where ``latex``)."""
+    text = tex if latex else str
+    return pd.DataFrame({
+        "Claim": table["claim"].map(text),
+        "Statement": table["statement"].map(text),
+        "Measured": table["measured"].map(text),
+        "Margin": [cell(m, np.nan, False, latex, ".3g") for m in table["margin"]],
+        "Seed spread": [cell(s, np.nan, False, latex, ".3g") for s in table["spread"]],
+        "Verdict": table["verdict"],
+    })  # fmt: skip
+
+
+def write_paper_tables(runs: pd.DataFrame, variant: str, comparison_stem, claims_stem) -> None:
+    """The comparison with the paper and the claims table of one variant, each as .csv, .md and
+    .tex, the config's name in each."""
+    config_name = runs["config"].iloc[0]
+    where = f"{variant} variant, config {config_name}"
+    for stem, table, text, caption in (
+        (comparison_stem, comparison(runs, variant), formatted_comparison,
+         f"The paper's Table 1 (its 2D data) beside this run ({where}): mean ± std over seeds, "
+         "and the ratio run / paper."),
+        (claims_stem, claims(runs, variant), formatted_claims,
+         f"The paper's findings on this run ({where}): a claim holds or fails where its margin "
+         f"exceeds {RESOLVE:g} seed standard deviations, else it is not resolved."),
+    ):  # fmt: skip
+        table.insert(0, "config", config_name)
+        markdown = f"{caption}\n\n{markdown_table(text(table))}"
+        latex = text(table, latex=True).to_latex(index=False, caption=tex(caption), escape=False)
+        write_formats(stem, table.to_csv(index=False), markdown, latex)

@@ -1,0 +1,102 @@
+"""Reference encoders (docs/method.md §6): what a linear method, or no information at all, scores on
+the same metrics as the VAEs, so that Table 1 has a yardstick.
+
+Each is fitted on (a seeded subsample of) the training split's normalised trajectories, reading
+either every channel or the joint angles alone, and encodes to as many codes as the VAEs have
+latents. Its decoder is the least-squares linear map from its codes back to the whole trajectory,
+fitted on the same rows: for PCA and FastICA on every channel that is their own reconstruction;
+for the joint-angle encoders it predicts the end-effector channels too; for random codes, which are
+noise independent of the data, it can only learn the mean trajectory.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from sklearn.decomposition import PCA, FastICA
+from sklearn.linear_model import LinearRegression
+
+from .dataset import Dataset
+from .evaluation import score
+from .table import REFERENCE_FAMILY
+from .training import flat_normalised
+
+JOINTS = ("q1", "q2", "q3")
+# how each of armvae.table.REFERENCES is built: (method, channels read)
+METHODS = {
+    "pca": ("pca", "all"),
+    "pca_joints": ("pca", "joints"),
+    "ica": ("ica", "all"),
+    "ica_joints": ("ica", "joints"),
+    "random": ("random", "all"),
+}
+
+
+@dataclass
+class LinearCoder:
+    """A fitted reference encoder and its linear decoder (an armvae.evaluation.Coder)."""
+
+    name: str
+    latent_dim: int
+    columns: np.ndarray  # the flattened input columns the encoder reads
+    encoder: PCA | FastICA | None  # None: random codes
+    decoder: LinearRegression
+    rng: np.random.Generator  # the random codes' draws
+
+    def encode(self, x: np.ndarray) -> tuple[np.ndarray, None]:
+        if self.encoder is None:
+            return self.rng.standard_normal((len(x), self.latent_dim)), None
+        return self.encoder.transform(x[:, self.columns]).astype(np.float64), None
+
+    def decode(self, z: np.ndarray) -> np.ndarray:
+        return self.decoder.predict(z).astype(np.float32)
+
+
+def read_columns(channels, timesteps: int, read: str) -> np.ndarray:
+    """The columns of a flattened (T*D) trajectory that hold the channels ``read`` names."""
+    picked = [i for i, c in enumerate(channels) if read == "all" or c in JOINTS]
+    return np.array([t * len(channels) + i for t in range(timesteps) for i in picked])
+
+
+def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int) -> LinearCoder:
+    """Fit reference ``name`` on at most ``fit_samples`` training trajectories (seeded)."""
+    if name not in METHODS:
+        raise ValueError(f"unknown reference encoder {name!r}: expected one of {list(METHODS)}")
+    method, read = METHODS[name]
+    rng = np.random.default_rng(seed)
+    rows = np.sort(rng.choice(len(data.train), min(len(data.train), fit_samples), replace=False))
+    x = flat_normalised(data, "train", torch.device("cpu"), rows).numpy()
+    columns = read_columns(data.meta["channels"], data.meta["timesteps"], read)
+    encoder = {
+        "pca": lambda: PCA(latent_dim, whiten=True, random_state=seed),
+        "ica": lambda: FastICA(
+            latent_dim, whiten="unit-variance", random_state=seed, max_iter=1000
+        ),  # fmt: skip
+        "random": lambda: None,
+    }[method]()
+    coder = LinearCoder(name, latent_dim, columns, encoder, LinearRegression(), rng)
+    if encoder is not None:
+        encoder.fit(x[:, columns])
+    codes, _ = coder.encode(x)
+    coder.decoder.fit(codes, x)
+    return coder
+
+
+def evaluate_reference(name: str, data: Dataset, settings: dict, latent_dim: int, fit_samples: int,
+                       config_name: str) -> dict:  # fmt: skip
+    """The metrics row of reference ``name`` on the dataset: fitted with the evaluation seed, then
+    scored exactly as a trained run is (armvae.evaluation.score)."""
+    coder = fit(name, data, latent_dim, fit_samples, settings["seed"])
+    identity = {
+        "config": config_name,
+        "variant": data.meta["variant"],
+        "model": name,
+        "beta": None,
+        "gamma": None,
+        "seed": settings["seed"],
+        "families": [REFERENCE_FAMILY],
+        "status": "completed",
+        "epochs_completed": None,
+        "diverged_epoch": None,
+    }
+    return identity | score(coder, data, settings)

@@ -1,0 +1,76 @@
+"""The paper side by side: its Table 1 as shipped, the comparison with a run, and the claims'
+verdicts, which never say "holds" on a margin within the seed spread."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from armvae import paper
+from armvae.study import model_name
+
+FAMILIES = {(1.0, 0.0): "VAE;beta-VAE;Decorr VAE", (100.0, 0.0): "beta-VAE",
+            (1.0, 5.0): "Decorr VAE", (5.0, 5.0): "beta-Decorr VAE"}  # fmt: skip
+
+
+def run(beta, gamma, seed, mae, kl, corr):
+    return {"config": "test", "variant": "2d", "model": model_name(beta, gamma),
+            "families": "AE" if beta is None else FAMILIES[(beta, gamma)], "beta": beta,
+            "gamma": gamma, "seed": seed, "status": "completed", "epochs_completed": 1,
+            "diverged_epoch": None, "recon_mae": mae, "kl_latent": kl,
+            "mean_corr": corr}  # fmt: skip
+
+
+def grid(ae_seeds) -> pd.DataFrame:
+    """The AE (its MAE 0.10 plus a spread over ``ae_seeds``), a VAE at (1, 0) reconstructing at
+    0.12, beta 100, DeCov at (1, 5) and a beta-Decorr VAE that correlates 0.01 above beta 100."""
+    rows = [run(None, None, seed, mae, None, 0.30) for seed, mae in ae_seeds]
+    rows += [run(1.0, 0.0, 0, 0.12, 25.0, 0.26), run(100.0, 0.0, 0, 0.70, 0.6, 0.32),
+             run(1.0, 5.0, 0, 0.121, 25.5, 0.25), run(5.0, 5.0, 0, 0.30, 12.0, 0.33)]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def verdicts(runs) -> dict:
+    return dict(zip(*paper.claims(runs, "2d")[["claim", "verdict"]].T.values, strict=True))
+
+
+def test_the_shipped_table_is_the_papers():
+    table = paper.paper_table1()
+    assert len(table) == 11 and list(table["model"][:2]) == ["AE", "VAE"]
+    ae, vae = table.iloc[0], table.iloc[1]
+    assert (ae["recon_mae"], ae["mean_corr"]) == (0.022, 0.64) and np.isnan(ae["kl_latent"])
+    assert (vae["recon_mae"], vae["kl_latent"], vae["mean_corr"]) == (0.097, 30.09, 0.39)
+    assert list(table["run_model"][:3]) == ["ae", "vae_beta1_gamma0", "vae_beta5_gamma0"]
+
+
+def test_the_comparison_puts_the_run_beside_the_paper():
+    table = paper.comparison(grid([(0, 0.10)]), "2d").set_index(["selection", "model"])
+    vae = table.loc[("baseline", "VAE")]
+    assert vae["recon_mae_run"] == 0.12 and vae["recon_mae_ratio"] == pytest.approx(0.12 / 0.097)
+    beta5 = table.loc[("best mean corr.", "beta-VAE")]  # (5, 0) is not in this grid
+    assert beta5["seeds"] == 0 and np.isnan(beta5["recon_mae_run"])
+    assert "not run" in paper.formatted_comparison(table.reset_index()).to_string()
+
+
+def test_with_one_seed_no_claim_holds_or_fails():
+    assert set(verdicts(grid([(0, 0.10)])).values()) == {"not resolved"}
+
+
+def test_a_margin_beyond_twice_the_seed_spread_holds_or_fails_and_within_it_is_not_resolved():
+    # the AE's three seeds: spread of the MAE 0.001 (std), of the mean correlation 0
+    judged = verdicts(grid([(0, 0.099), (1, 0.100), (2, 0.101)]))
+    assert judged["c: AE lowest MAE"] == "holds"  # margin 0.02, 20 spreads
+    assert judged["a: MAE rises with beta"] == "holds"
+    assert judged["b: gamma barely moves MAE"] == "holds"  # 0.001 moved, 0.012 allowed
+    # the mean correlation has a spread of 0 over the AE's seeds: any margin resolves
+    assert judged["d: beta-Decorr above beta-VAE"] == "holds"
+    assert judged["e: best mean corr about 0.64"] == "fails"  # 0.33 is not about 0.64
+    noisy = verdicts(grid([(0, 0.08), (1, 0.10), (2, 0.12)]))  # spread 0.02: margin 0.02 is 1
+    assert noisy["c: AE lowest MAE"] == "not resolved"
+
+
+def test_the_verdict_rule():
+    assert paper.verdict(0.5, 0.1) == "holds" and paper.verdict(-0.5, 0.1) == "fails"
+    assert (
+        paper.verdict(0.15, 0.1) == "not resolved" and paper.verdict(5.0, np.nan) == "not resolved"
+    )
+    assert paper.verdict(np.nan, 0.1) == "not evaluable"

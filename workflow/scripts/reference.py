@@ -1,0 +1,24 @@
+"""Rule `reference`: one reference encoder, fitted on the training split and scored like a run."""
+
+from pathlib import Path
+
+from armvae.dataset import load
+from armvae.files import write_json
+from armvae.references import evaluate_reference
+from armvae.workflow import logged
+
+with logged(snakemake.log[0]):
+    params = snakemake.params.reference
+    result = evaluate_reference(
+        params["name"],
+        load(Path(snakemake.input.meta).parent),
+        params["settings"],
+        params["latent_dim"],
+        params["fit_samples"],
+        snakemake.params.config_name,
+    )
+    write_json(result, snakemake.output.metrics)
+    print(
+        f"{result['variant']}/{result['model']}: mean_corr {result['mean_corr']:.3f}, "
+        f"recon_mae {result['recon_mae']:.3f}"
+    )
