@@ -74,3 +74,10 @@ def test_the_verdict_rule():
         paper.verdict(0.15, 0.1) == "not resolved" and paper.verdict(5.0, np.nan) == "not resolved"
     )
     assert paper.verdict(np.nan, 0.1) == "not evaluable"
+
+
+def test_a_claim_the_run_cannot_test_is_listed_as_not_evaluable():
+    runs = grid([(0, 0.10)])
+    judged = verdicts(runs[runs["families"] != "Decorr VAE"])  # no DeCov sweep at beta 1
+    assert judged["b: gamma barely moves MAE"] == "not evaluable"
+    assert len(judged) == 6  # every claim has its row

@@ -15,7 +15,6 @@ from .results import (
     best,
     by_configuration,
     cell,
-    family_names,
     markdown_table,
     members,
     number,
@@ -23,6 +22,7 @@ from .results import (
     write_formats,
 )
 from .study import model_name
+from .table import REFERENCE_FAMILY
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
 BEST_MEAN_CORR = 0.64  # the paper's best mean correlation (its beta-Decorr VAE and its AE)
@@ -82,73 +82,77 @@ def verdict(margin: float, spread: float) -> str:
 
 
 def claims(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
-    """The paper's findings, each as a margin (positive where the run agrees), the seed spread
-    it is judged against, and the verdict."""
+    """The paper's findings (docs/method.md §7), each as a margin (positive where the run agrees),
+    the seed spread it is judged against, and the verdict; a claim the run cannot test says why."""
     summary = by_configuration(runs[runs["variant"] == variant])
-    families = family_names(summary)
-    trained = summary[summary["families"].map(lambda cell: cell != "references")]
-
-    def config(beta, gamma):
-        rows = trained[trained["model"] == model_name(beta, gamma)]
-        return rows.iloc[0] if len(rows) else None
-
+    trained = summary[summary["families"] != REFERENCE_FAMILY]
     rows = []
 
-    def claim(key, text, measured, margin, metric):
+    def claim(key, statement, metric, measured=None, margin=np.nan, missing=""):
         yardstick = seed_spread(trained, metric)
-        rows.append({"claim": key, "statement": text, "measured": measured, "margin": margin,
-                     "spread": yardstick, "verdict": verdict(margin, yardstick)})  # fmt: skip
+        rows.append({"claim": key, "statement": statement, "measured": measured or missing,
+                     "margin": margin, "spread": yardstick,
+                     "verdict": verdict(margin, yardstick)})  # fmt: skip
 
-    # (a) with beta: the latent KL falls, the reconstruction error rises (beta-VAE, gamma 0)
-    beta_vae = members(trained, "beta-VAE").sort_values("beta") if "beta-VAE" in families else None
-    if beta_vae is not None and len(beta_vae) > 1:
+    beta_vae = members(trained, "beta-VAE").sort_values("beta")
+    a = ("a: KL falls with beta", "latent KL falls as beta grows (beta-VAE)", "kl_latent")
+    a2 = ("a: MAE rises with beta", "reconstruction MAE rises as beta grows (beta-VAE)",
+          "recon_mae")  # fmt: skip
+    if len(beta_vae) > 1:
         low, high = beta_vae.iloc[0], beta_vae.iloc[-1]
         steps = f"beta {low['beta']:g} -> {high['beta']:g}"
-        claim("a: KL falls with beta", "latent KL falls as beta grows (beta-VAE)",
-              f"{low['kl_latent']:.3g} -> {high['kl_latent']:.3g} ({steps})",
-              low["kl_latent"] - high["kl_latent"], "kl_latent")  # fmt: skip
-        claim("a: MAE rises with beta", "reconstruction MAE rises as beta grows (beta-VAE)",
-              f"{low['recon_mae']:.3g} -> {high['recon_mae']:.3g} ({steps})",
-              high["recon_mae"] - low["recon_mae"], "recon_mae")  # fmt: skip
+        claim(*a, f"{low['kl_latent']:.3g} -> {high['kl_latent']:.3g} ({steps})",
+              low["kl_latent"] - high["kl_latent"])  # fmt: skip
+        claim(*a2, f"{low['recon_mae']:.3g} -> {high['recon_mae']:.3g} ({steps})",
+              high["recon_mae"] - low["recon_mae"])  # fmt: skip
     else:
-        claim("a: KL falls with beta", "latent KL falls as beta grows (beta-VAE)",
-              "fewer than two beta-VAE configurations", np.nan, "kl_latent")  # fmt: skip
-    # (b) with beta fixed at 1, gamma barely moves the reconstruction error (Decorr VAE)
-    decorr = members(trained, "Decorr VAE") if "Decorr VAE" in families else trained.iloc[:0]
-    reference = config(1.0, 0.0)
-    if reference is not None and len(decorr) > 1:
-        moved = (decorr["recon_mae"] - reference["recon_mae"]).abs().max()
-        claim("b: gamma barely moves MAE",
-              f"at beta 1, no gamma moves the MAE by {BARELY:.0%} of its gamma-0 value or more",
-              f"largest change {moved:.3g} of {reference['recon_mae']:.3g}",
-              BARELY * reference["recon_mae"] - moved, "recon_mae")  # fmt: skip
+        claim(*a, missing="fewer than two beta-VAE configurations")
+        claim(*a2, missing="fewer than two beta-VAE configurations")
+
+    decorr = members(trained, "Decorr VAE")
+    gamma0 = trained[trained["model"] == model_name(1.0, 0.0)]
+    b = ("b: gamma barely moves MAE",
+         f"at beta 1, no gamma moves the MAE by {BARELY:.0%} of its gamma-0 value or more",
+         "recon_mae")  # fmt: skip
+    if len(gamma0) and len(decorr) > 1:
+        base = gamma0["recon_mae"].iloc[0]
+        moved = (decorr["recon_mae"] - base).abs().max()
+        claim(*b, f"largest change {moved:.3g} of {base:.3g}", BARELY * base - moved)
     else:
-        claim("b: gamma barely moves MAE", "at beta 1, gamma barely moves the MAE",
-              "no Decorr VAE sweep at beta 1", np.nan, "recon_mae")  # fmt: skip
-    # (c) the AE reconstructs best
-    ae = trained[trained["model"] == "ae"]
-    vaes = trained[trained["model"] != "ae"]
+        claim(*b, missing="no Decorr VAE sweep at beta 1")
+
+    ae, vaes = trained[trained["model"] == "ae"], trained[trained["model"] != "ae"]
+    c = ("c: AE lowest MAE", "the AE has the lowest reconstruction MAE", "recon_mae")
     if len(ae) and len(vaes):
         lowest = vaes.loc[vaes["recon_mae"].idxmin()]
-        claim("c: AE lowest MAE", "the AE has the lowest reconstruction MAE",
-              f"AE {ae['recon_mae'].iloc[0]:.3g}, best VAE {lowest['recon_mae']:.3g} "
-              f"({lowest['model']})", lowest["recon_mae"] - ae["recon_mae"].iloc[0],
-              "recon_mae")  # fmt: skip
-    # (d) the best beta-Decorr VAE correlates better than the best beta-VAE
-    picks = {f: best(trained, f, "mean_corr") for f in ("beta-VAE", "beta-Decorr VAE")}
-    if all(p is not None for p in picks.values()):
-        a, b = picks["beta-Decorr VAE"], picks["beta-VAE"]
-        claim("d: beta-Decorr above beta-VAE",
-              "the best beta-Decorr VAE has a higher mean correlation than the best beta-VAE",
-              f"{a['mean_corr']:.3f} ({a['model']}) against {b['mean_corr']:.3f} ({b['model']})",
-              a["mean_corr"] - b["mean_corr"], "mean_corr")  # fmt: skip
-    # (e) the best mean correlation is about 0.64
+        claim(*c, f"AE {ae['recon_mae'].iloc[0]:.3g}, best VAE {lowest['recon_mae']:.3g} "
+              f"({lowest['model']})", lowest["recon_mae"] - ae["recon_mae"].iloc[0])  # fmt: skip
+    else:
+        claim(*c, missing="no AE or no VAE completed")
+
+    d = ("d: beta-Decorr above beta-VAE",
+         "the best beta-Decorr VAE has a higher mean correlation than the best beta-VAE",
+         "mean_corr")  # fmt: skip
+    decorrelated = best(trained, "beta-Decorr VAE", "mean_corr")
+    plain = best(trained, "beta-VAE", "mean_corr")
+    if decorrelated is not None and plain is not None:
+        claim(*d, f"{decorrelated['mean_corr']:.3f} ({decorrelated['model']}) against "
+              f"{plain['mean_corr']:.3f} ({plain['model']})",
+              decorrelated["mean_corr"] - plain["mean_corr"])  # fmt: skip
+    else:
+        claim(*d, missing="no completed beta-VAE or beta-Decorr VAE")
+
+    e = (
+        "e: best mean corr about 0.64",
+        f"the best mean correlation is within {ABOUT} of {BEST_MEAN_CORR}",
+        "mean_corr",
+    )
     if len(trained):
         top = trained.loc[trained["mean_corr"].idxmax()]
-        claim("e: best mean corr about 0.64",
-              f"the best mean correlation is within {ABOUT} of {BEST_MEAN_CORR}",
-              f"{top['mean_corr']:.3f} ({top['model']})",
-              ABOUT - abs(top["mean_corr"] - BEST_MEAN_CORR), "mean_corr")  # fmt: skip
+        claim(*e, f"{top['mean_corr']:.3f} ({top['model']})",
+              ABOUT - abs(top["mean_corr"] - BEST_MEAN_CORR))  # fmt: skip
+    else:
+        claim(*e, missing="no completed run")
     return pd.DataFrame(rows)
 
 
