@@ -36,7 +36,6 @@ METHODS = {
 class LinearCoder:
     """A fitted reference encoder and its linear decoder (an armvae.evaluation.Coder)."""
 
-    name: str
     latent_dim: int
     columns: np.ndarray  # the flattened input columns the encoder reads
     encoder: PCA | FastICA | None  # None: random codes
@@ -74,7 +73,7 @@ def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int) 
         ),  # fmt: skip
         "random": lambda: None,
     }[method]()
-    coder = LinearCoder(name, latent_dim, columns, encoder, LinearRegression(), rng)
+    coder = LinearCoder(latent_dim, columns, encoder, LinearRegression(), rng)
     if encoder is not None:
         encoder.fit(x[:, columns])
     codes, _ = coder.encode(x)
