@@ -42,6 +42,11 @@ evaluation:                  # docs/method.md §6, on each variant's test split
   metric_samples: 3000       # subsample for MIG and DCI, whose cost grows faster than linearly
   mig_bins: 20               # histogram bins per factor and latent for MIG
   active_threshold: 0.01     # a latent is active where Var_x(mu) exceeds this (active_units)
+  # docs/method.md §9: what the paper leaves open in its metrics (changing one re-trains nothing)
+  code: mu                   # the code the metrics read: mu | z (a sample of the posterior)
+  reconstruct_from: mu       # what the MAE decodes: mu | z
+  correlation: pearson       # |r| of factors and latents: pearson | spearman (ranks)
+  matching: assignment       # mean_corr: assignment (one latent per factor) | best (per factor)
   dci_trees: 10              # extra-trees regressor per factor for DCI
   prior_samples: 1000        # z ~ N(0, I) decodings for the kinematic error of the prior
   traversal_values: 10       # latent traversals (figure 5): values in [-range, range]

@@ -86,3 +86,15 @@ def test_aggregate_has_one_row_per_run(trained_2d, tmp_path):
     assert read["status"].tolist() == ["completed", "completed", "diverged"]
     assert np.isnan(read.loc[2, "mean_corr"]) and np.isnan(read.loc[1, "kl_latent"])
     assert "corr_matrix" not in read.columns
+
+
+def test_metrics_read_a_sample_z_only_where_asked_and_only_for_a_vae(trained_2d):
+    data, paths = trained_2d
+    sampled = {**EVALUATION_SETTINGS, "code": "z", "reconstruct_from": "z"}
+    vae_mu = evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE"])
+    vae_z = evaluate(paths["vae"], data, sampled, ["VAE"])
+    assert vae_z["corr_matrix"] != vae_mu["corr_matrix"]
+    assert vae_z["recon_mae"] > vae_mu["recon_mae"]  # decoding a noisy sample reconstructs worse
+    assert vae_z["kl_latent"] == vae_mu["kl_latent"]  # the posterior itself is unchanged
+    ae = [evaluate(paths["ae"], data, s, ["AE"]) for s in (EVALUATION_SETTINGS, sampled)]
+    assert ae[0] == ae[1]  # the AE has no posterior to sample: its z is mu

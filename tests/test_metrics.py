@@ -83,6 +83,28 @@ def test_channel_mae_holds_its_digits_over_many_trajectories():
     np.testing.assert_allclose(error, 0.04, rtol=1e-6)
 
 
+def test_spearman_sees_through_a_monotone_distortion_that_pearson_penalises(planted):
+    distorted = np.exp(planted.identity)  # each latent a monotone function of one factor
+    pearson = metrics.mean_corr(metrics.abs_correlation(planted.factors, distorted))
+    spearman = metrics.mean_corr(metrics.abs_correlation(planted.factors, distorted, "spearman"))
+    assert spearman == pytest.approx(1.0) and pearson < 0.9
+
+
+def test_best_matching_lets_one_latent_serve_two_factors(planted, rng):
+    codes = rng.standard_normal((N, K))
+    codes[:, 0] = planted.factors[:, 0] + planted.factors[:, 1]  # informs two factors, |r| 0.71
+    corr = metrics.abs_correlation(planted.factors, codes)
+    best, assigned = metrics.mean_corr(corr, "best"), metrics.mean_corr(corr, "assignment")
+    assert best - assigned == pytest.approx(0.71 / K, abs=0.02)  # the second factor's share
+
+
+def test_unknown_correlation_or_matching_is_refused_by_name(planted):
+    with pytest.raises(ValueError, match="unknown correlation 'kendall'"):
+        metrics.abs_correlation(planted.factors, planted.identity, "kendall")
+    with pytest.raises(ValueError, match="unknown matching 'greedy'"):
+        metrics.mean_corr(np.eye(K), "greedy")
+
+
 def test_constant_latent_correlates_with_nothing(planted):
     codes = planted.identity.copy()
     codes[:, 0] = 1.0

@@ -713,6 +713,18 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
 
 @pytest.mark.workflow
 @pytest.mark.slow
+@pytest.mark.parametrize(
+    "choice", ["code: z", "reconstruct_from: z", "correlation: spearman", "matching: best"]
+)
+def test_an_evaluation_choice_re_evaluates_and_trains_nothing(smoke_run, tmp_path, choice):
+    extra = overlay(tmp_path, f"evaluation: {{{choice}}}")
+    jobs = planned_jobs(snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), extra))
+    assert "train" not in jobs and "dataset" not in jobs
+    assert jobs["evaluate"] == len(expand_runs(SMOKE_CONFIG))
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
 def test_completed_run_has_nothing_left_to_do(smoke_run):
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE))
     assert result.returncode == 0 and "Nothing to be done" in result.stdout + result.stderr

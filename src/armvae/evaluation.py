@@ -111,21 +111,35 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
     return result | score(ModelCoder(trained.model), data, settings)
 
 
+def read_code(mu: np.ndarray, logvar, which: str, rng: np.random.Generator) -> np.ndarray:
+    """The code a metric reads (``evaluation.code``) or the MAE decodes
+    (``evaluation.reconstruct_from``): the mean ``mu``, or a sample z ~ N(mu, sigma^2); the AE and
+    the reference encoders have no sigma, so their z is mu."""
+    if which == "mu" or logvar is None:
+        return mu
+    return mu + np.exp(0.5 * logvar) * rng.standard_normal(mu.shape)
+
+
 def score(coder: Coder, data: Dataset, settings: dict) -> dict:
     """Every metric of a coder on the dataset's test split (docs/method.md §6)."""
     channels, link_lengths = data.meta["channels"], data.meta["link_lengths"]
     x = flat_normalised(data, "test", torch.device("cpu")).numpy()
     mu, logvar = coder.encode(x)
-    decoded = coder.decode(mu)
-    reconstruction = physical(decoded, data)
     rng = np.random.default_rng(settings["seed"])
-    corr = metrics.abs_correlation(data.test_factors, mu)
-    active = metrics.active_latents(mu, settings["active_threshold"])
+    draws = np.random.default_rng([settings["seed"], 1])  # the z samples, apart from the subsamples
+    codes = read_code(mu, logvar, settings["code"], draws)
+    decoded = coder.decode(read_code(mu, logvar, settings["reconstruct_from"], draws))
+    reconstruction = physical(decoded, data)
+    corr = metrics.abs_correlation(data.test_factors, codes, settings["correlation"])
+    active = metrics.active_latents(mu, settings["active_threshold"])  # Var(mu), by definition
+    matching = settings["matching"]
 
     pick = subsample(len(mu), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
-    train_mu, _ = coder.encode(
-        flat_normalised(data, "train", torch.device("cpu"), train_pick).numpy()
+    train_codes = read_code(
+        *coder.encode(flat_normalised(data, "train", torch.device("cpu"), train_pick).numpy()),
+        settings["code"],
+        draws,
     )
     factors = np.asarray(data.test_factors, dtype=np.float64)
     prior = physical(
@@ -143,19 +157,19 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
         "kl_latent": None
         if logvar is None
         else float(kl_standard_normal(torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
-        "kl_aggregate": finite_or_none(metrics.kl_aggregate(mu)),
-        "decorrelation": float(decov(torch.from_numpy(mu))),
-        "mean_corr": metrics.mean_corr(corr),
-        "mean_corr_active": metrics.mean_corr_active(corr, active),
+        "kl_aggregate": finite_or_none(metrics.kl_aggregate(codes)),
+        "decorrelation": float(decov(torch.from_numpy(codes))),
+        "mean_corr": metrics.mean_corr(corr, matching),
+        "mean_corr_active": metrics.mean_corr_active(corr, active, matching),
         "active_units": int(active.sum()),
         "mean_corr_max": metrics.mean_corr_max(corr),
-        "mig": metrics.mig(factors[pick], mu[pick], settings["mig_bins"]),
-        "sap": metrics.sap(factors, mu),
+        "mig": metrics.mig(factors[pick], codes[pick], settings["mig_bins"]),
+        "sap": metrics.sap(factors, codes),
         **metrics.dci(
             np.asarray(data.train_factors, dtype=np.float64)[train_pick],
-            train_mu,
+            train_codes,
             factors[pick],
-            mu[pick],
+            codes[pick],
             trees=settings["dci_trees"],
             seed=settings["seed"],
         ),

@@ -6,6 +6,7 @@ indexed [factor, latent]. Scores follow their papers' direction (see the README'
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
+from scipy.stats import rankdata
 from sklearn.ensemble import ExtraTreesRegressor
 from sklearn.metrics import mutual_info_score, r2_score
 
@@ -26,21 +27,31 @@ def kl_aggregate(codes: np.ndarray) -> float:
     return gaussian_kl_to_standard(codes.mean(axis=0), np.cov(codes, rowvar=False, bias=True))
 
 
-def abs_correlation(factors: np.ndarray, codes: np.ndarray) -> np.ndarray:
-    """|Pearson correlation| of every factor (rows) with every latent (columns).
+def abs_correlation(factors: np.ndarray, codes: np.ndarray, method: str = "pearson") -> np.ndarray:
+    """|Pearson correlation| of every factor (rows) with every latent (columns), or with
+    ``method="spearman"`` that of their ranks (blind to any monotone distortion).
 
     A constant latent (a collapsed dimension) correlates with nothing: its column is 0.
     """
+    if method not in ("pearson", "spearman"):
+        raise ValueError(f"unknown correlation {method!r}: expected 'pearson' or 'spearman'")
     f = np.asarray(factors, dtype=np.float64)
     z = np.asarray(codes, dtype=np.float64)
+    if method == "spearman":
+        f, z = rankdata(f, axis=0), rankdata(z, axis=0)
     f = (f - f.mean(0)) / f.std(0)
     z_std = z.std(0)
     z = np.divide(z - z.mean(0), z_std, out=np.zeros_like(z), where=z_std > 0)
     return np.abs(f.T @ z / len(f))
 
 
-def mean_corr(corr: np.ndarray) -> float:
-    """Mean matched |correlation| under the optimal one-to-one factor-latent assignment (MCC)."""
+def mean_corr(corr: np.ndarray, matching: str = "assignment") -> float:
+    """Mean matched |correlation| under the optimal one-to-one factor-latent assignment (MCC), or
+    with ``matching="best"`` each factor's best latent, a latent serving several factors."""
+    if matching == "best":
+        return mean_corr_max(corr)
+    if matching != "assignment":
+        raise ValueError(f"unknown matching {matching!r}: expected 'assignment' or 'best'")
     rows, cols = linear_sum_assignment(corr, maximize=True)
     return float(corr[rows, cols].mean())
 
@@ -52,10 +63,10 @@ def active_latents(codes: np.ndarray, threshold: float = 0.01) -> np.ndarray:
     return np.asarray(codes, dtype=np.float64).var(axis=0) > threshold
 
 
-def mean_corr_active(corr: np.ndarray, active: np.ndarray) -> float:
+def mean_corr_active(corr: np.ndarray, active: np.ndarray, matching: str = "assignment") -> float:
     """``mean_corr`` with the inactive latents' correlations counted as 0: a model cannot score
     with latents it does not use."""
-    return mean_corr(np.where(active[np.newaxis, :], corr, 0.0))
+    return mean_corr(np.where(active[np.newaxis, :], corr, 0.0), matching)
 
 
 def channel_mae(trajectories: np.ndarray, truth: np.ndarray) -> np.ndarray:

@@ -107,8 +107,8 @@ properties:
   evaluation:
     type: object
     additionalProperties: false
-    required: [seed, metric_samples, mig_bins, active_threshold, dci_trees, prior_samples,
-               traversal_values, traversal_range]
+    required: [seed, metric_samples, mig_bins, active_threshold, code, reconstruct_from,
+               correlation, matching, dci_trees, prior_samples, traversal_values, traversal_range]
     properties:
       seed: {type: integer, minimum: 0}
       metric_samples: {type: integer, minimum: 10, description: Subsample size for MIG and DCI.}
@@ -119,6 +119,20 @@ properties:
         description: >
           A latent is active where the variance of its mean mu over the test split exceeds this
           (active_units, mean_corr_active); 0.01 is the usual criterion.
+      code:
+        enum: [mu, z]
+        description: The code every metric reads, the posterior mean mu or a sample z of it.
+      reconstruct_from:
+        enum: [mu, z]
+        description: What the reconstruction MAE and kinematic error decode, mu or a sample z.
+      correlation:
+        enum: [pearson, spearman]
+        description: The |correlation| of factors and latents in corr_matrix and the mean_corr measures.
+      matching:
+        enum: [assignment, best]
+        description: >
+          How mean_corr pairs factors with latents: the optimal one-to-one assignment (the MCC),
+          or each factor's best latent (a latent may serve several).
       dci_trees: {type: integer, minimum: 1}
       prior_samples: {type: integer, minimum: 1}
       traversal_values: {type: integer, minimum: 2}
