@@ -1,6 +1,7 @@
 """Evaluate one trained run on its variant's test split (docs/method.md §6); gather all runs.
 
-The latent code of a trajectory is the encoder's mean ``mu``; reconstructions decode ``mu``.
+The latent code of a trajectory is the encoder's mean ``mu`` and reconstructions decode ``mu``,
+unless ``evaluation.code`` or ``evaluation.reconstruct_from`` asks for a posterior sample ``z``.
 Metrics whose cost grows faster than linearly (MIG, DCI) use seeded subsamples whose sizes are
 in the config (``evaluation``).
 """
