@@ -29,6 +29,7 @@ SHOWN = ("mean_corr_active", "active_units")
 LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr.",
           "mean_corr_active": "Mean corr. (active)", "active_units": "Active units"}  # fmt: skip
 DIGITS = {"active_units": ".3g"}  # a count: "5", or "5.33 ± 0.577" over seeds
+REFERENCE_SELECTION = "reference"  # the selection column of the reference encoders' rows
 SELECTIONS = {
     "mean_corr": "best mean corr.",
     "kl_latent": "best latent KL",
@@ -85,7 +86,7 @@ def reference_picks(summary: pd.DataFrame) -> list[tuple[str, str, pd.Series]]:
     if rows.empty:
         return []
     by_name = rows.set_index("model")
-    return [("reference", label, by_name.loc[name])
+    return [(REFERENCE_SELECTION, label, by_name.loc[name])
             for name, label in REFERENCES.items() if name in by_name.index]  # fmt: skip
 
 
@@ -125,7 +126,7 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
 def best_cells(t1: pd.DataFrame) -> dict[str, int]:
     """Row index of the best value of each criterion column among the study's models (the cells
     to highlight; the reference encoders are a yardstick, not contenders)."""
-    models = t1[t1["selection"] != "reference"]
+    models = t1[t1["selection"] != REFERENCE_SELECTION]
     return {
         m: (models[m].idxmax() if CRITERIA[m] == "max" else models[m].idxmin())
         for m in TABLE_METRICS

@@ -97,11 +97,12 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         "compile": training["compile"],
         "precision": training["precision"],
     }
+    extra_models = extra_seed_models(training)
     return {
         Run(variant, beta, gamma, seed, **shared): families
         for variant in config["variants"]
         for (beta, gamma), families in model_families(config["families"]).items()
-        for seed in seeds_of((beta, gamma), training)
+        for seed in seeds_of((beta, gamma), training, extra_models)
     }
 
 
@@ -111,8 +112,9 @@ def extra_seed_models(training: dict) -> set[tuple]:
             for m in training["extra_seeds"]["models"]}  # fmt: skip
 
 
-def seeds_of(pair: tuple, training: dict) -> list[int]:
+def seeds_of(pair: tuple, training: dict, extra_models: set[tuple]) -> list[int]:
     """The seeds a configuration is trained with: ``training.seeds``, and for the configurations
-    that ``training.extra_seeds`` names (those Table 1 and the claims rest on) its seeds too."""
-    extra = training["extra_seeds"]["seeds"] if pair in extra_seed_models(training) else []
+    that ``training.extra_seeds`` names (``extra_models``: those Table 1 and the claims rest on) its
+    seeds too."""
+    extra = training["extra_seeds"]["seeds"] if pair in extra_models else []
     return list(dict.fromkeys([*training["seeds"], *extra]))

@@ -106,11 +106,11 @@ def evaluation_params(wildcards):
 
 
 # --- reference encoders (armvae.references): one job per variant and encoder ---
-REFERENCES = config["references"]["encoders"]
+REFERENCE_ENCODERS = config["references"]["encoders"]
 
 
 wildcard_constraints:
-    reference="|".join(REFERENCES) or "(?!)",  # (?!) matches nothing: no references asked
+    reference="|".join(REFERENCE_ENCODERS) or "(?!)",  # (?!) matches nothing: no references asked
 
 
 def reference_file(variant="{variant}", reference="{reference}"):
@@ -130,7 +130,7 @@ def reference_params(wildcards):
 def metrics_files():
     """Every row of the metrics table: each run's, then each reference encoder's."""
     runs = [run_file("metrics", *key) for key in RUNS]
-    return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCES]
+    return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCE_ENCODERS]
 
 
 METRICS_TABLE = f"{RESULTS}/metrics.csv"  # one row per run, scalar metrics
@@ -140,20 +140,23 @@ METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
 # --- results (docs/method.md §7) ---
 FIRST_SEED = config["training"]["seeds"][0]
 SELECTED = [model_name(float(b), float(g)) for b, g in config["figures"]["selected"]]
-_outside = [m for m in SELECTED if (config["variants"][0], m, FIRST_SEED) not in RUNS]
-if _outside:
-    raise WorkflowError(
-        f"figures.selected names models that are not in the grid: {', '.join(_outside)}; "
-        "each [beta, gamma] must belong to a family under 'families'"
-    )
-_grid_models = {run.model for run in RUNS.values()}
-_extra = [model_name(*pair) for pair in extra_seed_models(config["training"])]
-if set(_extra) - _grid_models:
-    raise WorkflowError(
-        "training.extra_seeds.models names models that are not in the grid: "
-        f"{', '.join(sorted(set(_extra) - _grid_models))}; each [beta, gamma] must belong to a "
-        "family under 'families'"
-    )
+
+
+def refuse_outside_grid(key, models):
+    """Stop before any job if the config's ``key`` names models that the grid does not train."""
+    outside = sorted(set(models) - {run.model for run in RUNS.values()})
+    if outside:
+        raise WorkflowError(
+            f"{key} names models that are not in the grid: {', '.join(outside)}; "
+            "each [beta, gamma] must belong to a family under 'families'"
+        )
+
+
+refuse_outside_grid("figures.selected", SELECTED)
+refuse_outside_grid(
+    "training.extra_seeds.models",
+    [model_name(*pair) for pair in extra_seed_models(config["training"])],
+)
 
 
 def table1(variant, ext):
