@@ -2,6 +2,9 @@
 
 import itertools
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -10,6 +13,7 @@ from helpers import assert_same_weights, run_in_process
 
 from armvae.dataset import load
 from armvae.models import TERMS, TrajectoryAutoencoder
+from armvae.optim import FusedAdam
 from armvae.training import (
     autocast,
     fast_bf16,
@@ -75,6 +79,48 @@ def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
         terms[precision] = fp32_terms(batch, out, beta, gamma)
     assert out.mu.dtype == torch.bfloat16  # the bf16 pass did compute in bf16
     torch.testing.assert_close(terms["bf16"], terms["fp32"], rtol=0.01, atol=0)
+
+
+def test_fused_adam_updates_exactly_as_torch_optim_adam_and_resumes(data_dir):
+    """Bit for bit, step by step, also after its state went through a state_dict."""
+    x = flat_normalised(load(data_dir), "train", torch.device("cpu"))[:512]
+    models = []
+    for _ in range(3):
+        torch.manual_seed(0)
+        models.append(TrajectoryAutoencoder(600))
+    theirs = torch.optim.Adam(models[0].parameters(), lr=1e-3, fused=True)
+    mine, resumed = FusedAdam(models[1].parameters(), 1e-3), FusedAdam(models[2].parameters(), 1e-3)
+    for i in range(4):
+        if i == 2:  # the third model continues from the second's state, as a resumed run
+            models[2].load_state_dict(models[1].state_dict())
+            resumed.load_state_dict(mine.state_dict())
+        for model, optimizer in zip(models, (theirs, mine, resumed), strict=True):
+            torch.manual_seed(i)
+            out = model(x[i * 128 : (i + 1) * 128])
+            optimizer.zero_grad()
+            loss_terms_ = fp32_terms(x[i * 128 : (i + 1) * 128], out, 1.0, 1.0)
+            loss_terms_[0].backward()
+            optimizer.step()
+        for p, q, r in zip(*(m.parameters() for m in models), strict=True):
+            assert torch.equal(p, q)
+            assert i < 2 or torch.equal(q, r)
+
+
+def test_a_training_job_does_not_import_the_compiler(data_dir, tmp_path, run):
+    """torch.optim's step imports torch._dynamo, a second of every job (armvae.optim)."""
+    script = (
+        "import json, sys; from pathlib import Path\n"
+        "from helpers import run_in_process\n"
+        "from armvae.study import Run\n"
+        f"run_in_process(Path({str(data_dir)!r}), Path({str(tmp_path)!r}), "
+        f"Run.from_params(json.loads({json.dumps(run.params())!r})))\n"
+        "print(sorted(m for m in sys.modules if m.startswith('torch._dynamo')))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, cwd=Path(__file__).parent
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "[]"
 
 
 def test_another_seed_gives_other_weights(data_dir, tmp_path, make_run):

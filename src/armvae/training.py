@@ -23,6 +23,7 @@ from .dataset import Dataset
 from .files import free_space, replacing, write_json
 from .layout import RunFiles
 from .models import TERMS, Output, TrajectoryAutoencoder, loss_terms
+from .optim import FusedAdam
 from .study import Run
 
 EVAL_BATCH = 4096  # rows per forward pass outside training: bounds memory on large splits
@@ -68,12 +69,9 @@ def fp32_terms(batch: torch.Tensor, out: Output, beta: float, gamma: float) -> t
     return torch.stack([terms[t] for t in TERMS])
 
 
-def make_optimizer(model: torch.nn.Module, learning_rate: float) -> torch.optim.Optimizer:
-    """Adam, fused (one kernel for all parameters) where this torch build supports it."""
-    try:
-        return torch.optim.Adam(model.parameters(), lr=learning_rate, fused=True)
-    except (RuntimeError, TypeError):
-        return torch.optim.Adam(model.parameters(), lr=learning_rate)
+def make_optimizer(model: torch.nn.Module, learning_rate: float) -> FusedAdam:
+    """Adam as one fused kernel over all parameters (armvae.optim)."""
+    return FusedAdam(model.parameters(), learning_rate)
 
 
 def model_kwargs(run: Run, input_dim: int) -> dict:
@@ -125,7 +123,7 @@ def make_step(
 
     def step(batch: torch.Tensor) -> torch.Tensor:
         terms = terms_of(batch)
-        optimizer.zero_grad(set_to_none=True)
+        optimizer.zero_grad()
         terms[0].backward()
         optimizer.step()
         return terms.detach()
@@ -160,9 +158,9 @@ def evaluate_loss(
 
 
 def resume_identity(run: Run, data: Dataset) -> dict:
-    """What a resume checkpoint must match to be continued: the run, and the dataset it trains on
-    (everything that determines the dataset's bytes)."""
-    return {"run": run.params(), "dataset": asdict(data.spec)}
+    """What a resume checkpoint must match to be continued: the run, the dataset it trains on
+    (everything that determines the dataset's bytes) and the optimizer whose state it holds."""
+    return {"run": run.params(), "dataset": asdict(data.spec), "optimizer": FusedAdam.__name__}
 
 
 def load_resume(path: Path, identity: dict) -> dict | None:
@@ -176,7 +174,7 @@ def load_resume(path: Path, identity: dict) -> dict | None:
         print(f"ignoring unreadable resume checkpoint {path}: {err}")
         return None
     held = state.get("identity") or {}
-    for part in ("run", "dataset"):
+    for part in identity:
         if held.get(part) != identity[part]:
             print(f"ignoring resume checkpoint {path}: it belongs to another {part} "
                   f"({held.get(part)}, not {identity[part]})")  # fmt: skip
