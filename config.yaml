@@ -25,6 +25,9 @@ training:
   extra_seeds:               # more seeds where the findings rest on them: a spread in Table 1
     seeds: [1, 2]            # and a yardstick for the claims (armvae.paper)
     models: [ae, [1, 0]]     # the AE and [beta, gamma] pairs of the grid
+  snapshots:                 # metrics along training: the weights at these epochs are kept and
+    epochs: [1, 2, 4]        # scored like the last one (metrics.csv's epoch column); [] for none
+    models: selected         # the models of figures.selected | all
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
   compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
   precision: auto            # bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast, else fp32

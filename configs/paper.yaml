@@ -10,6 +10,7 @@ dataset:
 training:
   epochs: 100
   compile: true              # ~30 s per job buys back ~7 % of an hour and a half
+  snapshots: {epochs: [1, 3, 10, 30], models: selected}
 evaluation:
   metric_samples: 10000
   dci_trees: 50

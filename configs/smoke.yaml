@@ -1,13 +1,14 @@
-# Tiny scale for the tests: a handful of configurations, tiny N, one epoch, in a few seconds a job.
+# Tiny scale for the tests: a handful of configurations, tiny N, two epochs, in a few seconds a job.
 #   snakemake --cores 2 --configfile configs/smoke.yaml
 name: smoke
 results: results/smoke
 dataset:
   n_trajectories: 400
 training:
-  epochs: 1
+  epochs: 2
   batch_size: 64
   extra_seeds: {seeds: [1], models: [ae]}   # one more AE seed: the seed spread path, cheaply
+  snapshots: {epochs: [1], models: selected} # metrics along training, one epoch before the last
 families:
   VAE:             {beta: [1], gamma: [0]}
   beta-VAE:        {beta: [1, 5], gamma: [0]}

@@ -16,7 +16,7 @@ from armvae.training import train
 # A small run that trains in seconds: every test that trains builds its runs from this
 SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=64,
                 learning_rate=1e-3, hidden=(64, 32), latent_dim=15, compile=False,
-                precision="fp32")  # fmt: skip
+                precision="fp32", snapshots=())  # fmt: skip
 
 
 @pytest.fixture(scope="session")
@@ -59,11 +59,12 @@ def smoke_run(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def trained_2d(tmp_path_factory, make_run):
-    """A small 2d dataset and the model.pt of a VAE, an AE and a run that diverged on it."""
+    """A small 2d dataset and the model.pt of a VAE (with a snapshot of its first epoch), an AE
+    and a run that diverged on it."""
     root = tmp_path_factory.mktemp("eval")
     generate(root / "data", DatasetSpec("2d", 1000, 0.7, 100, (0.5, 0.5), 0), config_name="test")
     data = load(root / "data")
-    vae = make_run(variant="2d", beta=1.0, gamma=0.0, seed=0)
+    vae = make_run(variant="2d", beta=1.0, gamma=0.0, seed=0, snapshots=(1,))
     paths = {}
     for name, run in (
         ("vae", vae),

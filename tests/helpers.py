@@ -34,12 +34,15 @@ def snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
 
 
 def assert_same_weights(a: Path, b: Path):
-    """Two model.pt files hold exactly the same weights."""
-    wa = torch.load(a, weights_only=False)["state_dict"]
-    wb = torch.load(b, weights_only=False)["state_dict"]
-    assert wa.keys() == wb.keys()
-    for key in wa:
-        assert torch.equal(wa[key], wb[key]), (a, key)
+    """Two model.pt files hold exactly the same weights, final and kept snapshots alike."""
+    ca, cb = (torch.load(path, weights_only=False) for path in (a, b))
+    assert ca["snapshots"].keys() == cb["snapshots"].keys()
+    pairs = [(ca["state_dict"], cb["state_dict"])]
+    pairs += [(ca["snapshots"][e], cb["snapshots"][e]) for e in ca["snapshots"]]
+    for wa, wb in pairs:
+        assert wa.keys() == wb.keys()
+        for key in wa:
+            assert torch.equal(wa[key], wb[key]), (a, key)
 
 
 def job_counts(log: str) -> dict:

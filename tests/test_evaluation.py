@@ -6,14 +6,21 @@ import numpy as np
 import pandas as pd
 from helpers import EVALUATION_SETTINGS
 
-from armvae.evaluation import aggregate, evaluate
+from armvae.evaluation import ModelCoder, aggregate, evaluate, score
 from armvae.files import write_json
 from armvae.table import scalar_table
+from armvae.training import load_trained
+
+
+def final(rows: list[dict]) -> dict:
+    """The final model's row of a run's metrics."""
+    assert [row["final"] for row in rows] == [False] * (len(rows) - 1) + [True]
+    return rows[-1]
 
 
 def test_completed_run_gets_every_metric(trained_2d):
     data, paths = trained_2d
-    result = evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE", "beta-VAE"])
+    result = final(evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE", "beta-VAE"]))
     assert result["status"] == "completed" and result["families"] == ["VAE", "beta-VAE"]
     assert (result["variant"], result["beta"], result["gamma"], result["seed"]) == (
         "2d",
@@ -57,21 +64,44 @@ def test_evaluation_is_reproducible(trained_2d):
 
 def test_ae_has_no_latent_kl_but_an_aggregate_kl(trained_2d):
     data, paths = trained_2d
-    result = evaluate(paths["ae"], data, EVALUATION_SETTINGS, ["AE"])
+    result = final(evaluate(paths["ae"], data, EVALUATION_SETTINGS, ["AE"]))
     assert result["kl_latent"] is None and result["kl_aggregate"] > 0
 
 
-def test_aggregate_has_one_row_per_run(trained_2d, tmp_path):
+def test_a_kept_snapshot_is_scored_as_its_own_row_before_the_final_one(trained_2d):
+    """The VAE kept its first epoch's weights: a row of epoch 1 with every metric, computed
+    from those weights (not the final ones); the AE kept none."""
+    data, paths = trained_2d
+    snapshot, last = evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE"])
+    assert (snapshot["epoch"], snapshot["final"], last["epoch"], last["final"]) == (
+        1,
+        False,
+        2,
+        True,
+    )
+    assert snapshot.keys() == last.keys()
+    assert snapshot["recon_mae"] != last["recon_mae"]
+    trained = load_trained(paths["vae"])
+    by_hand = score(ModelCoder(trained.model_at(1)), data, EVALUATION_SETTINGS)
+    assert {k: snapshot[k] for k in by_hand} == by_hand
+    assert [r["epoch"] for r in evaluate(paths["ae"], data, EVALUATION_SETTINGS, ["AE"])] == [2]
+
+
+def test_aggregate_has_one_row_per_run_and_snapshot(trained_2d, tmp_path):
     data, paths = trained_2d
     files = []
     for name, families in (("vae", ["VAE", "beta-VAE"]), ("ae", ["AE"]), ("diverged", ["VAE"])):
         files.append(tmp_path / f"{name}.json")
         write_json(evaluate(paths[name], data, EVALUATION_SETTINGS, families), files[-1])
     results = aggregate(files)
-    assert [r["model"] for r in results] == ["vae_beta1_gamma0", "ae", "vae_beta1_gamma0"]
+    assert [(r["model"], r["epoch"]) for r in results] == [
+        ("vae_beta1_gamma0", 1), ("vae_beta1_gamma0", 2), ("ae", 2), ("vae_beta1_gamma0", 0)
+    ]  # fmt: skip
     table = scalar_table(results)
     table.to_csv(tmp_path / "metrics.csv", index=False)
     read = pd.read_csv(tmp_path / "metrics.csv")
+    assert read["final"].tolist() == [False, True, True, True]
+    read = read[read["final"]].reset_index(drop=True)
     assert len(read) == 3 and list(read.columns[:8]) == [
         "config",
         "variant",
@@ -91,8 +121,8 @@ def test_aggregate_has_one_row_per_run(trained_2d, tmp_path):
 def test_metrics_read_a_sample_z_only_where_asked_and_only_for_a_vae(trained_2d):
     data, paths = trained_2d
     sampled = {**EVALUATION_SETTINGS, "code": "z", "reconstruct_from": "z"}
-    vae_mu = evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE"])
-    vae_z = evaluate(paths["vae"], data, sampled, ["VAE"])
+    vae_mu = final(evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE"]))
+    vae_z = final(evaluate(paths["vae"], data, sampled, ["VAE"]))
     assert vae_z["corr_matrix"] != vae_mu["corr_matrix"]
     assert vae_z["recon_mae"] > vae_mu["recon_mae"]  # decoding a noisy sample reconstructs worse
     assert vae_z["kl_latent"] == vae_mu["kl_latent"]  # the posterior itself is unchanged

@@ -170,6 +170,14 @@ def test_sizes_that_cannot_work_are_refused_naming_the_keys(smoke, dataset, trai
         raise_if(problems, "smoke")
 
 
+def test_snapshots_at_or_after_the_last_epoch_are_refused(smoke):
+    smoke["training"]["snapshots"]["epochs"] = [1, 2, 5]
+    assert size_problems(smoke) == [
+        "training.snapshots.epochs [2, 5] must lie before the last epoch (training.epochs 2), "
+        "which every run is scored at anyway"
+    ]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "text, says",
@@ -339,7 +347,7 @@ train(Run.from_params(params), load(data_dir), RunFiles.in_folder(folder), confi
 def test_killed_job_resumes_and_ends_with_the_same_weights(
     data_dir, tmp_path, make_run, compile, precision
 ):
-    run = make_run(epochs=6, compile=compile, precision=precision)
+    run = make_run(epochs=6, compile=compile, precision=precision, snapshots=(1, 4))
     run_in_process(data_dir, tmp_path / "uninterrupted", run)
 
     folder = tmp_path / "killed"
@@ -472,9 +480,9 @@ def test_divergence_stops_the_run_cleanly(data_dir, tmp_path, make_run):
 
 def test_diverged_run_gets_a_file_that_says_so(trained_2d):
     data, paths = trained_2d
-    result = evaluate(paths["diverged"], data, EVALUATION_SETTINGS, ["VAE"])
+    (result,) = evaluate(paths["diverged"], data, EVALUATION_SETTINGS, ["VAE"])
     assert result["status"] == "diverged" and result["diverged_epoch"] >= 1
-    assert "mean_corr" not in result
+    assert result["final"] and "mean_corr" not in result
 
 
 def test_corrupt_checkpoint_is_named(trained_2d, tmp_path):
@@ -487,7 +495,7 @@ def test_corrupt_checkpoint_is_named(trained_2d, tmp_path):
 
 def test_a_damaged_metrics_file_is_named_when_gathering(tmp_path):
     good, bad = tmp_path / "good.json", tmp_path / "bad.json"
-    good.write_text(json.dumps(metrics_row("ae")))
+    good.write_text(json.dumps([metrics_row("ae")]))
     bad.write_text('{"config": "planted", "vari')
     with pytest.raises(ValueError, match=f"{bad} is not valid JSON"):
         aggregate([good, bad])
@@ -508,7 +516,7 @@ FAMILIES = {"ae": ["AE"], "vae_beta1_gamma0": ["VAE", "beta-VAE", "Decorr VAE"],
 
 
 def metrics_row(model: str, completed: bool = True) -> dict:
-    """One run's metrics.json as evaluation writes it (planted values)."""
+    """The final row of one run's metrics.json as evaluation writes it (planted values)."""
     beta, gamma = (None, None) if model == "ae" else map(float, model[8:].split("_gamma"))
     row = {
         "config": "planted",
@@ -521,6 +529,8 @@ def metrics_row(model: str, completed: bool = True) -> dict:
         "status": "completed" if completed else "diverged",
         "epochs_completed": 1 if completed else 0,
         "diverged_epoch": None if completed else 1,
+        "epoch": 1 if completed else 0,
+        "final": True,
     }
     if completed:
         row.update(

@@ -123,6 +123,21 @@ def test_a_training_job_does_not_import_the_compiler(data_dir, tmp_path, run):
     assert done.stdout.strip().splitlines()[-1] == "[]"
 
 
+def test_a_snapshot_holds_the_weights_a_run_of_that_many_epochs_ends_with(
+    data_dir, tmp_path, make_run
+):
+    run_in_process(data_dir, tmp_path / "kept", make_run(epochs=3, snapshots=(1, 2)))
+    run_in_process(data_dir, tmp_path / "short", make_run(epochs=2))
+    kept, short = (load_trained(tmp_path / d / "model.pt") for d in ("kept", "short"))
+    assert sorted(kept.snapshots) == [1, 2]
+    for name, weights in short.model.state_dict().items():
+        assert torch.equal(kept.model_at(2).state_dict()[name], weights), name
+    assert not torch.equal(kept.model_at(1).state_dict()[name], weights)
+    assert kept.model_at(3) is kept.model
+    with pytest.raises(KeyError, match="kept no weights of epoch 4"):
+        kept.model_at(4)
+
+
 def test_another_seed_gives_other_weights(data_dir, tmp_path, make_run):
     run_in_process(data_dir, tmp_path / "a", make_run())
     run_in_process(data_dir, tmp_path / "b", make_run(seed=8))

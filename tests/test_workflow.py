@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 from helpers import SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 
+from armvae import results
 from armvae.study import expand_runs, model_name
 from armvae.table import REFERENCES
 
@@ -54,7 +55,7 @@ def test_smoke_run_builds_both_datasets(smoke_run):
 FIGURES = [
     f"{figure}_{v}"
     for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations", "fig4_sweeps")
-    + ("training_curves",)
+    + ("training_curves", "metric_curves")
     for v in VARIANTS
 ] + [f"fig5_traversals_{m}" for m in SELECTED]
 NOTEBOOKS = [
@@ -152,9 +153,14 @@ def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
 
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_smoke_run_gathers_one_metrics_row_per_run_and_reference(smoke_run):
+def test_smoke_run_gathers_one_metrics_row_per_run_snapshot_and_reference(smoke_run):
     everything = pd.read_csv(smoke_run / "metrics.csv")
     assert (everything["status"] == "completed").all() and (everything["config"] == "smoke").all()
+    snapshots = everything[~everything["final"]]  # training.snapshots: epoch 1 of the selected
+    kept = zip(snapshots["variant"], snapshots["model"], snapshots["epoch"], strict=True)
+    assert sorted(kept) == sorted((v, m, 1) for v in VARIANTS for m in SELECTED)
+    assert snapshots["mean_corr"].notna().all()
+    everything = everything[everything["final"]]
     references = everything[everything["families"] == "references"]
     assert len(references) == len(VARIANTS) * len(SMOKE_REFERENCES)
     assert set(references["model"]) == set(SMOKE_REFERENCES)
@@ -176,8 +182,9 @@ def test_smoke_run_gathers_one_metrics_row_per_run_and_reference(smoke_run):
         assert table[metric].notna().all(), metric
     shared = table[(table["model"] == "vae_beta1_gamma0")]
     assert (shared["families"] == "VAE;beta-VAE;Decorr VAE").all()
+    assert (table["epoch"] == table["epochs_completed"]).all()
     for row in table.itertuples():
-        metrics = json.loads(
-            (smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json").read_text()
+        metrics = results.final_row(
+            smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json"
         )
         assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15

@@ -86,6 +86,12 @@ def size_problems(config: dict) -> list[str]:
             f"{data['train_fraction']} leaves {n_train} training trajectories, fewer than one "
             f"batch (training.batch_size {training['batch_size']}): nothing would be trained"
         )
+    late = [e for e in training["snapshots"]["epochs"] if e >= training["epochs"]]
+    if late:
+        problems.append(
+            f"training.snapshots.epochs {late} must lie before the last epoch "
+            f"(training.epochs {training['epochs']}), which every run is scored at anyway"
+        )
     return problems
 
 

@@ -86,11 +86,18 @@ def finite_or_none(value):
     return value if math.isfinite(value) else None
 
 
-def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
-    """Every metric of one run; a run that did not complete gets its status and null metrics."""
+def evaluate(model_path, data: Dataset, settings: dict, families) -> list[dict]:
+    """Every metric of one run: a row per kept snapshot (``training.snapshots``), in epoch order,
+    then the final model's row (``final``, the one Table 1 reads). A run that did not complete
+    gets its status and null metrics in its final row."""
     trained = load_trained(model_path)
     run = trained.run
-    result = {
+    if data.meta["variant"] != run.variant:
+        raise ValueError(
+            f"{model_path} is a {run.variant} run but {data.directory} holds "
+            f"{data.meta['variant']} data"
+        )
+    identity = {
         "config": trained.config,
         "variant": run.variant,
         "model": run.model,
@@ -102,14 +109,16 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> dict:
         "epochs_completed": trained.epochs_completed,
         "diverged_epoch": trained.diverged_epoch,
     }
-    if trained.status != "completed":
-        return result
-    if data.meta["variant"] != run.variant:
-        raise ValueError(
-            f"{model_path} is a {run.variant} run but {data.directory} holds "
-            f"{data.meta['variant']} data"
-        )
-    return result | score(ModelCoder(trained.model), data, settings)
+
+    def row(epoch: int, final: bool) -> dict:
+        head = identity | {"epoch": epoch, "final": final}
+        if final and trained.status != "completed":
+            return head
+        return head | score(ModelCoder(trained.model_at(epoch)), data, settings)
+
+    return [row(e, False) for e in sorted(trained.snapshots)] + [
+        row(trained.epochs_completed, True)
+    ]
 
 
 def read_code(mu: np.ndarray, logvar, which: str, rng: np.random.Generator) -> np.ndarray:
@@ -186,5 +195,5 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
 
 
 def aggregate(paths) -> list[dict]:
-    """Every run's metrics in one list, in the order of ``paths``."""
-    return [read_json(path) for path in paths]
+    """The rows of every metrics.json in one list, in the order of ``paths``."""
+    return [row for path in paths for row in read_json(path)]

@@ -345,3 +345,40 @@ def training_curves(histories: dict, title: str = ""):
     if title:
         fig.suptitle(title)
     return fig
+
+
+CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "active_units")
+CURVE_UNITS = {"recon_mae": "Recon. MAE (m, rad)", "kl_latent": "Latent KL (nats)",
+               "mean_corr": "Mean corr. (|r|)", "active_units": "Active units"}  # fmt: skip
+
+
+@styled
+def metric_curves(curves: dict, title: str = ""):
+    """Metrics against epoch for several runs, one panel per metric: whether a number has
+    converged at this scale. ``curves`` maps a label to the run's rows (epoch, metrics); a label
+    of a model without any completed epoch is left out by the caller."""
+    fig, axes = plt.subplots(
+        1, len(CURVE_METRICS), figsize=(7.0, 2.4), layout="constrained", sharex=True
+    )
+    palette = sns.color_palette("colorblind", len(curves))
+    markers = "osD^vP*Xh<>"
+    epochs = sorted({int(e) for rows in curves.values() for e in rows["epoch"]})
+    for i, (label, rows) in enumerate(curves.items()):
+        rows = rows.sort_values("epoch")
+        for ax, metric in zip(axes, CURVE_METRICS, strict=True):
+            ax.plot(rows["epoch"], rows[metric], color=palette[i], marker=markers[i % 11],
+                    markersize=3, linewidth=1, label=label)  # fmt: skip
+    for ax, metric in zip(axes, CURVE_METRICS, strict=True):
+        ax.set_xscale("log", base=2)
+        ax.set_xticks(epochs, [str(e) for e in epochs])
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set(xlabel="epoch", ylabel=CURVE_UNITS[metric])
+        ax.tick_params(labelsize=6)
+        ax.xaxis.label.set_size(7)
+        ax.yaxis.label.set_size(7)
+    axes[-1].yaxis.set_major_locator(MaxNLocator(integer=True))
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
+               ncols=min(len(curves), 3), fontsize=6, frameon=False)  # fmt: skip
+    if title:
+        fig.suptitle(title, fontsize=8)
+    return fig

@@ -82,9 +82,10 @@ def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int) 
 
 
 def evaluate_reference(name: str, data: Dataset, settings: dict, latent_dim: int, fit_samples: int,
-                       config_name: str) -> dict:  # fmt: skip
-    """The metrics row of reference ``name`` on the dataset: fitted with the evaluation seed, then
-    scored exactly as a trained run is (armvae.evaluation.score)."""
+                       config_name: str) -> list[dict]:  # fmt: skip
+    """The metrics of reference ``name`` on the dataset, as a run's metrics.json holds them (one
+    row, final, of no epoch): fitted with the evaluation seed, then scored exactly as a trained
+    run is (armvae.evaluation.score)."""
     coder = fit(name, data, latent_dim, fit_samples, settings["seed"])
     identity = {
         "config": config_name,
@@ -97,5 +98,7 @@ def evaluate_reference(name: str, data: Dataset, settings: dict, latent_dim: int
         "status": "completed",
         "epochs_completed": None,
         "diverged_epoch": None,
+        "epoch": None,
+        "final": True,
     }
-    return identity | score(coder, data, settings)
+    return [identity | score(coder, data, settings)]

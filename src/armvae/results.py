@@ -38,8 +38,21 @@ SELECTIONS = {
 
 
 def load_runs(path) -> pd.DataFrame:
-    """Every run's full metrics (``results/metrics.json``) as one frame (armvae.table)."""
+    """The final model of every run, and every reference encoder, with all their metrics
+    (``results/metrics.json``) as one frame (armvae.table): what Table 1 and the figures read."""
+    return runs_frame([row for row in read_json(path) if row["final"]])
+
+
+def load_curves(path) -> pd.DataFrame:
+    """Every row of ``results/metrics.json`` or of a run's own metrics.json, the snapshots of
+    earlier epochs included: the metrics along training."""
     return runs_frame(read_json(path))
+
+
+def final_row(path) -> dict:
+    """The final model's row of one run's metrics.json."""
+    (row,) = [row for row in read_json(path) if row["final"]]
+    return row
 
 
 def completed(table: pd.DataFrame) -> pd.DataFrame:

@@ -42,6 +42,7 @@ class Run:
     latent_dim: int
     compile: bool
     precision: str  # "auto", "bf16" or "fp32" (armvae.training.resolve_precision)
+    snapshots: tuple[int, ...]  # epochs before the last whose weights are kept (to be scored)
 
     @property
     def model(self) -> str:
@@ -62,13 +63,20 @@ class Run:
     def params(self) -> dict:
         """The run as the plain mapping that Snakemake stores as the job's ``params`` (and
         compares to decide a re-run) and that ``model.pt`` records; ``from_params`` inverts it."""
-        return {"model": self.model, **asdict(self), "hidden": list(self.hidden)}
+        return {
+            "model": self.model,
+            **asdict(self),
+            "hidden": list(self.hidden),
+            "snapshots": list(self.snapshots),
+        }
 
     @classmethod
     def from_params(cls, params: dict) -> "Run":
         """The run of a ``params`` mapping, checking that its model name agrees with it."""
         fields = {k: v for k, v in params.items() if k != "model"}
-        run = cls(**{**fields, "hidden": tuple(fields["hidden"])})
+        run = cls(
+            **{**fields, "hidden": tuple(fields["hidden"]), "snapshots": tuple(fields["snapshots"])}
+        )
         if params.get("model", run.model) != run.model:
             raise ValueError(f"params name model {params['model']!r} but describe {run.model!r}")
         return run
@@ -99,11 +107,23 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     }
     extra_models = extra_seed_models(training)
     return {
-        Run(variant, beta, gamma, seed, **shared): families
+        Run(
+            variant, beta, gamma, seed, **shared, snapshots=snapshots_of((beta, gamma), config)
+        ): families
         for variant in config["variants"]
         for (beta, gamma), families in model_families(config["families"]).items()
         for seed in seeds_of((beta, gamma), training, extra_models)
     }
+
+
+def snapshots_of(pair: tuple, config: dict) -> tuple[int, ...]:
+    """The epochs whose weights a configuration's runs keep: ``training.snapshots.epochs`` for
+    every model, or (``models: selected``) for those of ``figures.selected`` only."""
+    snapshots = config["training"]["snapshots"]
+    chosen = snapshots["models"] == "all" or pair in {
+        (float(b), float(g)) for b, g in config["figures"]["selected"]
+    }
+    return tuple(sorted(snapshots["epochs"])) if chosen else ()
 
 
 def extra_seed_models(training: dict) -> set[tuple]:

@@ -1,12 +1,15 @@
-"""The metrics table's one schema: one row per run (results/metrics.json, and its scalars as
-results/metrics.csv). Evaluation writes the rows and results reads them through these names.
+"""The metrics table's one schema: a row per scored model (results/metrics.json, and its scalars
+as results/metrics.csv), that is per run its final model (``final``) and the snapshots it kept
+(earlier ``epoch``s), and per reference encoder one. Evaluation writes the rows and results reads
+them through these names.
 """
 
 import pandas as pd
 
-# Who a row is: the run, the families it belongs to, and how its training ended
+# Who a row is: the run, the families it belongs to, how its training ended, and which of its
+# weights were scored (the final model, or the snapshot of an earlier epoch)
 IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "status",
-            "epochs_completed", "diverged_epoch")  # fmt: skip
+            "epochs_completed", "diverged_epoch", "epoch", "final")  # fmt: skip
 # A configuration: the rows that differ only in their seed, summarised together
 CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV
@@ -45,7 +48,7 @@ def scalars(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def scalar_table(rows: list[dict]) -> pd.DataFrame:
-    """One row per run: its identity and every scalar metric (metrics.csv)."""
+    """Every row's identity and scalar metrics (metrics.csv)."""
     return scalars(runs_frame(rows))
 
 

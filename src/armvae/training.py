@@ -7,6 +7,7 @@ uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged
 """
 
 import contextlib
+import copy
 import csv
 import fcntl
 import math
@@ -199,6 +200,7 @@ def save_resume(
     order_rng,
     history: list,
     seconds: float,
+    snapshots: dict,
 ) -> None:
     """Everything needed to continue after ``epoch`` exactly as if never stopped."""
     cuda = next(model.parameters()).is_cuda
@@ -214,20 +216,22 @@ def save_resume(
                 "cuda_rng": torch.cuda.get_rng_state() if cuda else None,
                 "history": history,
                 "seconds": seconds,
+                "snapshots": snapshots,
             },
             tmp,
         )
 
 
-def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float]:
-    """Load a resume checkpoint into the run; return its history, next epoch and seconds."""
+def restore(state: dict, model, optimizer, order_rng) -> tuple[list, int, float, dict]:
+    """Load a resume checkpoint into the run; return its history, next epoch, seconds and
+    snapshots."""
     model.load_state_dict(state["model"])
     optimizer.load_state_dict(state["optimizer"])
     order_rng.set_state(state["order_rng"])
     torch.set_rng_state(state["torch_rng"])
     if state["cuda_rng"] is not None:
         torch.cuda.set_rng_state(state["cuda_rng"])
-    return state["history"], state["epoch"] + 1, state["seconds"]
+    return state["history"], state["epoch"] + 1, state["seconds"], state["snapshots"]
 
 
 @contextlib.contextmanager
@@ -302,12 +306,12 @@ def _train(
     optimizer = make_optimizer(model, run.learning_rate)
     precision = resolve_precision(run.precision, device)
     step = make_step(model, optimizer, beta, gamma, compile=run.compile, precision=precision)
-    history, first_epoch, seconds = [], 1, 0.0
+    history, first_epoch, seconds, snapshots = [], 1, 0.0, {}
 
     identity = resume_identity(run, data)
     state = load_resume(files.resume, identity)
     if state is not None:
-        history, first_epoch, seconds = restore(state, model, optimizer, order_rng)
+        history, first_epoch, seconds, snapshots = restore(state, model, optimizer, order_rng)
         print(f"resuming {run.folder} after epoch {state['epoch']}")
 
     status, diverged_epoch = "completed", None
@@ -334,7 +338,11 @@ def _train(
             break
         history.append(row)
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
-        save_resume(files.resume, identity, epoch, model, optimizer, order_rng, history, seconds)
+        if epoch in run.snapshots:
+            snapshots[epoch] = cpu_copy(model.state_dict())
+        save_resume(
+            files.resume, identity, epoch, model, optimizer, order_rng, history, seconds, snapshots
+        )
     bar.close()
     # a diverged run keeps the weights of its last finite epoch (None if it never had one)
     last_good = (
@@ -360,14 +368,18 @@ def _train(
     checkpoint = {
         **summary,
         "model_kwargs": model_kwargs(run, x_train.shape[1]),
-        "state_dict": None
-        if last_good is None
-        else {k: v.cpu() for k, v in last_good["model"].items()},
+        "state_dict": None if last_good is None else cpu_copy(last_good["model"]),
+        "snapshots": snapshots,  # epoch -> weights (training.snapshots), epochs reached only
         "dataset": {k: data.meta[k] for k in DATASET_KEYS},
     }
     write_outputs(files, checkpoint, history, summary)
     files.resume.unlink(missing_ok=True)
     return summary
+
+
+def cpu_copy(state_dict: dict) -> dict:
+    """Weights as they are now, on the CPU (a copy that later steps do not change)."""
+    return {k: v.detach().to("cpu", copy=True) for k, v in state_dict.items()}
 
 
 def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dict) -> None:
@@ -394,6 +406,17 @@ class Trained:
     epochs_completed: int
     diverged_epoch: int | None
     dataset: dict  # the dataset's metadata (DATASET_KEYS)
+    snapshots: dict  # epoch -> the weights at its end (training.snapshots)
+
+    def model_at(self, epoch: int) -> TrajectoryAutoencoder:
+        """The model as it was at the end of ``epoch``: a snapshot, or the final model."""
+        if epoch == self.epochs_completed and self.model is not None:
+            return self.model
+        if epoch not in self.snapshots:
+            raise KeyError(f"{self.run.folder} kept no weights of epoch {epoch}")
+        model = copy.deepcopy(self.model)
+        model.load_state_dict(self.snapshots[epoch])
+        return model.eval()
 
 
 def load_trained(path) -> Trained:
@@ -414,6 +437,7 @@ def load_trained(path) -> Trained:
                 for k in ("config", "status", "precision", "epochs_completed", "diverged_epoch")
             },
             dataset=checkpoint["dataset"],
+            snapshots=checkpoint["snapshots"],
         )
     except Exception as err:
         raise ValueError(

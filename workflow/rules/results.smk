@@ -136,10 +136,13 @@ rule trajectories_notebook:
 
 
 rule training_curves_notebook:
-    """The loss terms per epoch of the selected models of one variant."""
+    """The loss terms and the metrics per epoch of the selected models of one variant."""
     input:
         histories=lambda wildcards: [
             run_file("history", wildcards.variant, m, FIRST_SEED) for m in SELECTED
+        ],
+        metrics=lambda wildcards: [
+            run_file("metrics", wildcards.variant, m, FIRST_SEED) for m in SELECTED
         ],
         notebook=f"{NOTEBOOKS}/training_curves.ipynb",
     output:
@@ -148,9 +151,16 @@ rule training_curves_notebook:
             figure("training_curves_{variant}"),
             caption="../report/curves.rst",
             category="Training curves",
-            labels={"variant": "{variant}"},
+            labels={"variant": "{variant}", "figure": "loss terms"},
         ),
         curves_pdf=figure("training_curves_{variant}", "pdf"),
+        metric_curves=report(
+            figure("metric_curves_{variant}"),
+            caption="../report/metric_curves.rst",
+            category="Training curves",
+            labels={"variant": "{variant}", "figure": "metrics"},
+        ),
+        metric_curves_pdf=figure("metric_curves_{variant}", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
     benchmark:
@@ -160,7 +170,9 @@ rule training_curves_notebook:
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             histories={selected_label(m): h for m, h in zip(SELECTED, input.histories)},
+            metrics={selected_label(m): j for m, j in zip(SELECTED, input.metrics)},
             curves_figure=stem(output.curves),
+            metric_curves_figure=stem(output.metric_curves),
             title=f"{wildcards.variant}, config {config['name']}, seed {FIRST_SEED}",
         ),
     shell:

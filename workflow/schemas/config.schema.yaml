@@ -51,7 +51,8 @@ properties:
   training:
     type: object
     additionalProperties: false
-    required: [epochs, batch_size, learning_rate, seeds, extra_seeds, threads, compile, precision]
+    required: [epochs, batch_size, learning_rate, seeds, extra_seeds, snapshots, threads, compile,
+      precision]
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
@@ -91,6 +92,22 @@ properties:
                 - const: ae
                 - {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0}}
             description: The AE as "ae", a VAE as its [beta, gamma] (a pair of the grid).
+      snapshots:
+        type: object
+        additionalProperties: false
+        required: [epochs, models]
+        description: >
+          Metrics along training: the weights at these epochs are kept in model.pt and scored
+          like the final ones (metrics.csv's epoch column, the metric-curves figure).
+        properties:
+          epochs:
+            type: array
+            uniqueItems: true
+            items: {type: integer, minimum: 1}
+            description: Epochs before the last (training.epochs, always scored); [] for none.
+          models:
+            enum: [selected, all]
+            description: The runs that keep them, those of figures.selected or every run.
   families:
     type: object
     minProperties: 1

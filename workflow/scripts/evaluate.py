@@ -9,14 +9,15 @@ from armvae.workflow import logged
 
 with logged(snakemake.log[0]):
     params = snakemake.params.evaluation
-    result = evaluate(
+    rows = evaluate(
         snakemake.input.model,
         load(Path(snakemake.input.meta).parent),
         params["settings"],
         params["families"],
     )
-    write_json(result, snakemake.output.metrics)
-    print(
-        f"{result['variant']}/{result['model']}/seed{result['seed']}: {result['status']}, "
-        f"mean_corr {result.get('mean_corr')}, recon_mae {result.get('recon_mae')}"
-    )
+    write_json(rows, snakemake.output.metrics)
+    for row in rows:
+        print(
+            f"{row['variant']}/{row['model']}/seed{row['seed']} epoch {row['epoch']}: "
+            f"{row['status']}, mean_corr {row.get('mean_corr')}, recon_mae {row.get('recon_mae')}"
+        )

@@ -9,7 +9,7 @@ from armvae.workflow import logged
 
 with logged(snakemake.log[0]):
     params = snakemake.params.reference
-    result = evaluate_reference(
+    rows = evaluate_reference(
         params["name"],
         load(Path(snakemake.input.meta).parent),
         params["settings"],
@@ -17,7 +17,8 @@ with logged(snakemake.log[0]):
         params["fit_samples"],
         snakemake.params.config_name,
     )
-    write_json(result, snakemake.output.metrics)
+    write_json(rows, snakemake.output.metrics)
+    (result,) = rows
     print(
         f"{result['variant']}/{result['model']}: mean_corr {result['mean_corr']:.3f}, "
         f"recon_mae {result['recon_mae']:.3f}"
