@@ -31,6 +31,10 @@ training:
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
   compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
   precision: auto            # bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast, else fp32
+  # docs/method.md §9: what the paper leaves open in training (changing one re-trains every run)
+  normalisation: standardise # per channel: standardise (mean 0, sd 1) | minmax (to [0, 1]) | none
+  reconstruction: sum        # squared error over a trajectory's T*D values: sum | mean
+  decov_on: z                # the code DeCov decorrelates: z (the sample) | mu
 
 # docs/method.md §5: each family is the product of its beta and gamma lists; a (beta, gamma) pair
 # that several families share is trained once. The AE baseline is always trained besides.

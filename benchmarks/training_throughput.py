@@ -28,7 +28,7 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import torch  # noqa: E402
 
 from armvae.dataset import CHANNELS  # noqa: E402
-from armvae.models import TrajectoryAutoencoder  # noqa: E402
+from armvae.models import Objective, TrajectoryAutoencoder  # noqa: E402
 from armvae.training import (  # noqa: E402
     make_optimizer,
     make_step,
@@ -78,7 +78,7 @@ def training_setup(input_dim: int, compile: bool = False, precision: str = "fp32
     x = torch.randn(BATCH * 40, input_dim)
     model = TrajectoryAutoencoder(input_dim)
     optimizer = make_optimizer(model, 1e-3)
-    step = make_step(model, optimizer, 1.0, 1.0, compile=compile, precision=precision)
+    step = make_step(model, optimizer, Objective(1.0, 1.0), compile=compile, precision=precision)
 
     def epoch() -> float:
         start = time.perf_counter()

@@ -16,7 +16,8 @@ from armvae.training import train
 # A small run that trains in seconds: every test that trains builds its runs from this
 SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=64,
                 learning_rate=1e-3, hidden=(64, 32), latent_dim=15, compile=False,
-                precision="fp32", snapshots=())  # fmt: skip
+                precision="fp32", snapshots=(), normalisation="standardise",
+                reconstruction="sum", decov_on="z")  # fmt: skip
 
 
 @pytest.fixture(scope="session")

@@ -67,12 +67,25 @@ def test_normalisation_statistics_are_the_training_splits(data3d):
     np.testing.assert_allclose(data3d.meta["std"], flat.std(axis=0), rtol=1e-9)
     test_mean = np.asarray(data3d.test, dtype=np.float64).reshape(-1, 6).mean(axis=0)
     assert not np.allclose(data3d.meta["mean"], test_mean, rtol=1e-6)
-    normalised = data3d.normalise(np.asarray(data3d.train)).reshape(-1, 6)
-    np.testing.assert_allclose(normalised.mean(axis=0), 0, atol=1e-4)
-    np.testing.assert_allclose(normalised.std(axis=0), 1, atol=1e-4)
-    np.testing.assert_allclose(
-        data3d.denormalise(data3d.normalise(data3d.train[:5])), data3d.train[:5], atol=1e-5
-    )
+    np.testing.assert_array_equal(data3d.meta["min"], flat.min(axis=0))
+    np.testing.assert_array_equal(data3d.meta["max"], flat.max(axis=0))
+
+
+@pytest.mark.parametrize("kind", ["standardise", "minmax", "none"])
+def test_each_normalisation_maps_the_training_split_as_named_and_back(data3d, kind):
+    train = np.asarray(data3d.train)
+    normalisation = data3d.normalisation(kind)
+    flat = normalisation.apply(train).reshape(-1, 6)
+    if kind == "standardise":
+        np.testing.assert_allclose(flat.mean(axis=0), 0, atol=1e-4)
+        np.testing.assert_allclose(flat.std(axis=0), 1, atol=1e-4)
+    elif kind == "minmax":
+        np.testing.assert_allclose(flat.min(axis=0), 0, atol=1e-6)
+        np.testing.assert_allclose(flat.max(axis=0), 1, atol=1e-6)
+    else:
+        np.testing.assert_array_equal(flat, train.reshape(-1, 6))
+    np.testing.assert_allclose(normalisation.invert(normalisation.apply(train[:5])), train[:5],
+                               atol=1e-5)  # fmt: skip
 
 
 def test_channel_order_as_documented(data3d):

@@ -15,8 +15,8 @@ from armvae.table import REFERENCES
 @pytest.fixture(scope="module")
 def scores(data_dir) -> dict:
     data = load(data_dir)
-    return {name: score(references.fit(name, data, 15, 5000, seed=0), data, EVALUATION_SETTINGS)
-            for name in REFERENCES}  # fmt: skip
+    fitted = {name: references.fit(name, data, 15, 5000, 0, "standardise") for name in REFERENCES}
+    return {name: score(coder, data, EVALUATION_SETTINGS) for name, coder in fitted.items()}
 
 
 def test_ica_of_the_joint_angles_recovers_the_factors(scores):
@@ -39,8 +39,8 @@ def test_linear_codes_of_every_channel_reconstruct_and_random_codes_do_not(score
 
 def test_a_reference_is_reproducible(data_dir):
     data = load(data_dir)
-    twice = [score(references.fit("ica", data, 15, 2000, seed=3), data, EVALUATION_SETTINGS)
-             for _ in range(2)]  # fmt: skip
+    fitted = [references.fit("ica", data, 15, 2000, 3, "standardise") for _ in range(2)]
+    twice = [score(coder, data, EVALUATION_SETTINGS) for coder in fitted]
     assert twice[0] == twice[1]
 
 
@@ -52,4 +52,4 @@ def test_every_reference_has_a_method_a_label_and_a_schema_name():
 
 def test_an_unknown_reference_is_refused_by_name(data_dir):
     with pytest.raises(ValueError, match="unknown reference encoder 'lda'"):
-        references.fit("lda", load(data_dir), 15, 100, seed=0)
+        references.fit("lda", load(data_dir), 15, 100, 0, "standardise")

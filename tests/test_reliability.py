@@ -735,6 +735,23 @@ def test_an_evaluation_choice_re_evaluates_and_trains_nothing(smoke_run, tmp_pat
 
 @pytest.mark.workflow
 @pytest.mark.slow
+@pytest.mark.parametrize(
+    "choice", ["normalisation: minmax", "reconstruction: mean", "decov_on: mu"]
+)
+def test_a_training_choice_re_trains_every_run_and_regenerates_no_dataset(
+    smoke_run, tmp_path, choice
+):
+    """Only the normalisation changes what the reference encoders read: only it re-fits them."""
+    extra = overlay(tmp_path, f"training: {{{choice}}}")
+    jobs = planned_jobs(snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), extra))
+    assert "dataset" not in jobs
+    assert jobs["train"] == jobs["evaluate"] == len(expand_runs(SMOKE_CONFIG))
+    references = len(SMOKE_CONFIG["variants"]) * len(SMOKE_CONFIG["references"]["encoders"])
+    assert jobs.get("reference", 0) == (references if "normalisation" in choice else 0)
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
 def test_completed_run_has_nothing_left_to_do(smoke_run):
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE))
     assert result.returncode == 0 and "Nothing to be done" in result.stdout + result.stderr

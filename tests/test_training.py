@@ -12,7 +12,8 @@ import torch
 from helpers import assert_same_weights, run_in_process
 
 from armvae.dataset import load
-from armvae.models import TERMS, TrajectoryAutoencoder
+from armvae.evaluation import ModelCoder
+from armvae.models import TERMS, Objective, TrajectoryAutoencoder
 from armvae.optim import FusedAdam
 from armvae.training import (
     autocast,
@@ -66,24 +67,27 @@ def test_auto_precision_is_bf16_exactly_where_it_is_fast(data_dir, tmp_path, mak
 def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
     """On a fixed batch, after an epoch of fp32 training at these weights (so that each term has
     the size it has in such a run), with the same noise drawn."""
-    x = flat_normalised(load(data_dir), "train", torch.device("cpu"))
+    data = load(data_dir)
+    x = flat_normalised(data, "train", data.normalisation("standardise"), torch.device("cpu"))
     torch.manual_seed(0)
     model = TrajectoryAutoencoder(600)
-    step = make_step(model, make_optimizer(model, 1e-3), beta, gamma)
+    loss = Objective(beta, gamma)
+    step = make_step(model, make_optimizer(model, 1e-3), loss)
     train_epoch(model, step, x[:2048], 256, torch.randperm(2048))
     batch, terms = x[2048:2560], {}
     for precision in ("fp32", "bf16"):
         torch.manual_seed(1)
         with torch.no_grad(), autocast(batch.device, precision):
             out = model(batch)
-        terms[precision] = fp32_terms(batch, out, beta, gamma)
+        terms[precision] = fp32_terms(batch, out, loss)
     assert out.mu.dtype == torch.bfloat16  # the bf16 pass did compute in bf16
     torch.testing.assert_close(terms["bf16"], terms["fp32"], rtol=0.01, atol=0)
 
 
 def test_fused_adam_updates_exactly_as_torch_optim_adam_and_resumes(data_dir):
     """Bit for bit, step by step, also after its state went through a state_dict."""
-    x = flat_normalised(load(data_dir), "train", torch.device("cpu"))[:512]
+    data = load(data_dir)
+    x = flat_normalised(data, "train", data.normalisation("standardise"), torch.device("cpu"))[:512]
     models = []
     for _ in range(3):
         torch.manual_seed(0)
@@ -98,7 +102,7 @@ def test_fused_adam_updates_exactly_as_torch_optim_adam_and_resumes(data_dir):
             torch.manual_seed(i)
             out = model(x[i * 128 : (i + 1) * 128])
             optimizer.zero_grad()
-            loss_terms_ = fp32_terms(x[i * 128 : (i + 1) * 128], out, 1.0, 1.0)
+            loss_terms_ = fp32_terms(x[i * 128 : (i + 1) * 128], out, Objective(1.0, 1.0))
             loss_terms_[0].backward()
             optimizer.step()
         for p, q, r in zip(*(m.parameters() for m in models), strict=True):
@@ -136,6 +140,18 @@ def test_a_snapshot_holds_the_weights_a_run_of_that_many_epochs_ends_with(
     assert kept.model_at(3) is kept.model
     with pytest.raises(KeyError, match="kept no weights of epoch 4"):
         kept.model_at(4)
+
+
+def test_a_run_is_trained_and_scored_on_data_normalised_as_it_says(data_dir, tmp_path, make_run):
+    data = load(data_dir)
+    for kind in ("standardise", "none"):
+        run_in_process(data_dir, tmp_path / kind, make_run(epochs=1, normalisation=kind))
+    trained = {kind: load_trained(tmp_path / kind / "model.pt") for kind in ("standardise", "none")}
+    assert trained["none"].run.normalisation == "none"
+    read = ModelCoder.of(trained["none"], data).normalisation
+    assert (read.offset == 0).all() and (read.scale == 1).all()
+    with pytest.raises(AssertionError):
+        assert_same_weights(tmp_path / "standardise" / "model.pt", tmp_path / "none" / "model.pt")
 
 
 def test_another_seed_gives_other_weights(data_dir, tmp_path, make_run):

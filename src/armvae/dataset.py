@@ -84,11 +84,14 @@ def split_factors(spec: DatasetSpec) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass
 class ChannelMoments:
-    """Per-channel count, mean and sum of squared deviations, mergeable over chunks (Chan)."""
+    """Per-channel count, mean, sum of squared deviations and range (low, high), mergeable over
+    chunks (Chan et al.)."""
 
     count: int
     mean: np.ndarray
     m2: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
 
     @classmethod
     def of(cls, channels: list[np.ndarray]) -> "ChannelMoments":
@@ -97,14 +100,16 @@ class ChannelMoments:
         sums = np.array([v.sum() for v in values])
         squares = np.array([np.dot(v, v) for v in values])
         count = len(values[0])
-        return cls(count, sums / count, squares - sums**2 / count)
+        low, high = np.array([v.min() for v in values]), np.array([v.max() for v in values])
+        return cls(count, sums / count, squares - sums**2 / count, low, high)
 
     def merge(self, other: "ChannelMoments") -> "ChannelMoments":
         count = self.count + other.count
         delta = other.mean - self.mean
         mean = self.mean + delta * other.count / count
         m2 = self.m2 + other.m2 + delta**2 * self.count * other.count / count
-        return ChannelMoments(count, mean, m2)
+        low, high = np.minimum(self.low, other.low), np.maximum(self.high, other.high)
+        return ChannelMoments(count, mean, m2, low, high)
 
     @property
     def std(self) -> np.ndarray:
@@ -241,6 +246,8 @@ def generate(
             "layout": "(trajectory, timestep, channel), float32",
             "mean": moments.mean.tolist(),
             "std": moments.std.tolist(),
+            "min": moments.low.tolist(),
+            "max": moments.high.tolist(),
         }
         tmp["meta.json"].write_text(json.dumps(meta, indent=2) + "\n")
     return meta
@@ -263,21 +270,43 @@ class Dataset:
         fields = {f.name: self.meta[f.name] for f in dataclasses.fields(DatasetSpec)}
         return DatasetSpec(**{**fields, "link_lengths": tuple(fields["link_lengths"])})
 
-    @property
-    def mean(self) -> np.ndarray:
-        return np.asarray(self.meta["mean"], dtype=DTYPE)
+    def normalisation(self, kind: str) -> "Normalisation":
+        """The per-channel map of ``kind`` (``training.normalisation``) from the training
+        split's statistics: ``standardise`` to mean 0 and standard deviation 1, ``minmax`` to
+        [0, 1], ``none`` the identity."""
+        if kind not in NORMALISATIONS:
+            raise ValueError(f"unknown normalisation {kind!r}: expected one of {NORMALISATIONS}")
+        if kind == "none":
+            n = len(self.meta["channels"])
+            return Normalisation(np.zeros(n, dtype=DTYPE), np.ones(n, dtype=DTYPE))
+        names = {"standardise": ("mean", "std"), "minmax": ("min", "max")}[kind]
+        missing = [name for name in names if name not in self.meta]
+        if missing:
+            raise ValueError(
+                f"{self.directory / 'meta.json'} has no per-channel {' or '.join(missing)} (an "
+                f"older version wrote it): delete {self.directory} and rebuild it"
+            )
+        first, second = (np.asarray(self.meta[name], dtype=np.float64) for name in names)
+        scale = second if kind == "standardise" else second - first
+        return Normalisation(first.astype(DTYPE), scale.astype(DTYPE))
 
-    @property
-    def std(self) -> np.ndarray:
-        return np.asarray(self.meta["std"], dtype=DTYPE)
 
-    def normalise(self, x: np.ndarray) -> np.ndarray:
-        """Physical units -> per-channel standardised units (what the models see)."""
-        return (x - self.mean) / self.std
+NORMALISATIONS = ("standardise", "minmax", "none")
 
-    def denormalise(self, x: np.ndarray) -> np.ndarray:
-        """Standardised units -> metres and radians."""
-        return x * self.std + self.mean
+
+@dataclass(frozen=True)
+class Normalisation:
+    """A per-channel affine map from metres and radians to the values a model reads,
+    ``(x - offset) / scale``, applied to (..., D) arrays in float32."""
+
+    offset: np.ndarray  # (D,)
+    scale: np.ndarray
+
+    def apply(self, x: np.ndarray) -> np.ndarray:
+        return (x - self.offset) / self.scale
+
+    def invert(self, x: np.ndarray) -> np.ndarray:
+        return x * self.scale + self.offset
 
 
 def load(directory: Path, mmap: bool = True) -> Dataset:

@@ -14,18 +14,19 @@ import numpy as np
 import torch
 
 from . import metrics
-from .dataset import Dataset, spatial_channels
+from .dataset import Dataset, Normalisation, spatial_channels
 from .files import read_json
 from .models import TrajectoryAutoencoder, decov, kl_standard_normal
-from .training import chunked, flat_normalised, load_trained
+from .training import Trained, chunked, flat_normalised, load_trained
 
 
 class Coder(Protocol):
     """What evaluation scores: an encoder to ``latent_dim`` codes and a decoder back to the whole
-    trajectory, both on normalised, flattened (n, T*D) arrays. A trained autoencoder is one
-    (``ModelCoder``), and so is each reference encoder (armvae.references)."""
+    trajectory, both on flattened (n, T*D) arrays normalised the coder's own way. A trained
+    autoencoder is one (``ModelCoder``), and so is each reference encoder (armvae.references)."""
 
     latent_dim: int
+    normalisation: Normalisation  # from metres and radians to what the coder reads
 
     def encode(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Float64 codes ``mu`` (n, latent_dim) and, for a VAE, the log-variances, else None."""
@@ -41,6 +42,14 @@ class ModelCoder:
     """A trained autoencoder (in eval mode) as a Coder, in batches of ``EVAL_BATCH`` rows."""
 
     model: TrajectoryAutoencoder
+    normalisation: Normalisation
+
+    @classmethod
+    def of(cls, trained: Trained, data: Dataset, epoch: int | None = None) -> "ModelCoder":
+        """The model of a trained run at ``epoch`` (its last by default), reading ``data`` as
+        the run was trained to."""
+        epoch = trained.epochs_completed if epoch is None else epoch
+        return cls(trained.model_at(epoch), data.normalisation(trained.run.normalisation))
 
     @property
     def latent_dim(self) -> int:
@@ -59,16 +68,16 @@ class ModelCoder:
         return torch.cat([self.model.decode(batch) for batch in batches]).numpy()
 
 
-def physical(flat: np.ndarray, data: Dataset) -> np.ndarray:
-    """Normalised flattened trajectories -> (n, T, D) in metres and radians."""
-    return data.denormalise(flat.reshape(len(flat), data.meta["timesteps"], -1))
+def physical(coder: Coder, flat: np.ndarray, data: Dataset) -> np.ndarray:
+    """The coder's flattened trajectories -> (n, T, D) in metres and radians."""
+    return coder.normalisation.invert(flat.reshape(len(flat), data.meta["timesteps"], -1))
 
 
 def traversal_paths(coder: Coder, data: Dataset, latent: int, values: np.ndarray) -> np.ndarray:
     """End-effector paths (V, T, C) decoded with every latent 0 except ``latent`` = each value."""
     z = np.zeros((len(values), coder.latent_dim))
     z[:, latent] = values
-    return physical(coder.decode(z), data)[..., spatial_channels(data.meta["channels"])]
+    return physical(coder, coder.decode(z), data)[..., spatial_channels(data.meta["channels"])]
 
 
 def traversal_values(count: int, limit: float) -> np.ndarray:
@@ -114,7 +123,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> list[dict]:
         head = identity | {"epoch": epoch, "final": final}
         if final and trained.status != "completed":
             return head
-        return head | score(ModelCoder(trained.model_at(epoch)), data, settings)
+        return head | score(ModelCoder.of(trained, data, epoch), data, settings)
 
     return [row(e, False) for e in sorted(trained.snapshots)] + [
         row(trained.epochs_completed, True)
@@ -133,13 +142,14 @@ def read_code(mu: np.ndarray, logvar, which: str, rng: np.random.Generator) -> n
 def score(coder: Coder, data: Dataset, settings: dict) -> dict:
     """Every metric of a coder on the dataset's test split (docs/method.md §6)."""
     channels, link_lengths = data.meta["channels"], data.meta["link_lengths"]
-    x = flat_normalised(data, "test", torch.device("cpu")).numpy()
+    cpu = torch.device("cpu")
+    x = flat_normalised(data, "test", coder.normalisation, cpu).numpy()
     mu, logvar = coder.encode(x)
     rng = np.random.default_rng(settings["seed"])
     draws = np.random.default_rng([settings["seed"], 1])  # the z samples, apart from the subsamples
     codes = read_code(mu, logvar, settings["code"], draws)
     decoded = coder.decode(read_code(mu, logvar, settings["reconstruct_from"], draws))
-    reconstruction = physical(decoded, data)
+    reconstruction = physical(coder, decoded, data)
     corr = metrics.abs_correlation(data.test_factors, codes, settings["correlation"])
     active = metrics.active_latents(mu, settings["active_threshold"])  # Var(mu), by definition
     matching = settings["matching"]
@@ -147,13 +157,13 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
     pick = subsample(len(mu), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
     train_codes = read_code(
-        *coder.encode(flat_normalised(data, "train", torch.device("cpu"), train_pick).numpy()),
+        *coder.encode(flat_normalised(data, "train", coder.normalisation, cpu, train_pick).numpy()),
         settings["code"],
         draws,
     )
     factors = np.asarray(data.test_factors, dtype=np.float64)
     prior = physical(
-        coder.decode(rng.standard_normal((settings["prior_samples"], mu.shape[1]))), data
+        coder, coder.decode(rng.standard_normal((settings["prior_samples"], mu.shape[1]))), data
     )
     values = traversal_values(settings["traversal_values"], settings["traversal_range"])
     return {

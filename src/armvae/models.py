@@ -6,6 +6,7 @@ VAE, beta-VAE, Decorr VAE or beta-Decorr VAE.
 """
 
 import itertools
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import torch
@@ -84,14 +85,40 @@ def decov(z: torch.Tensor) -> torch.Tensor:
     return 0.5 * (cov.square().sum() - cov.diagonal().square().sum())
 
 
-def loss_terms(x: torch.Tensor, out: Output, beta: float, gamma: float) -> dict[str, torch.Tensor]:
-    """recon (squared error summed over T*D, mean over the batch) + beta KL + gamma DeCov(z),
-    keyed by ``TERMS``."""
-    recon = F.mse_loss(out.reconstruction, x, reduction="sum") / len(x)
+RECONSTRUCTIONS = ("sum", "mean")  # the squared error over a trajectory's T*D values
+DECOV_CODES = ("z", "mu")  # the code that DeCov decorrelates
+
+
+@dataclass(frozen=True)
+class Objective:
+    """The loss recon + beta KL + gamma DeCov, with the two choices the paper leaves open
+    (docs/method.md §9): the reconstruction error summed over a trajectory's T*D values or their
+    mean (which weighs the KL T*D times more), and DeCov on the sample ``z`` or on ``mu``."""
+
+    beta: float = 0.0
+    gamma: float = 0.0
+    reconstruction: str = "sum"
+    decov_on: str = "z"
+
+    def __post_init__(self):
+        if self.reconstruction not in RECONSTRUCTIONS:
+            raise ValueError(f"reconstruction {self.reconstruction!r}: expected {RECONSTRUCTIONS}")
+        if self.decov_on not in DECOV_CODES:
+            raise ValueError(f"decov_on {self.decov_on!r}: expected {DECOV_CODES}")
+
+
+def loss_terms(x: torch.Tensor, out: Output, objective: Objective) -> dict[str, torch.Tensor]:
+    """recon (squared error summed or averaged over T*D, mean over the batch) + beta KL + gamma
+    DeCov, keyed by ``TERMS``."""
+    reduction = objective.reconstruction
+    recon = F.mse_loss(out.reconstruction, x, reduction=reduction)
+    if reduction == "sum":
+        recon = recon / len(x)
     kl = (
         kl_standard_normal(out.mu, out.logvar).mean()
         if out.logvar is not None
         else recon.new_zeros(())
     )
-    dc = decov(out.z)
-    return {"total": recon + beta * kl + gamma * dc, "recon": recon, "kl": kl, "decov": dc}
+    dc = decov(out.z if objective.decov_on == "z" else out.mu)
+    total = recon + objective.beta * kl + objective.gamma * dc
+    return {"total": total, "recon": recon, "kl": kl, "decov": dc}

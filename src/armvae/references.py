@@ -16,7 +16,7 @@ import torch
 from sklearn.decomposition import PCA, FastICA
 from sklearn.linear_model import LinearRegression
 
-from .dataset import Dataset
+from .dataset import Dataset, Normalisation
 from .evaluation import score
 from .table import REFERENCE_FAMILY
 from .training import flat_normalised
@@ -37,6 +37,7 @@ class LinearCoder:
     """A fitted reference encoder and its linear decoder (an armvae.evaluation.Coder)."""
 
     latent_dim: int
+    normalisation: Normalisation  # what it reads, as the runs of its config read it
     columns: np.ndarray  # the flattened input columns the encoder reads
     encoder: PCA | FastICA | None  # None: random codes
     decoder: LinearRegression
@@ -57,14 +58,17 @@ def read_columns(channels, timesteps: int, read: str) -> np.ndarray:
     return np.array([t * len(channels) + i for t in range(timesteps) for i in picked])
 
 
-def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int) -> LinearCoder:
-    """Fit reference ``name`` on at most ``fit_samples`` training trajectories (seeded)."""
+def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int,
+        normalisation: str) -> LinearCoder:  # fmt: skip
+    """Fit reference ``name`` on at most ``fit_samples`` training trajectories (seeded), read
+    as ``normalisation`` (``training.normalisation``) makes them."""
     if name not in METHODS:
         raise ValueError(f"unknown reference encoder {name!r}: expected one of {list(METHODS)}")
     method, read = METHODS[name]
     rng = np.random.default_rng(seed)
     rows = np.sort(rng.choice(len(data.train), min(len(data.train), fit_samples), replace=False))
-    x = flat_normalised(data, "train", torch.device("cpu"), rows).numpy()
+    normalised = data.normalisation(normalisation)
+    x = flat_normalised(data, "train", normalised, torch.device("cpu"), rows).numpy()
     columns = read_columns(data.meta["channels"], data.meta["timesteps"], read)
     encoder = {
         "pca": lambda: PCA(latent_dim, whiten=True, random_state=seed),
@@ -73,7 +77,7 @@ def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int) 
         ),  # fmt: skip
         "random": lambda: None,
     }[method]()
-    coder = LinearCoder(latent_dim, columns, encoder, LinearRegression(), rng)
+    coder = LinearCoder(latent_dim, normalised, columns, encoder, LinearRegression(), rng)
     if encoder is not None:
         encoder.fit(x[:, columns])
     codes, _ = coder.encode(x)
@@ -81,12 +85,20 @@ def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int) 
     return coder
 
 
-def evaluate_reference(name: str, data: Dataset, settings: dict, latent_dim: int, fit_samples: int,
-                       config_name: str) -> list[dict]:  # fmt: skip
+def evaluate_reference(
+    name: str,
+    data: Dataset,
+    settings: dict,
+    *,
+    latent_dim: int,
+    fit_samples: int,
+    normalisation: str,
+    config_name: str,
+) -> list[dict]:
     """The metrics of reference ``name`` on the dataset, as a run's metrics.json holds them (one
     row, final, of no epoch): fitted with the evaluation seed, then scored exactly as a trained
     run is (armvae.evaluation.score)."""
-    coder = fit(name, data, latent_dim, fit_samples, settings["seed"])
+    coder = fit(name, data, latent_dim, fit_samples, settings["seed"], normalisation)
     identity = {
         "config": config_name,
         "variant": data.meta["variant"],

@@ -42,6 +42,9 @@ class Run:
     latent_dim: int
     compile: bool
     precision: str  # "auto", "bf16" or "fp32" (armvae.training.resolve_precision)
+    normalisation: str  # what the model reads (armvae.dataset.NORMALISATIONS)
+    reconstruction: str  # the reconstruction term over T*D values: "sum" or "mean"
+    decov_on: str  # the code DeCov decorrelates: "z" or "mu" (armvae.models.Objective)
     snapshots: tuple[int, ...]  # epochs before the last whose weights are kept (to be scored)
 
     @property
@@ -104,6 +107,7 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         "latent_dim": model["latent_dim"],
         "compile": training["compile"],
         "precision": training["precision"],
+        **{choice: training[choice] for choice in ("normalisation", "reconstruction", "decov_on")},
     }
     extra_models = extra_seed_models(training)
     return {

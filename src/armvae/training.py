@@ -20,10 +20,10 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from .dataset import Dataset
+from .dataset import Dataset, Normalisation
 from .files import free_space, replacing, write_json
 from .layout import RunFiles
-from .models import TERMS, Output, TrajectoryAutoencoder, loss_terms
+from .models import TERMS, Objective, Output, TrajectoryAutoencoder, loss_terms
 from .optim import FusedAdam
 from .study import Run
 
@@ -62,11 +62,11 @@ def autocast(device: torch.device, precision: str):
     return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
 
 
-def fp32_terms(batch: torch.Tensor, out: Output, beta: float, gamma: float) -> torch.Tensor:
+def fp32_terms(batch: torch.Tensor, out: Output, objective: Objective) -> torch.Tensor:
     """The loss terms (``TERMS`` order) reduced in fp32, whatever precision the forward pass ran
     in: squared errors, KL and the DeCov covariance all accumulate in fp32."""
     out = Output(*(None if t is None else t.float() for t in out))
-    terms = loss_terms(batch, out, beta, gamma)
+    terms = loss_terms(batch, out, objective)
     return torch.stack([terms[t] for t in TERMS])
 
 
@@ -84,24 +84,25 @@ def model_kwargs(run: Run, input_dim: int) -> dict:
     }
 
 
-def loss_weights(run: Run) -> tuple[float, float]:
-    """(beta, gamma); the AE trains on reconstruction alone."""
-    return (run.beta, run.gamma) if run.variational else (0.0, 0.0)
+def objective(run: Run) -> Objective:
+    """The run's loss; the AE trains on reconstruction alone (beta = gamma = 0)."""
+    weights = {"beta": run.beta, "gamma": run.gamma} if run.variational else {}
+    return Objective(**weights, reconstruction=run.reconstruction, decov_on=run.decov_on)
 
 
-def flat_normalised(data: Dataset, split: str, device: torch.device, rows=None) -> torch.Tensor:
+def flat_normalised(
+    data: Dataset, split: str, normalisation: Normalisation, device: torch.device, rows=None
+) -> torch.Tensor:
     """One split (or the given rows of it) as a (n, T*D) float32 tensor of normalised values, in
     memory on ``device``."""
     array = getattr(data, split)
     x = np.array(array if rows is None else array[rows], dtype=np.float32)  # the one copy
-    x -= data.mean
-    x /= data.std
+    x -= normalisation.offset
+    x /= normalisation.scale
     return torch.from_numpy(x.reshape(len(x), -1)).to(device)
 
 
-def make_step(
-    model, optimizer, beta: float, gamma: float, compile: bool = False, precision: str = "fp32"
-):
+def make_step(model, optimizer, loss: Objective, compile: bool = False, precision: str = "fp32"):
     """One optimisation step on a batch, returning its loss terms (in ``TERMS`` order).
 
     In ``precision`` bf16 the forward pass runs under autocast (its matrix products in bf16); the
@@ -117,7 +118,7 @@ def make_step(
     def terms_of(batch: torch.Tensor) -> torch.Tensor:
         with autocast(device, precision):
             out = model(batch)
-        return fp32_terms(batch, out, beta, gamma)
+        return fp32_terms(batch, out, loss)
 
     if compile:
         terms_of = torch.compile(terms_of)
@@ -144,9 +145,7 @@ def train_epoch(model, step, x: torch.Tensor, batch_size: int, order: torch.Tens
 
 
 @torch.no_grad()
-def evaluate_loss(
-    model, x: torch.Tensor, beta: float, gamma: float, precision: str = "fp32"
-) -> torch.Tensor:
+def evaluate_loss(model, x: torch.Tensor, loss: Objective, precision: str = "fp32") -> torch.Tensor:
     """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled,
     in the precision the model trains in."""
     model.eval()
@@ -154,7 +153,7 @@ def evaluate_loss(
     for batch in chunked(x):
         with autocast(x.device, precision):
             out = model(batch)
-        sums += fp32_terms(batch, out, beta, gamma) * len(batch)
+        sums += fp32_terms(batch, out, loss) * len(batch)
     return sums / len(x)
 
 
@@ -297,15 +296,18 @@ def _train(
 ) -> dict:
     """``train``'s work, once its process holds the run's lock."""
     torch.set_num_threads(threads)
-    x_train, x_test = (flat_normalised(data, split, device) for split in ("train", "test"))
-    beta, gamma = loss_weights(run)
+    normalisation = data.normalisation(run.normalisation)
+    x_train, x_test = (
+        flat_normalised(data, split, normalisation, device) for split in ("train", "test")
+    )
+    loss = objective(run)
 
     torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
     order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
     model = TrajectoryAutoencoder(**model_kwargs(run, x_train.shape[1])).to(device)
     optimizer = make_optimizer(model, run.learning_rate)
     precision = resolve_precision(run.precision, device)
-    step = make_step(model, optimizer, beta, gamma, compile=run.compile, precision=precision)
+    step = make_step(model, optimizer, loss, compile=run.compile, precision=precision)
     history, first_epoch, seconds, snapshots = [], 1, 0.0, {}
 
     identity = resume_identity(run, data)
@@ -329,7 +331,7 @@ def _train(
         start = time.perf_counter()
         order = torch.randperm(len(x_train), generator=order_rng).to(device)
         train_terms = train_epoch(model, step, x_train, run.batch_size, order)
-        test_terms = evaluate_loss(model, x_test, beta, gamma, precision)
+        test_terms = evaluate_loss(model, x_test, loss, precision)
         seconds += time.perf_counter() - start
         row = history_row(epoch, train_terms, test_terms, seconds)
         if not all(math.isfinite(v) for v in row.values()):

@@ -118,11 +118,13 @@ def reference_file(variant="{variant}", reference="{reference}"):
 
 
 def reference_params(wildcards):
-    """What a reference's metrics depend on: its name, its fit and the metric settings."""
+    """What a reference's metrics depend on: its name, its fit (on trajectories normalised as the
+    runs read them) and the metric settings."""
     return {
         "name": wildcards.reference,
         "fit_samples": config["references"]["fit_samples"],
         "latent_dim": config["model"]["latent_dim"],
+        "normalisation": config["training"]["normalisation"],
         "settings": dict(config["evaluation"]),
     }
 

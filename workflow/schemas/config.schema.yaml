@@ -52,7 +52,7 @@ properties:
     type: object
     additionalProperties: false
     required: [epochs, batch_size, learning_rate, seeds, extra_seeds, snapshots, threads, compile,
-      precision]
+      precision, normalisation, reconstruction, decov_on]
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
@@ -70,6 +70,22 @@ properties:
           the optimizer and the loss terms stay fp32), fp32, or auto: bf16 where the device
           computes it fast (a CPU with AMX or AVX512-BF16, a CUDA device with bf16), fp32
           elsewhere. The precision used is recorded in run.json and model.pt.
+      normalisation:
+        enum: [standardise, minmax, none]
+        description: >
+          What the models read, per channel from the training split: standardised (mean 0,
+          standard deviation 1), min-max scaled to [0, 1], or metres and radians as they are.
+          recon_mae is in these units.
+      reconstruction:
+        enum: [sum, mean]
+        description: >
+          The reconstruction term: the squared error summed over a trajectory's T*D values, or
+          their mean (which weighs beta's KL and gamma's DeCov T*D times more).
+      decov_on:
+        enum: [z, mu]
+        description: >
+          The code whose batch covariance DeCov penalises: the posterior sample z, or its mean mu
+          (no sampling noise in the covariance).
       seeds:
         type: array
         minItems: 1

@@ -13,9 +13,10 @@ with logged(snakemake.log[0]):
         params["name"],
         load(Path(snakemake.input.meta).parent),
         params["settings"],
-        params["latent_dim"],
-        params["fit_samples"],
-        snakemake.params.config_name,
+        latent_dim=params["latent_dim"],
+        fit_samples=params["fit_samples"],
+        normalisation=params["normalisation"],
+        config_name=snakemake.params.config_name,
     )
     write_json(rows, snakemake.output.metrics)
     (result,) = rows
