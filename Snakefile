@@ -17,7 +17,13 @@ LIBRARY = os.path.join(workflow.basedir, "src")
 sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
-from armvae.config import raise_if, replace_families, size_problems, value_problems
+from armvae.config import (
+    raise_if,
+    replace_families,
+    sensitivity_problems,
+    size_problems,
+    value_problems,
+)
 
 
 configfile: os.path.join(workflow.basedir, "config.yaml")
@@ -31,7 +37,7 @@ SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.ya
 with open(SCHEMA) as schema:
     raise_if(value_problems(config, yaml.safe_load(schema)), config.get("name"))
 validate(config, SCHEMA)
-raise_if(size_problems(config), config["name"])
+raise_if(size_problems(config) + sensitivity_problems(config), config["name"])
 
 
 include: "workflow/rules/common.smk"

@@ -59,6 +59,10 @@ evaluation:                  # docs/method.md §6, on each variant's test split
   traversal_values: 10       # latent traversals (figure 5): values in [-range, range]
   traversal_range: 3.0
 
+# The sensitivity study (configs/sensitivity.yaml): alternative values of the choices above, one
+# varied at a time against this config's own; none here
+sensitivity: {}
+
 # docs/method.md §6: reference encoders scored with exactly the same metrics, each its own job of a
 # few seconds: PCA and FastICA (scikit-learn) of every channel or of the joint angles, random codes
 references:

@@ -49,6 +49,28 @@ def data_dir(tmp_path_factory) -> Path:
     return directory
 
 
+# A sensitivity study at the smoke scale: one variant, three configurations, one training choice
+# and one evaluation choice
+SENSITIVITY_OVERLAY = """
+variants: [2d]
+families: {VAE: {beta: [1], gamma: [0]}, beta-VAE: {beta: [5], gamma: [0]}}
+figures: {selected: [[1, 0], [5, 0]]}
+sensitivity: {reconstruction: [mean], matching: [best]}
+"""
+
+
+@pytest.fixture(scope="session")
+def sensitivity_run(tmp_path_factory) -> Path:
+    """The smoke study with a sensitivity section, run once: its results folder."""
+    workdir = tmp_path_factory.mktemp("sensitivity")
+    (workdir / "sensitivity.yaml").write_text(SENSITIVITY_OVERLAY)
+    result = snakemake(
+        workdir, "--cores", "2", "--configfile", str(SMOKE), str(workdir / "sensitivity.yaml")
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    return workdir / "results" / "smoke"
+
+
 @pytest.fixture(scope="session")
 def smoke_run(tmp_path_factory) -> Path:
     """The whole smoke DAG, run once in a temporary working directory: its results folder."""

@@ -102,7 +102,7 @@ def test_aggregate_has_one_row_per_run_and_snapshot(trained_2d, tmp_path):
     read = pd.read_csv(tmp_path / "metrics.csv")
     assert read["final"].tolist() == [False, True, True, True]
     read = read[read["final"]].reset_index(drop=True)
-    assert len(read) == 3 and list(read.columns[:8]) == [
+    assert len(read) == 3 and list(read.columns[:9]) == [
         "config",
         "variant",
         "model",
@@ -110,8 +110,10 @@ def test_aggregate_has_one_row_per_run_and_snapshot(trained_2d, tmp_path):
         "beta",
         "gamma",
         "seed",
+        "setting",
         "status",
     ]
+    assert (read["setting"] == "baseline").all()
     assert read.loc[0, "families"] == "VAE;beta-VAE"
     assert read["status"].tolist() == ["completed", "completed", "diverged"]
     assert np.isnan(read.loc[2, "mean_corr"]) and np.isnan(read.loc[1, "kl_latent"])

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from armvae import paper
+from armvae import paper, sensitivity
 from armvae.study import model_name
 
 FAMILIES = {(1.0, 0.0): "VAE;beta-VAE;Decorr VAE", (100.0, 0.0): "beta-VAE",
@@ -81,3 +81,24 @@ def test_a_claim_the_run_cannot_test_is_listed_as_not_evaluable():
     judged = verdicts(runs[runs["families"] != "Decorr VAE"])  # no DeCov sweep at beta 1
     assert judged["b: gamma barely moves MAE"] == "not evaluable"
     assert len(judged) == 6  # every claim has its row
+
+
+def test_the_sensitivity_table_divides_each_setting_by_the_paper_exactly():
+    """Planted: the VAE (1, 0) at twice the paper's MAE in the baseline (two seeds, mean 0.194)
+    and at the paper's in one setting; an AE whose run model name carries a setting's suffix."""
+    rows = [run(1.0, 0.0, seed, mae, 30.09, 0.39) for seed, mae in ((0, 0.190), (1, 0.198))]
+    mean = {"setting": "reconstruction-mean"}
+    rows += [run(1.0, 0.0, 0, 0.097, 15.045, 0.78) | mean]
+    rows += [run(None, None, 0, 0.022, None, 0.32) | mean | {"model": "ae_reconstruction-mean"}]
+    frame = pd.DataFrame(rows).fillna({"setting": "baseline"}).assign(final=True)
+    long = sensitivity.sensitivity(frame, "2d").set_index(["setting", "label", "metric"])
+    assert long.loc[("baseline", "VAE (1, 0)", "recon_mae"), "ratio"] == pytest.approx(2.0)
+    assert long.loc[("reconstruction-mean", "VAE (1, 0)", "kl_latent"), "ratio"] == 0.5
+    assert long.loc[("reconstruction-mean", "AE", "mean_corr"), "ratio"] == 0.5
+    assert np.isnan(long.loc[("reconstruction-mean", "AE", "kl_latent"), "ratio"])
+    summary = sensitivity.summary(long.reset_index()).set_index(["setting", "metric"])
+    assert summary.loc[("baseline", "recon_mae"), "distance"] == pytest.approx(np.log(2.0))
+    # over the AE (0.5) and the VAE (2.0): a geometric mean of 1, a mean distance of log 2
+    corr = summary.loc[("reconstruction-mean", "mean_corr")]
+    assert corr["ratio"] == pytest.approx(1.0) and corr["distance"] == pytest.approx(np.log(2))
+    assert summary.loc[("reconstruction-mean", "kl_latent"), "configurations"] == 1

@@ -1,3 +1,4 @@
+import dataclasses
 import re
 import subprocess
 import sys
@@ -5,7 +6,16 @@ import sys
 import pytest
 from helpers import ROOT
 
-from armvae.study import MODEL_PATTERN, Run, expand_runs, model_families, model_name
+from armvae.config import sensitivity_problems
+from armvae.study import (
+    BASELINE,
+    MODEL_PATTERN,
+    Run,
+    expand_runs,
+    model_families,
+    model_name,
+    settings,
+)
 
 
 def test_model_names():
@@ -92,3 +102,31 @@ def test_extra_seeds_train_the_named_models_again_and_only_them(config):
         seeds.setdefault((run.variant, run.model), []).append(run.seed)
     assert seeds[("3d", "ae")] == seeds[("3d", "vae_beta5_gamma0")] == [0, 1, 2, 3]  # no twice
     assert seeds[("3d", "vae_beta1_gamma0")] == [0, 1]
+
+
+def test_a_training_setting_trains_every_run_again_and_an_evaluation_setting_none(config):
+    config["sensitivity"] = {"normalisation": ["minmax", "none"], "matching": ["best"]}
+    assert [s.name for s in settings(config)] == [
+        "baseline", "normalisation-minmax", "normalisation-none", "matching-best"
+    ]  # fmt: skip
+    assert [s.trains for s in settings(config)] == [False, True, True, False]
+    runs = expand_runs(config)
+    baseline = [r for r in runs if r.setting == BASELINE]
+    assert len(runs) == 3 * len(baseline)
+    minmax = [r for r in runs if r.setting == "normalisation-minmax"]
+    assert [
+        dataclasses.replace(r, normalisation="standardise", setting=BASELINE) for r in minmax
+    ] == baseline
+    assert all(r.normalisation == "minmax" for r in minmax)
+    ae = next(r for r in minmax if r.beta is None)
+    assert ae.model == "ae_normalisation-minmax" and ae.folder == "2d/ae_normalisation-minmax/seed0"
+    assert all(re.fullmatch(MODEL_PATTERN, r.model) for r in runs)
+    assert runs[minmax[1]] == runs[baseline[1]]  # the same families
+
+
+def test_a_sensitivity_alternative_that_is_the_baseline_is_refused(config):
+    config["sensitivity"] = {"decov_on": ["mu"], "correlation": ["pearson", "spearman"]}
+    assert sensitivity_problems(config) == [
+        "sensitivity.correlation lists 'pearson', which is evaluation.correlation itself (the "
+        "baseline): list only the alternatives"
+    ]

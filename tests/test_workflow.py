@@ -188,3 +188,45 @@ def test_smoke_run_gathers_one_metrics_row_per_run_snapshot_and_reference(smoke_
             smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json"
         )
         assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run):
+    rows = pd.read_csv(sensitivity_run / "sensitivity_metrics.csv")
+    rows = rows[rows["final"]].set_index(["setting", "seed", "beta"])
+    settings = ["baseline", "reconstruction-mean", "matching-best"]
+    assert list(dict.fromkeys(rows.index.get_level_values("setting"))) == settings
+    assert (rows.groupby(level="setting").size() == 4).all()  # the AE's two seeds, two VAEs
+    assert set(rows.loc["reconstruction-mean", "model"]) == {
+        "ae_reconstruction-mean", "vae_beta1_gamma0_reconstruction-mean",
+        "vae_beta5_gamma0_reconstruction-mean"
+    }  # fmt: skip
+    baseline, best = rows.loc["baseline"], rows.loc["matching-best"]
+    assert (best["model"] == baseline["model"]).all()  # re-scored, not re-trained
+    assert (best["kl_aggregate"] == baseline["kl_aggregate"]).all()
+    assert (best["mean_corr"] >= baseline["mean_corr"]).all()  # each factor's best latent
+    assert not (
+        rows.loc["reconstruction-mean", "recon_mae"].values == baseline["recon_mae"].values
+    ).any()
+    # the study's own table holds its baseline only
+    assert set(pd.read_csv(sensitivity_run / "metrics.csv")["setting"]) == {"baseline"}
+    table = (sensitivity_run / "tables" / "sensitivity_2d.md").read_text()
+    assert all(f"| {s} |" in table for s in settings) and "config smoke" in table
+    png = (sensitivity_run / "figures" / "sensitivity_2d.png").read_bytes()
+    assert png.startswith(PNG_MAGIC) and len(png) > 10_000
+    notebook = json.loads((sensitivity_run / "notebooks" / "sensitivity_2d.ipynb").read_text())
+    assert not any(o.get("output_type") == "error" for c in notebook["cells"]
+                   for o in c.get("outputs", []))  # fmt: skip
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_adding_a_sensitivity_study_trains_only_its_alternatives(smoke_run, tmp_path):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text("sensitivity: {decov_on: [mu], code: [z]}\n")
+    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
+    jobs = planned_jobs(result)
+    runs = len(SMOKE_RUNS)
+    assert jobs["train"] == jobs["evaluate"] == jobs["evaluate_setting"] == runs
+    assert jobs["sensitivity_metrics"] == 1 and "aggregate" not in jobs and "dataset" not in jobs

@@ -95,6 +95,20 @@ def size_problems(config: dict) -> list[str]:
     return problems
 
 
+def sensitivity_problems(config: dict) -> list[str]:
+    """A sensitivity alternative that is the config's own value would only repeat the baseline."""
+    problems = []
+    for choice, values in (config.get("sensitivity") or {}).items():
+        section = "training" if choice in config["training"] else "evaluation"
+        own = config[section][choice]
+        if own in values:
+            problems.append(
+                f"sensitivity.{choice} lists {own!r}, which is {section}.{choice} itself (the "
+                "baseline): list only the alternatives"
+            )
+    return problems
+
+
 def raise_if(problems: list[str], config_name: str) -> None:
     if problems:
         raise ConfigError(

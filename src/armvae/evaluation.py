@@ -17,6 +17,7 @@ from . import metrics
 from .dataset import Dataset, Normalisation, spatial_channels
 from .files import read_json
 from .models import TrajectoryAutoencoder, decov, kl_standard_normal
+from .study import BASELINE
 from .training import Trained, chunked, flat_normalised, load_trained
 
 
@@ -95,10 +96,13 @@ def finite_or_none(value):
     return value if math.isfinite(value) else None
 
 
-def evaluate(model_path, data: Dataset, settings: dict, families) -> list[dict]:
+def evaluate(
+    model_path, data: Dataset, settings: dict, families, setting: str = BASELINE
+) -> list[dict]:
     """Every metric of one run: a row per kept snapshot (``training.snapshots``), in epoch order,
     then the final model's row (``final``, the one Table 1 reads). A run that did not complete
-    gets its status and null metrics in its final row."""
+    gets its status and null metrics in its final row. ``setting`` names the sensitivity
+    setting the rows belong to (armvae.study.Setting)."""
     trained = load_trained(model_path)
     run = trained.run
     if data.meta["variant"] != run.variant:
@@ -114,6 +118,7 @@ def evaluate(model_path, data: Dataset, settings: dict, families) -> list[dict]:
         "gamma": run.gamma,
         "seed": run.seed,
         "families": list(families),
+        "setting": setting,
         "status": trained.status,
         "epochs_completed": trained.epochs_completed,
         "diverged_epoch": trained.diverged_epoch,

@@ -22,6 +22,10 @@ class RunFiles(NamedTuple):
     resume: Path
     lock: Path  # held by the one process that trains the run
 
+    def setting_metrics(self, setting: str) -> Path:
+        """The metrics of the run scored in an evaluation setting of the sensitivity study."""
+        return self.metrics.with_name(f"metrics_{setting}.json")
+
     @classmethod
     def in_folder(cls, folder) -> "RunFiles":
         folder = Path(folder)

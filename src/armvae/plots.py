@@ -348,7 +348,7 @@ def training_curves(histories: dict, title: str = ""):
 
 
 CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "active_units")
-CURVE_UNITS = {"recon_mae": "Recon. MAE (m, rad)", "kl_latent": "Latent KL (nats)",
+CURVE_UNITS = {"recon_mae": "Recon. MAE (normalised)", "kl_latent": "Latent KL (nats)",
                "mean_corr": "Mean corr. (|r|)", "active_units": "Active units"}  # fmt: skip
 
 
@@ -379,6 +379,40 @@ def metric_curves(curves: dict, title: str = ""):
     axes[-1].yaxis.set_major_locator(MaxNLocator(integer=True))
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
                ncols=min(len(curves), 3), fontsize=6, frameon=False)  # fmt: skip
+    if title:
+        fig.suptitle(title, fontsize=8)
+    return fig
+
+
+@styled
+def sensitivity_ratios(long, title: str = ""):
+    """The sensitivity study: per Table 1 metric (a panel), the ratio run / paper of each of the
+    paper's configurations (a marker each) in every setting (the x axis, the baseline first); the
+    paper is the line at 1."""
+    settings = list(dict.fromkeys(long["setting"]))
+    labels = list(dict.fromkeys(long["label"]))
+    palette = sns.color_palette("colorblind", len(labels))
+    markers = "osD^vP*Xh<>"
+    metrics = list(dict.fromkeys(long["metric"]))
+    fig, axes = plt.subplots(1, len(metrics), figsize=(7.0, 3.2), layout="constrained", sharey=True)
+    axes = np.atleast_1d(axes)
+    offsets = np.linspace(-0.3, 0.3, len(labels))
+    for ax, metric in zip(axes, metrics, strict=True):
+        rows = long[long["metric"] == metric]
+        for i, label in enumerate(labels):
+            mine = rows[rows["label"] == label]
+            x = [settings.index(s) + offsets[i] for s in mine["setting"]]
+            ax.scatter(x, mine["ratio"], color=palette[i], marker=markers[i % 11], s=14,
+                       label=label, zorder=3)  # fmt: skip
+        ax.axhline(1.0, color="0.3", linewidth=0.8, zorder=2)
+        ax.set_yscale("log")
+        ax.set_xticks(range(len(settings)), settings, rotation=60, ha="right", fontsize=6)
+        ax.set_xlim(-0.6, len(settings) - 0.4)
+        ax.set_title(CURVE_UNITS[metric], fontsize=7)
+        ax.tick_params(axis="y", labelsize=6)
+    axes[0].set_ylabel("run / paper (log scale; 1: the paper's value)", fontsize=7)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
+               ncols=min(len(labels), 4), fontsize=6, frameon=False)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
     return fig

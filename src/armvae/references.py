@@ -18,6 +18,7 @@ from sklearn.linear_model import LinearRegression
 
 from .dataset import Dataset, Normalisation
 from .evaluation import score
+from .study import BASELINE
 from .table import REFERENCE_FAMILY
 from .training import flat_normalised
 
@@ -107,6 +108,7 @@ def evaluate_reference(
         "gamma": None,
         "seed": settings["seed"],
         "families": [REFERENCE_FAMILY],
+        "setting": BASELINE,
         "status": "completed",
         "epochs_completed": None,
         "diverged_epoch": None,

@@ -6,12 +6,18 @@ one run that belongs to all of them (family membership decides what a run is com
 what it trains, so it is not part of the run).
 """
 
+import dataclasses
 from dataclasses import asdict, dataclass
 
 from .layout import RUN_FOLDER
 
-# The model folder names that ``model_name`` writes: the workflow's wildcard constraint
-MODEL_PATTERN = r"ae|vae_beta[^/_]+_gamma[^/_]+"
+# The training choices the paper leaves open (docs/method.md §9): part of every run (the other
+# choices, under `evaluation`, only of its metrics)
+TRAINING_CHOICES = ("normalisation", "reconstruction", "decov_on")
+BASELINE = "baseline"  # the setting of the config's own choices
+
+# The model folder names that ``Run.model`` writes: the workflow's wildcard constraint
+MODEL_PATTERN = rf"(?:ae|vae_beta[^/_]+_gamma[^/_]+)(?:_(?:{'|'.join(TRAINING_CHOICES)})-[a-z]+)?"
 
 
 def number_name(x: float) -> str:
@@ -46,10 +52,14 @@ class Run:
     reconstruction: str  # the reconstruction term over T*D values: "sum" or "mean"
     decov_on: str  # the code DeCov decorrelates: "z" or "mu" (armvae.models.Objective)
     snapshots: tuple[int, ...]  # epochs before the last whose weights are kept (to be scored)
+    setting: str = BASELINE  # the sensitivity study's training setting it belongs to (Setting)
 
     @property
     def model(self) -> str:
-        return model_name(self.beta, self.gamma)
+        """The model's folder name: its configuration, and a sensitivity setting's name unless it
+        is the baseline (``vae_beta5_gamma0_normalisation-minmax``)."""
+        name = model_name(self.beta, self.gamma)
+        return name if self.setting == BASELINE else f"{name}_{self.setting}"
 
     @property
     def variational(self) -> bool:
@@ -97,7 +107,8 @@ def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
 
 def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     """Every unique run of the config -> the families it belongs to, in a stable order
-    (variant, model, seed)."""
+    (variant, model, seed); then, for each training setting of the sensitivity study, the same
+    runs trained as it says."""
     training, model = config["training"], config["model"]
     shared = {
         "epochs": training["epochs"],
@@ -107,10 +118,10 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         "latent_dim": model["latent_dim"],
         "compile": training["compile"],
         "precision": training["precision"],
-        **{choice: training[choice] for choice in ("normalisation", "reconstruction", "decov_on")},
+        **{choice: training[choice] for choice in TRAINING_CHOICES},
     }
     extra_models = extra_seed_models(training)
-    return {
+    baseline = {
         Run(
             variant, beta, gamma, seed, **shared, snapshots=snapshots_of((beta, gamma), config)
         ): families
@@ -118,6 +129,39 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         for (beta, gamma), families in model_families(config["families"]).items()
         for seed in seeds_of((beta, gamma), training, extra_models)
     }
+    trained = [s for s in settings(config) if s.trains]
+    return baseline | {with_setting(run, s): f for s in trained for run, f in baseline.items()}
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One setting of the sensitivity study (``sensitivity``): a choice the paper leaves open at
+    one of its alternative values, everything else as the config says; or the baseline."""
+
+    choice: str | None = None
+    value: str | None = None
+
+    @property
+    def name(self) -> str:
+        return BASELINE if self.choice is None else f"{self.choice}-{self.value}"
+
+    @property
+    def trains(self) -> bool:
+        """Whether it needs runs of its own (a training choice), or re-scores the baseline's."""
+        return self.choice in TRAINING_CHOICES
+
+
+def settings(config: dict) -> list[Setting]:
+    """The baseline, then each alternative of ``sensitivity``, one choice varied at a time."""
+    alternatives = config.get("sensitivity") or {}
+    return [Setting()] + [Setting(c, v) for c, values in alternatives.items() for v in values]
+
+
+def with_setting(run: Run, setting: Setting) -> Run:
+    """The run trained as ``setting`` says (the run itself for the baseline)."""
+    if not setting.trains:
+        return run
+    return dataclasses.replace(run, **{setting.choice: setting.value}, setting=setting.name)
 
 
 def snapshots_of(pair: tuple, config: dict) -> tuple[int, ...]:

@@ -6,10 +6,11 @@ them through these names.
 
 import pandas as pd
 
-# Who a row is: the run, the families it belongs to, how its training ended, and which of its
-# weights were scored (the final model, or the snapshot of an earlier epoch)
-IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "status",
-            "epochs_completed", "diverged_epoch", "epoch", "final")  # fmt: skip
+# Who a row is: the run, the families it belongs to, the sensitivity setting it was trained or
+# scored in (armvae.study.Setting), how its training ended, and which of its weights were scored
+# (the final model, or the snapshot of an earlier epoch)
+IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "setting",
+            "status", "epochs_completed", "diverged_epoch", "epoch", "final")  # fmt: skip
 # A configuration: the rows that differ only in their seed, summarised together
 CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV

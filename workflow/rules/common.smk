@@ -6,7 +6,15 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 
 from armvae.layout import DATASET_FILES, REFERENCE_METRICS, RUN_FOLDER, RunFiles
-from armvae.study import MODEL_PATTERN, expand_runs, extra_seed_models, model_name
+from armvae.study import (
+    BASELINE,
+    MODEL_PATTERN,
+    expand_runs,
+    extra_seed_models,
+    model_name,
+    settings,
+    with_setting,
+)
 
 RESULTS = config["results"]
 # The study's one software environment, for `--software-deployment-method conda` (every rule)
@@ -69,6 +77,8 @@ def executed_notebook(name):
 # --- training runs: the grid expanded once (armvae.study), keyed by (variant, model, seed) ---
 GRID = expand_runs(config)  # run -> the families it belongs to
 RUNS = {run.key: run for run in GRID}
+# the study's own runs: those of its config's choices (the others are the sensitivity study's)
+BASELINE_RUNS = {key: run for key, run in RUNS.items() if run.setting == BASELINE}
 
 
 wildcard_constraints:
@@ -102,7 +112,53 @@ def run_params(wildcards):
 
 def evaluation_params(wildcards):
     """What a run's metrics depend on besides its model: its families and the metric settings."""
-    return {"families": list(GRID[grid_run(wildcards)]), "settings": dict(config["evaluation"])}
+    run = grid_run(wildcards)
+    return {
+        "families": list(GRID[run]),
+        "settings": dict(config["evaluation"]),
+        "setting": run.setting,
+    }
+
+
+# --- the sensitivity study (armvae.study.Setting): one choice at an alternative value at a time ---
+SETTINGS = {setting.name: setting for setting in settings(config)}
+
+
+wildcard_constraints:
+    setting="|".join(n for n, s in SETTINGS.items() if s.choice and not s.trains) or "(?!)",
+
+
+def setting_metrics_file(variant="{variant}", model="{model}", seed="{seed}", setting="{setting}"):
+    """A baseline run's metrics in an evaluation setting of the sensitivity study."""
+    return str(RunFiles.in_folder(run_dir(variant, model, seed)).setting_metrics(setting))
+
+
+def setting_evaluation_params(wildcards):
+    """A run's metric settings with one evaluation choice at the setting's value."""
+    setting = SETTINGS[wildcards.setting]
+    params = evaluation_params(wildcards)
+    params["settings"][setting.choice] = setting.value
+    return params | {"setting": setting.name}
+
+
+def sensitivity_files():
+    """Every row of the sensitivity table: each baseline run in each setting, as that setting
+    trains it (a training choice) or scores it (an evaluation choice)."""
+    files = []
+    for setting in SETTINGS.values():
+        for run in BASELINE_RUNS.values():
+            if setting.trains:
+                files.append(run_file("metrics", *with_setting(run, setting).key))
+            elif setting.choice:
+                files.append(setting_metrics_file(*run.key, setting.name))
+            else:
+                files.append(run_file("metrics", *run.key))
+    return files
+
+
+SENSITIVITY_TABLE = f"{RESULTS}/sensitivity_metrics.csv"  # every setting's rows
+SENSITIVITY_JSON = f"{RESULTS}/sensitivity_metrics.json"
+
 
 
 # --- reference encoders (armvae.references): one job per variant and encoder ---
@@ -131,7 +187,7 @@ def reference_params(wildcards):
 
 def metrics_files():
     """Every row of the metrics table: each run's, then each reference encoder's."""
-    runs = [run_file("metrics", *key) for key in RUNS]
+    runs = [run_file("metrics", *key) for key in BASELINE_RUNS]
     return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCE_ENCODERS]
 
 
@@ -166,7 +222,8 @@ def table1(variant, ext):
 
 
 def paper_table(name, variant, ext):
-    """The comparison with the paper ("paper") or the claims table ("claims") of a variant."""
+    """A table of a variant beside Table 1: the comparison with the paper ("paper"), the claims
+    ("claims") or the sensitivity study's summary ("sensitivity")."""
     return f"{RESULTS}/tables/{name}_{variant}.{ext}"
 
 
@@ -191,4 +248,5 @@ def final_outputs():
         *[executed_notebook(f"results_{v}") for v in variants],
         *[executed_notebook(f"trajectories_{m}") for m in SELECTED],
         *[executed_notebook(f"training_curves_{v}") for v in variants],
+        *[executed_notebook(f"sensitivity_{v}") for v in variants if len(SETTINGS) > 1],
     ]

@@ -56,3 +56,26 @@ rule aggregate:
         ENVIRONMENT
     script:
         "../scripts/aggregate.py"
+
+
+use rule evaluate as evaluate_setting with:
+    output:
+        metrics=setting_metrics_file(),
+    log:
+        f"{RESULTS}/logs/evaluate/{RUN_FOLDER}_{{setting}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/evaluate/{RUN_FOLDER}_{{setting}}.tsv"
+    params:
+        evaluation=setting_evaluation_params,
+
+
+use rule aggregate as sensitivity_metrics with:
+    input:
+        sensitivity_files(),
+    output:
+        table=SENSITIVITY_TABLE,
+        runs=SENSITIVITY_JSON,
+    log:
+        f"{RESULTS}/logs/sensitivity_metrics.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/sensitivity_metrics.tsv"

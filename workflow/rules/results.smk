@@ -177,3 +177,42 @@ rule training_curves_notebook:
         ),
     shell:
         PAPERMILL
+
+
+rule sensitivity_notebook:
+    """The sensitivity study of one variant: each setting's Table 1 metrics against the paper's."""
+    input:
+        runs=SENSITIVITY_JSON,
+        notebook=f"{NOTEBOOKS}/sensitivity.ipynb",
+    output:
+        notebook=executed_notebook("sensitivity_{variant}"),
+        figure=report(
+            figure("sensitivity_{variant}"),
+            caption="../report/sensitivity.rst",
+            category="Sensitivity",
+            labels={"variant": "{variant}", "figure": "run / paper"},
+        ),
+        figure_pdf=figure("sensitivity_{variant}", "pdf"),
+        table=report(
+            paper_table("sensitivity", "{variant}", "md"),
+            caption="../report/sensitivity.rst",
+            category="Sensitivity",
+            labels={"variant": "{variant}", "figure": "table"},
+        ),
+        table_csv=paper_table("sensitivity", "{variant}", "csv"),
+    log:
+        f"{RESULTS}/logs/notebooks/sensitivity_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/notebooks/sensitivity_{{variant}}.tsv"
+    conda:
+        ENVIRONMENT
+    params:
+        parameters=lambda wildcards, input, output: notebook_parameters(
+            metrics_json=input.runs,
+            variant=wildcards.variant,
+            table_stem=stem(output.table),
+            figure_stem=stem(output.figure),
+            title=f"{wildcards.variant}, config {config['name']}",
+        ),
+    shell:
+        PAPERMILL

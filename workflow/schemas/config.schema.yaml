@@ -5,8 +5,8 @@ description: >
   so a typo fails loudly instead of being ignored.
 type: object
 additionalProperties: false
-required: [name, results, variants, dataset, model, training, families, evaluation, references,
-           figures]
+required: [name, results, variants, dataset, model, training, families, evaluation, sensitivity,
+           references, figures]
 properties:
   name:
     type: string
@@ -170,6 +170,22 @@ properties:
       prior_samples: {type: integer, minimum: 1}
       traversal_values: {type: integer, minimum: 2}
       traversal_range: {type: number, exclusiveMinimum: 0}
+  sensitivity:
+    type: object
+    additionalProperties: false
+    description: >
+      The sensitivity study (configs/sensitivity.yaml): for each choice named, the alternative
+      values to run, one choice varied at a time against the config's own (the baseline). A
+      training choice trains every run again per value; an evaluation choice re-scores the
+      baseline's runs. Empty for none.
+    properties:
+      normalisation: {type: array, uniqueItems: true, items: {enum: [standardise, minmax, none]}}
+      reconstruction: {type: array, uniqueItems: true, items: {enum: [sum, mean]}}
+      decov_on: {type: array, uniqueItems: true, items: {enum: [z, mu]}}
+      code: {type: array, uniqueItems: true, items: {enum: [mu, z]}}
+      reconstruct_from: {type: array, uniqueItems: true, items: {enum: [mu, z]}}
+      correlation: {type: array, uniqueItems: true, items: {enum: [pearson, spearman]}}
+      matching: {type: array, uniqueItems: true, items: {enum: [assignment, best]}}
   references:
     type: object
     additionalProperties: false

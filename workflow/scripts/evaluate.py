@@ -14,10 +14,12 @@ with logged(snakemake.log[0]):
         load(Path(snakemake.input.meta).parent),
         params["settings"],
         params["families"],
+        params["setting"],
     )
     write_json(rows, snakemake.output.metrics)
     for row in rows:
         print(
-            f"{row['variant']}/{row['model']}/seed{row['seed']} epoch {row['epoch']}: "
+            f"{row['variant']}/{row['model']}/seed{row['seed']} ({row['setting']}) "
+            f"epoch {row['epoch']}: "
             f"{row['status']}, mean_corr {row.get('mean_corr')}, recon_mae {row.get('recon_mae')}"
         )

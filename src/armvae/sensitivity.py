@@ -1,0 +1,96 @@
+"""The sensitivity study (docs/method.md §9): how each choice the paper leaves open moves this
+run's Table 1 metrics relative to the paper's, one choice varied at a time.
+
+Its rows are the final models of ``results/sensitivity/metrics.json``: every baseline run in every
+setting (armvae.study.Setting). A metric's ratio is run / paper at the same configuration; its
+distance to the paper, |log(ratio)|, is 0 where the run matches and the same for a factor of two
+either way.
+"""
+
+import numpy as np
+import pandas as pd
+
+from .files import replacing
+from .paper import paper_table1
+from .results import LABELS, TABLE_METRICS, markdown_table
+from .study import BASELINE, model_name
+
+
+def choice_of(setting: str) -> str:
+    """The choice a setting varies (``normalisation`` of ``normalisation-minmax``)."""
+    return setting if setting == BASELINE else setting.rsplit("-", 1)[0]
+
+
+def configuration(beta, gamma) -> str:
+    """The configuration's model name, whatever setting trained it."""
+    missing = beta is None or (isinstance(beta, float) and np.isnan(beta))
+    return model_name(None, None) if missing else model_name(float(beta), float(gamma))
+
+
+def paper_values() -> pd.DataFrame:
+    """The paper's Table 1 metrics and label per configuration (each once), by model name."""
+    paper = paper_table1().drop_duplicates("run_model").set_index("run_model")
+    rows = zip(paper["model"], paper["beta"], paper["gamma"], strict=True)
+    label = [m if m == "AE" else f"{m} ({b:g}, {g:g})" for m, b, g in rows]
+    return paper[list(TABLE_METRICS)].assign(label=label)
+
+
+def sensitivity(rows: pd.DataFrame, variant: str) -> pd.DataFrame:
+    """One row per setting, paper configuration and metric: the run's value (mean over seeds),
+    the paper's, their ratio and the distance |log ratio|; settings in the order of ``rows``."""
+    runs = rows[(rows["variant"] == variant) & rows["final"] & (rows["status"] == "completed")]
+    runs = runs.assign(
+        configuration=[
+            configuration(b, g) for b, g in zip(runs["beta"], runs["gamma"], strict=True)
+        ]
+    )
+    means = runs.groupby(["setting", "configuration"], sort=False)[list(TABLE_METRICS)].mean()
+    paper = paper_values()
+    out = []
+    for (setting, name), values in means.iterrows():
+        if name not in paper.index:
+            continue
+        for metric in TABLE_METRICS:
+            published, value = paper.loc[name, metric], values[metric]
+            ratio = value / published if pd.notna(published) and pd.notna(value) else np.nan
+            out.append({"setting": setting, "choice": choice_of(setting), "model": name,
+                        "label": paper.loc[name, "label"], "metric": metric, "run": value,
+                        "paper": published, "ratio": ratio,
+                        "distance": abs(np.log(ratio)) if ratio > 0 else np.nan})  # fmt: skip
+    return pd.DataFrame(out)
+
+
+def summary(long: pd.DataFrame) -> pd.DataFrame:
+    """Per setting and metric over the paper's configurations: the geometric mean of the ratio
+    run / paper, and the mean distance |log ratio| (lower is closer to the paper)."""
+    grouped = long.groupby(["setting", "metric"], sort=False)
+    table = pd.DataFrame({
+        "ratio": grouped["ratio"].apply(lambda r: float(np.exp(np.log(r.dropna()).mean()))),
+        "distance": grouped["distance"].mean(),
+        "configurations": grouped["ratio"].count(),
+    }).reset_index()  # fmt: skip
+    return table
+
+
+def summary_markdown(table: pd.DataFrame, caption: str) -> str:
+    """Settings as rows; per metric the geometric-mean ratio run / paper and the mean distance."""
+    wide = table.pivot(index="setting", columns="metric", values=["ratio", "distance"])
+    settings = list(dict.fromkeys(table["setting"]))
+    text = pd.DataFrame({"Setting": settings})
+    for metric in TABLE_METRICS:
+        for part, what in (("ratio", "× paper"), ("distance", "distance")):
+            text[f"{LABELS[metric]}, {what}"] = [
+                f"{wide.loc[s, (part, metric)]:.2f}" if pd.notna(wide.loc[s, (part, metric)])
+                else "–" for s in settings
+            ]  # fmt: skip
+    return f"{caption}\n\n{markdown_table(text)}"
+
+
+def write_sensitivity(long: pd.DataFrame, stem, caption: str) -> pd.DataFrame:
+    """The long table as ``stem.csv`` and its summary as ``stem.md``; returns the summary."""
+    table = summary(long)
+    with replacing(f"{stem}.csv") as tmp:
+        long.to_csv(tmp, index=False)
+    with replacing(f"{stem}.md") as tmp:
+        tmp.write_text(summary_markdown(table, caption) + "\n")
+    return table
