@@ -82,7 +82,7 @@ def test_a_kept_snapshot_is_scored_as_its_own_row_before_the_final_one(trained_2
     assert snapshot.keys() == last.keys()
     assert snapshot["recon_mae"] != last["recon_mae"]
     trained = load_trained(paths["vae"])
-    by_hand = score(ModelCoder.of(trained, data, epoch=1), data, EVALUATION_SETTINGS)
+    by_hand = score(ModelCoder.of(trained, epoch=1), data, EVALUATION_SETTINGS)
     assert {k: snapshot[k] for k in by_hand} == by_hand
     assert [r["epoch"] for r in evaluate(paths["ae"], data, EVALUATION_SETTINGS, ["AE"])] == [2]
 

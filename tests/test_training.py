@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import torch
@@ -148,8 +149,11 @@ def test_a_run_is_trained_and_scored_on_data_normalised_as_it_says(data_dir, tmp
         run_in_process(data_dir, tmp_path / kind, make_run(epochs=1, normalisation=kind))
     trained = {kind: load_trained(tmp_path / kind / "model.pt") for kind in ("standardise", "none")}
     assert trained["none"].run.normalisation == "none"
-    read = ModelCoder.of(trained["none"], data).normalisation
+    read = ModelCoder.of(trained["none"]).normalisation
     assert (read.offset == 0).all() and (read.scale == 1).all()
+    kept = trained["standardise"].normalisation
+    np.testing.assert_array_equal(kept.offset, data.normalisation("standardise").offset)
+    np.testing.assert_array_equal(kept.scale, data.normalisation("standardise").scale)
     with pytest.raises(AssertionError):
         assert_same_weights(tmp_path / "standardise" / "model.pt", tmp_path / "none" / "model.pt")
 

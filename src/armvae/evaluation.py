@@ -46,11 +46,11 @@ class ModelCoder:
     normalisation: Normalisation
 
     @classmethod
-    def of(cls, trained: Trained, data: Dataset, epoch: int | None = None) -> "ModelCoder":
-        """The model of a trained run at ``epoch`` (its last by default), reading ``data`` as
-        the run was trained to."""
+    def of(cls, trained: Trained, epoch: int | None = None) -> "ModelCoder":
+        """The model of a trained run at ``epoch`` (its last by default), reading trajectories
+        normalised as it was trained on them (its checkpoint holds the map)."""
         epoch = trained.epochs_completed if epoch is None else epoch
-        return cls(trained.model_at(epoch), data.normalisation(trained.run.normalisation))
+        return cls(trained.model_at(epoch), trained.normalisation)
 
     @property
     def latent_dim(self) -> int:
@@ -128,7 +128,7 @@ def evaluate(
         head = identity | {"epoch": epoch, "final": final}
         if final and trained.status != "completed":
             return head
-        return head | score(ModelCoder.of(trained, data, epoch), data, settings)
+        return head | score(ModelCoder.of(trained, epoch), data, settings)
 
     return [row(e, False) for e in sorted(trained.snapshots)] + [
         row(trained.epochs_completed, True)

@@ -373,6 +373,11 @@ def _train(
         "state_dict": None if last_good is None else cpu_copy(last_good["model"]),
         "snapshots": snapshots,  # epoch -> weights (training.snapshots), epochs reached only
         "dataset": {k: data.meta[k] for k in DATASET_KEYS},
+        # what the model reads and writes: (x - offset) / scale of metres and radians
+        "normalisation": {
+            "offset": normalisation.offset.tolist(),
+            "scale": normalisation.scale.tolist(),
+        },  # fmt: skip
     }
     write_outputs(files, checkpoint, history, summary)
     files.resume.unlink(missing_ok=True)
@@ -408,6 +413,7 @@ class Trained:
     epochs_completed: int
     diverged_epoch: int | None
     dataset: dict  # the dataset's metadata (DATASET_KEYS)
+    normalisation: Normalisation  # the map from metres and radians to what the model reads
     snapshots: dict  # epoch -> the weights at its end (training.snapshots)
 
     def model_at(self, epoch: int) -> TrajectoryAutoencoder:
@@ -439,6 +445,12 @@ def load_trained(path) -> Trained:
                 for k in ("config", "status", "precision", "epochs_completed", "diverged_epoch")
             },
             dataset=checkpoint["dataset"],
+            normalisation=Normalisation(
+                *(
+                    np.asarray(checkpoint["normalisation"][k], dtype=np.float32)
+                    for k in ("offset", "scale")
+                )
+            ),  # fmt: skip
             snapshots=checkpoint["snapshots"],
         )
     except Exception as err:
