@@ -40,6 +40,9 @@ validate(config, SCHEMA)
 raise_if(size_problems(config) + sensitivity_problems(config), config["name"])
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/training.smk"

@@ -127,8 +127,13 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "Table 1",
         "fig4_sweeps_3d.png",
         "table1_2d.csv",
+        "table1_2d.html",  # Table 1 shown, not only offered for download
+        "claims_3d.html",
+        "Feature Disentanglement of Robot Trajectories",  # the workflow-level description
     ):
         assert name in html, name
+    # a caption with reStructuredText errors renders as docutils' system messages
+    assert "System Message" not in html and "Docutils" not in result.stdout + result.stderr
 
 
 @pytest.mark.workflow

@@ -15,6 +15,7 @@ from .results import (
     best,
     by_configuration,
     cell,
+    html_table,
     markdown_table,
     members,
     number,
@@ -204,4 +205,5 @@ def write_paper_tables(runs: pd.DataFrame, variant: str, comparison_stem, claims
         table.insert(0, "config", config_name)
         markdown = f"{caption}\n\n{markdown_table(text(table))}"
         latex = text(table, latex=True).to_latex(index=False, caption=tex(caption), escape=False)
-        write_formats(stem, table.to_csv(index=False), markdown, latex)
+        page = html_table(text(table), caption)
+        write_formats(stem, table.to_csv(index=False), markdown, latex, page)

@@ -4,6 +4,8 @@ Runs are first summarised over seeds (mean and standard deviation of each metric
 configuration); selections use the mean. Diverged runs never enter a selection.
 """
 
+import html
+import re
 from pathlib import Path
 
 import numpy as np
@@ -200,6 +202,20 @@ def to_markdown(t1: pd.DataFrame) -> str:
     return markdown_table(formatted(t1))
 
 
+HTML_STYLE = ("body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
+              " th,td{padding:3px 8px;text-align:right} th{border-bottom:1px solid #444}"
+              " td:nth-child(-n+2),th:nth-child(-n+2){text-align:left}"
+              " tr:nth-child(even){background:#f3f3f3}")  # fmt: skip
+
+
+def html_table(text: pd.DataFrame, caption: str) -> str:
+    """A frame of strings (bold as Markdown's ``**``) as a page of its own, which the report
+    shows inline."""
+    body = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", text.to_html(index=False, border=0))
+    return (f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><style>{HTML_STYLE}</style>'
+            f"</head><body><p>{html.escape(caption)}</p>\n{body}\n</body></html>\n")  # fmt: skip
+
+
 def to_latex(t1: pd.DataFrame, caption: str) -> str:
     """A booktabs table (``\\usepackage{booktabs}``)."""
     text = formatted(t1, latex=True).rename(columns={"beta": "$\\beta$", "gamma": "$\\gamma$"})
@@ -223,13 +239,13 @@ def write_table1(runs: pd.DataFrame, variant: str, stem: Path) -> pd.DataFrame:
         "baselines, the best configuration of each family per criterion, and reference encoders."
     )
     write_formats(stem, table.to_csv(index=False), f"{caption}\n\n{to_markdown(table)}",
-                  to_latex(table, caption))  # fmt: skip
+                  to_latex(table, caption), html_table(formatted(table), caption))  # fmt: skip
     return table
 
 
-def write_formats(stem, csv: str, markdown: str, latex: str) -> None:
-    """One table as ``stem``.csv, .md and .tex, each written whole then renamed."""
-    for suffix, text in ((".csv", csv), (".md", markdown), (".tex", latex)):
+def write_formats(stem, csv: str, markdown: str, latex: str, page: str) -> None:
+    """One table as ``stem``.csv, .md, .tex and .html, each written whole then renamed."""
+    for suffix, text in ((".csv", csv), (".md", markdown), (".tex", latex), (".html", page)):
         with replacing(f"{stem}{suffix}") as tmp:
             tmp.write_text(text)
 

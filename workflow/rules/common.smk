@@ -160,7 +160,6 @@ SENSITIVITY_TABLE = f"{RESULTS}/sensitivity_metrics.csv"  # every setting's rows
 SENSITIVITY_JSON = f"{RESULTS}/sensitivity_metrics.json"
 
 
-
 # --- reference encoders (armvae.references): one job per variant and encoder ---
 REFERENCE_ENCODERS = config["references"]["encoders"]
 
@@ -243,8 +242,13 @@ def final_outputs():
     return [
         *[executed_notebook(f"dataset_{v}") for v in variants],
         METRICS_TABLE,
-        *[table1(v, "md") for v in variants],
-        *[paper_table(name, v, "md") for name in ("paper", "claims") for v in variants],
+        *[table1(v, ext) for v in variants for ext in ("md", "html")],
+        *[
+            paper_table(n, v, e)
+            for n in ("paper", "claims")
+            for v in variants
+            for e in ("md", "html")
+        ],
         *[executed_notebook(f"results_{v}") for v in variants],
         *[executed_notebook(f"trajectories_{m}") for m in SELECTED],
         *[executed_notebook(f"training_curves_{v}") for v in variants],

@@ -11,10 +11,16 @@ rule results_table:
             table1("{variant}", "csv"),
             caption="../report/table1.rst",
             category="Table 1",
-            labels={"variant": "{variant}", "format": "csv"},
+            labels={"variant": "{variant}", "table": "Table 1", "format": "csv"},
         ),
         table_md=table1("{variant}", "md"),
         table_tex=table1("{variant}", "tex"),
+        table_html=report(
+            table1("{variant}", "html"),
+            caption="../report/table1.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "table": "Table 1", "format": "shown"},
+        ),
     log:
         f"{RESULTS}/logs/tables/table1_{{variant}}.log",
     benchmark:
@@ -36,18 +42,30 @@ rule paper_tables:
             paper_table("paper", "{variant}", "csv"),
             caption="../report/paper.rst",
             category="Table 1",
-            labels={"variant": "{variant}", "table": "paper side by side"},
+            labels={"variant": "{variant}", "table": "paper side by side", "format": "csv"},
         ),
         comparison_md=paper_table("paper", "{variant}", "md"),
         comparison_tex=paper_table("paper", "{variant}", "tex"),
+        comparison_html=report(
+            paper_table("paper", "{variant}", "html"),
+            caption="../report/paper.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "table": "paper side by side", "format": "shown"},
+        ),
         claims=report(
             paper_table("claims", "{variant}", "csv"),
             caption="../report/claims.rst",
             category="Table 1",
-            labels={"variant": "{variant}", "table": "claims"},
+            labels={"variant": "{variant}", "table": "claims", "format": "csv"},
         ),
         claims_md=paper_table("claims", "{variant}", "md"),
         claims_tex=paper_table("claims", "{variant}", "tex"),
+        claims_html=report(
+            paper_table("claims", "{variant}", "html"),
+            caption="../report/claims.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "table": "claims", "format": "shown"},
+        ),
     log:
         f"{RESULTS}/logs/tables/paper_{{variant}}.log",
     benchmark:
