@@ -526,6 +526,7 @@ def metrics_row(model: str, completed: bool = True) -> dict:
         "gamma": gamma,
         "seed": 0,
         "families": FAMILIES[model],
+        "setting": "baseline",
         "status": "completed" if completed else "diverged",
         "epochs_completed": 1 if completed else 0,
         "diverged_epoch": None if completed else 1,
