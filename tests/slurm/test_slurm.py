@@ -67,10 +67,12 @@ def gpus_requested(job_id: str) -> str | None:
 
 
 def run_cancelling(
-    workdir, comment: str, timeout: float = 600
+    workdir, comment: str, timeout: float = 1800
 ) -> tuple[subprocess.CompletedProcess, str]:
     """The smoke study on SLURM, cancelling the job with ``comment`` as soon as it runs; returns
-    Snakemake's result (its log as stderr) and the cancelled SLURM job id."""
+    Snakemake's result (its log as stderr) and the cancelled SLURM job id. ``timeout`` only
+    guards against a hang: on a slow 2-core machine (no AMX), with another study running beside
+    it, the run took over 10 minutes (2026-12-16)."""
     cmd, env = snakemake_command(workdir, *SMOKE_ON_SLURM)
     deadline, cancelled = time.monotonic() + timeout, None
     # the log goes to a file: a pipe left unread while polling could fill up and stall Snakemake
