@@ -23,3 +23,4 @@ dependencies:
       - papermill==2.7.0
       - ipykernel==7.4.0
       - jupyterlab==4.6.7
+      - ipywidgets==8.1.9

@@ -42,6 +42,16 @@ def test_identity_codes_score_perfect_mean_corr(planted):
     np.testing.assert_allclose(corr[planted.permutation, np.arange(K)], 1.0)
 
 
+def test_matched_order_puts_the_assignment_on_the_diagonal(planted):
+    corr = metrics.abs_correlation(planted.factors, planted.identity)
+    order = metrics.matched_order(corr)
+    np.testing.assert_allclose(np.diag(corr[:, order]), 1.0)  # latent order[i] is factor i's
+    assert sorted(order) == list(range(K))
+    # more latents than factors: the unmatched ones follow, in their own order
+    wide = np.hstack([corr, np.full((K, 2), 0.01)])
+    assert list(metrics.matched_order(wide)[K:]) == [K, K + 1]
+
+
 def test_noise_codes_score_mean_corr_near_chance(planted):
     value = metrics.mean_corr(metrics.abs_correlation(planted.factors, planted.noise))
     # the best matching of 15 x 15 |r| of independent samples, n = 3000: a few hundredths

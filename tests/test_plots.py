@@ -4,6 +4,7 @@ import subprocess
 import sys
 
 import matplotlib as mpl
+import numpy as np
 import pandas as pd
 
 from armvae import plots
@@ -35,3 +36,23 @@ def test_a_figure_is_drawn_in_the_style_and_the_settings_are_restored(tmp_path):
     assert any(line.get_visible() for line in ax.get_xgridlines())  # "whitegrid"
     assert fig.get_suptitle() == "3d"
     assert (tmp_path / "curves.png").stat().st_size > 0 and (tmp_path / "curves.pdf").is_file()
+
+
+def test_a_hand_run_saves_nothing_and_a_saved_figure_is_the_same_bytes_again(tmp_path):
+    fig = plots.message(["nothing to draw"])
+    assert plots.save_figure(fig, None) == [] and not list(tmp_path.iterdir())
+    first = [p.read_bytes() for p in plots.save_figure(fig, tmp_path / "a")]
+    again = [p.read_bytes() for p in plots.save_figure(fig, tmp_path / "a")]
+    assert first == again  # no creation date in the PDF
+
+
+def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
+    permutation = np.array([2, 0, 1])
+    matrix = np.eye(3)[:, permutation]  # factor i is latent argsort(permutation)[i]
+    fig = plots.correlation_matrices({"model": (matrix, [0, 2])}, ["f1", "f2", "f3"])
+    ax = fig.axes[0]
+    drawn = np.asarray(ax.collections[0].get_array()).reshape(3, 3)
+    np.testing.assert_array_equal(drawn, np.eye(3))  # the matched pairs on the diagonal
+    ticks = {t.get_text(): t.get_color() for t in ax.get_xticklabels()}
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["z2", "z3", "z1"]
+    assert ticks["z2"] == "0.7" and ticks["z1"] == ticks["z3"] == "black"

@@ -366,6 +366,10 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(
     assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
     done = torch.load(folder / "resume.pt", weights_only=False)["epoch"]
     assert 1 <= done < run.epochs
+    # history.csv grows while the run trains (its row of an epoch comes before the checkpoint)
+    watched = pd.read_csv(folder / "history.csv")
+    assert list(watched["epoch"]) == list(range(1, len(watched) + 1))
+    assert done <= len(watched) <= done + 1
 
     restarted = subprocess.run(cmd, env=env, capture_output=True, text=True)
     assert restarted.returncode == 0, restarted.stderr

@@ -82,7 +82,8 @@ def test_smoke_run_executes_every_notebook_without_error(smoke_run, name):
     assert all(c["execution_count"] for c in code)
     assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
     injected = [c for c in code if "injected-parameters" in c["metadata"].get("tags", [])]
-    assert len(injected) == 1 and "results/smoke/" in "".join(injected[0]["source"])
+    # the paths it was given are relative to its own folder: it can run again where it lies
+    assert len(injected) == 1 and 'figures_dir = "../figures"' in "".join(injected[0]["source"])
 
 
 @pytest.mark.workflow

@@ -31,3 +31,28 @@ class RunFiles(NamedTuple):
         folder = Path(folder)
         names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt", "train.lock")
         return cls(*(folder / name for name in names))
+
+
+# What the notebooks draw, by name: each file's name below the results' figures/ (tables/) folder,
+# without its extension (each is written as .png and .pdf; .csv and .md). The workflow declares
+# these outputs and the notebooks write them, both from here.
+FIGURES = {
+    "trajectories": "fig1_trajectories_{variant}",
+    "arm": "fig2_arm_{variant}",
+    "correlations": "fig3_correlations_{variant}",
+    "sweeps": "fig4_sweeps_{variant}",
+    "traversals": "fig5_traversals_{model}",
+    "training_curves": "training_curves_{variant}",
+    "metric_curves": "metric_curves_{variant}",
+    "sensitivity": "sensitivity_{variant}",
+}
+TABLES = {"sensitivity": "sensitivity_{variant}"}
+
+
+def output_stem(folder: str | None, name: str, **fields) -> str | None:
+    """Where a notebook writes ``name`` (a key of FIGURES or TABLES) for ``fields``: in
+    ``folder``, or nowhere (None) where none is given, so that a notebook run by hand shows what
+    it draws and never overwrites what the workflow made."""
+    if folder is None:
+        return None
+    return str(Path(folder) / {**FIGURES, **TABLES}[name].format(**fields))

@@ -56,6 +56,16 @@ def mean_corr(corr: np.ndarray, matching: str = "assignment") -> float:
     return float(corr[rows, cols].mean())
 
 
+def matched_order(corr: np.ndarray) -> np.ndarray:
+    """The latents (columns of a factors x latents |r| matrix) in the order of the factors that
+    ``mean_corr``'s optimal assignment matches them to, the unmatched ones after: drawn in this
+    order, the matched pairs lie on the diagonal."""
+    rows, cols = linear_sum_assignment(corr, maximize=True)
+    matched = cols[np.argsort(rows)]
+    rest = [j for j in range(corr.shape[1]) if j not in set(matched.tolist())]
+    return np.concatenate([matched, rest]).astype(int)
+
+
 def active_latents(codes: np.ndarray, threshold: float = 0.01) -> np.ndarray:
     """Which latents are active: their variance over the data, Var_x(mu), exceeds ``threshold``
     (the active-unit criterion of Burda et al. 2016). A latent the encoder leaves almost constant

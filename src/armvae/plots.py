@@ -9,17 +9,20 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 import seaborn as sns
 from cycler import cycler
 from matplotlib.lines import Line2D
-from matplotlib.ticker import MaxNLocator, NullFormatter
+from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
 
 from .dataset import spatial_channels
 from .files import replacing
 from .kinematics import joint_positions
+from .metrics import matched_order
 from .models import TERMS
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
+ORIGIN = "#9ecae1"  # figure 5: the path of z = 0, a light blue line behind each traversal
 # What sns.set_theme(context="paper", style="whitegrid") would set globally
 STYLE = {
     **sns.axes_style("whitegrid"),
@@ -42,12 +45,17 @@ def styled(draw):
 @styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
 def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed;
-    cropped to what is drawn, except a panel grid, which has its margins (and would take long)."""
+    cropped to what is drawn, except a panel grid, which has its margins (and would take long).
+    Nothing is saved where ``stem`` is None (a notebook run by hand: armvae.layout.output_stem).
+    The files carry no date, so that the same figure is the same bytes."""
+    if stem is None:
+        return []
     paths = [Path(f"{stem}.{fmt}") for fmt in formats]
     crop = None if fig.get_gid() == PANEL_GRID else "tight"
     for path, fmt in zip(paths, formats, strict=True):
+        undated = {"CreationDate": None} if fmt == "pdf" else None
         with replacing(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches=crop)
+            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches=crop, metadata=undated)
     return paths
 
 
@@ -80,9 +88,10 @@ CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.35, 0.2, 0.38, 1.15, 0.15
 PANEL_GRID = "armvae-panel-grid"  # the gid that marks such a figure
 
 
-def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
+def panel_grids(blocks: list[tuple[str, int, int]], cols: int, lines: tuple = ()):
     """A figure of blocks, each (title, rows, dims): a title line over a rows x cols grid of
-    square panels, 3D where dims is 3. Returns the figure and one (rows, cols) axes array per
+    square panels, 3D where dims is 3, under a legend of the start and end markers and of the
+    ``lines`` given as (label, colour). Returns the figure and one (rows, cols) axes array per
     block."""
     heights = [TITLE + rows * (CELL + ROW_GAP) + BOTTOM for _, rows, _ in blocks]
     width, height = LEFT + cols * CELL + (cols - 1) * COL_GAP + RIGHT, sum(heights)
@@ -102,6 +111,7 @@ def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
         top -= block_height
     handles = [Line2D([], [], marker="o", linestyle="", color=c, label=n)
                for n, c in (("start", START), ("end", END))]  # fmt: skip
+    handles += [Line2D([], [], color=c, label=n) for n, c in lines]
     fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0, 1 - TITLE / height),
                fontsize=7, frameon=False)  # fmt: skip
     return fig, grids
@@ -170,79 +180,122 @@ def trajectory_examples(splits: dict, channels, examples: int, seed: int):
     return fig
 
 
+def angle_arc(ax, centre, start: float, stop: float, radius: float, label: str) -> None:
+    """A joint angle as an arc from direction ``start`` to ``stop`` (radians) about ``centre``,
+    labelled at its middle."""
+    t = np.linspace(start, stop, 40)
+    ax.plot(centre[0] + radius * np.cos(t), centre[1] + radius * np.sin(t), color="tab:orange",
+            linewidth=1.2)  # fmt: skip
+    mid = (start + stop) / 2
+    ax.annotate(label, (centre[0] + 1.35 * radius * np.cos(mid),
+                        centre[1] + 1.35 * radius * np.sin(mid)),
+                ha="center", va="center", fontsize=8, color="tab:orange")  # fmt: skip
+
+
+def draw_links(ax, points, names, offsets) -> None:
+    """The arm's links through its joints (2-D ``points``), each joint named beside it."""
+    ax.plot(*points.T, color="0.2", linewidth=3, solid_capstyle="round")
+    ax.scatter(*points.T, s=45, c=["0.2", "tab:blue", END], zorder=3)
+    for point, name, offset in zip(points, names, offsets, strict=True):
+        ax.annotate(name, point, textcoords="offset points", xytext=offset, fontsize=7,
+                    ha="center", va="center")  # fmt: skip
+
+
 @styled
-def arm_pose(q, link_lengths):
-    """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3), in 3D and in its vertical plane."""
-    points = joint_positions(*q, link_lengths)
-    rho = np.hypot(points[:, 0], points[:, 1])
-    names = ["base (q1 pan, q2 tilt)", "elbow (q3)", "end effector"]
-    fig = plt.figure(figsize=(9, 4.2))
-    ax3d = fig.add_subplot(1, 2, 1, projection="3d")
-    ax3d.plot(*points.T, color="0.2", linewidth=3)
-    ax3d.scatter(*points.T, s=60, c=["0.2", "tab:blue", END], depthshade=False, zorder=3)
-    for point, name in zip(points, names, strict=True):
-        ax3d.text(*point, f"  {name}", fontsize=7)
-    reach = sum(link_lengths)
-    ax3d.set(
-        xlim=(-reach, reach),
-        ylim=(-reach, reach),
-        zlim=(-reach, reach),
-        xlabel="x [m]",
-        ylabel="y [m]",
-        zlabel="z [m]",
-        title="3D view",
-    )
+def arm_pose(q, link_lengths, channels):
+    """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3) as the variant with ``channels``
+    observes its end effector (from above, x and y, for 2d; in 3D for 3d), and in the arm's
+    vertical plane, where q2 (tilt of link 1) and q3 (elbow, relative to link 1) are drawn; q1
+    (pan about z) is drawn from above."""
+    q1, q2, q3 = q
+    l1, l2 = link_lengths
+    reach = l1 + l2
+    points = joint_positions(q1, q2, q3, link_lengths)
+    names = ["base", "elbow", "end effector"]
+    fig = plt.figure(figsize=(7.0, 3.3), layout="constrained")
+    observed = ", ".join(c for c in channels if c in ("x", "y", "z"))
+    if "z" in channels:
+        ax = fig.add_subplot(1, 2, 1, projection="3d")
+        ax.plot(*points.T, color="0.2", linewidth=3)
+        ax.scatter(*points.T, s=45, c=["0.2", "tab:blue", END], depthshade=False, zorder=3)
+        floor = points * [1, 1, 0]  # the arm's shadow on the floor, where q1 is measured
+        ax.plot(*floor.T, color="0.6", linewidth=1, linestyle="--")
+        t = np.linspace(0, q1, 40)
+        ax.plot(0.25 * reach * np.cos(t), 0.25 * reach * np.sin(t), 0 * t, color="tab:orange")
+        ax.text(0.32 * reach * np.cos(q1 / 2), 0.32 * reach * np.sin(q1 / 2), 0, "q1",
+                color="tab:orange", fontsize=8)  # fmt: skip
+        for point, name in zip(points, names, strict=True):
+            ax.text(*(point + [0, 0, 0.06]), name, fontsize=7, ha="center")
+        box = [(-0.2 * reach, reach), (-0.2 * reach, reach), (-0.45 * reach, 0.8 * reach)]
+        ax.set(xlim=box[0], ylim=box[1], zlim=box[2], xlabel="x [m]", ylabel="y [m]",
+               zlabel="z [m]")  # fmt: skip
+        ax.set_box_aspect([hi - lo for lo, hi in box])
+        ax.tick_params(labelsize=6)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_major_locator(MaxNLocator(4))
+    else:
+        ax = fig.add_subplot(1, 2, 1)
+        draw_links(ax, points[:, :2], names, [(0, -10), (0, 10), (0, 10)])
+        ax.axhline(0, color="0.6", linewidth=0.8, linestyle=":")
+        angle_arc(ax, (0, 0), 0.0, q1, 0.25 * reach, "q1")
+        ax.set(xlim=(-0.2 * reach, 1.05 * reach), ylim=(-0.2 * reach, 1.05 * reach),
+               aspect="equal", xlabel="x [m]", ylabel="y [m]")  # fmt: skip
+    view = "in 3D" if "z" in channels else "from above"
+    ax.set_title(f"{view}: the end effector's {observed} are observed", fontsize=8)
+
+    # the arm's vertical plane: signed distance from the z axis along the pan direction
+    rho = np.array([0.0, l1 * np.cos(q2), l1 * np.cos(q2) + l2 * np.cos(q2 + q3)])
+    plane = np.column_stack([rho, points[:, 2]])
     ax = fig.add_subplot(1, 2, 2)
-    ax.plot(rho, points[:, 2], color="0.2", linewidth=3)
-    ax.scatter(rho, points[:, 2], s=60, c=["0.2", "tab:blue", END], zorder=3)
-    for r, z, name in zip(rho, points[:, 2], names, strict=True):
-        ax.annotate(name, (r, z), textcoords="offset points", xytext=(6, 4), fontsize=7)
-    ax.axhline(0, color="0.7", linewidth=0.8)
-    ax.set(
-        xlim=(-0.1, reach + 0.2),
-        ylim=(-reach, reach),
-        aspect="equal",
-        xlabel="rho = sqrt(x² + y²) [m]",
-        ylabel="z [m]",
-        title="vertical plane of the arm",
-    )
+    ax.plot(*np.array([plane[1], plane[1] + 0.6 * l2 * np.array([np.cos(q2), np.sin(q2)])]).T,
+            color="0.6", linewidth=0.8, linestyle=":")  # link 1 prolonged: q3's zero  # fmt: skip
+    ax.axhline(0, color="0.6", linewidth=0.8, linestyle=":")
+    draw_links(ax, plane, names, [(0, -10), (0, 10), (0, -10)])
+    angle_arc(ax, plane[0], 0.0, q2, 0.25 * l1, "q2")
+    angle_arc(ax, plane[1], q2, q2 + q3, 0.3 * l2, "q3")
+    ax.set(xlim=(-0.2 * reach, 1.05 * reach), ylim=(-0.45 * reach, 0.8 * reach), aspect="equal",
+           xlabel="distance from the z axis [m]", ylabel="z [m]")  # fmt: skip
+    ax.set_title("the arm's vertical plane: tilt q2, elbow q3", fontsize=8)
     fig.suptitle(
-        f"3-DoF arm at q = ({q[0]:.2f}, {q[1]:.2f}, {q[2]:.2f}) rad, "
-        f"l1 = {link_lengths[0]} m, l2 = {link_lengths[1]} m"
+        f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad, l1 = {l1} m, l2 = {l2} m",
+        fontsize=9,
     )
     return fig
 
 
 @styled
-def correlation_matrices(matrices: dict, factor_names, title: str = ""):
-    """Figure 3: |correlation| matrices (factors x latents), one panel each, one colour scale."""
-    if not matrices:
+def correlation_matrices(panels: dict, factor_names, title: str = ""):
+    """Figure 3: |correlation| matrices (factors x latents), one panel per model, one colour
+    scale. ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model
+    uses (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
+    pairs ``mean_corr`` averages lie on the diagonal; inactive latents' labels are grey."""
+    if not panels:
         return message([title, "no completed run: no correlation matrix to draw"])
     fig, axes = plt.subplots(
-        1,
-        len(matrices),
-        figsize=(3.3 * len(matrices) + 0.8, 4.0),
-        squeeze=False,
-        layout="constrained",
+        1, len(panels), figsize=(2.6 * len(panels) + 0.9, 3.4), squeeze=False, layout="constrained"
     )
-    for i, (ax, (label, matrix)) in enumerate(zip(axes[0], matrices.items(), strict=True)):
+    for i, (ax, (label, (matrix, active))) in enumerate(zip(axes[0], panels.items(), strict=True)):
+        matrix = np.asarray(matrix)
+        order = matched_order(matrix)
         sns.heatmap(
-            matrix,
-            ax=ax,
-            vmin=0,
-            vmax=1,
-            cmap="viridis",
-            square=True,
-            cbar=i == len(matrices) - 1,
-            cbar_kws={"label": "|Pearson r|", "shrink": 0.8},
-            xticklabels=[str(j + 1) for j in range(matrix.shape[1])],
+            matrix[:, order], ax=ax, vmin=0, vmax=1, cmap="viridis", square=True,
+            cbar=i == len(panels) - 1, cbar_kws={"label": "|Pearson r|", "shrink": 0.8},
+            xticklabels=[f"z{j + 1}" for j in order],
             yticklabels=list(factor_names) if i == 0 else False,
-        )
-        ax.set_title(label, fontsize=8)
-        ax.set_xlabel("latent")
-        ax.tick_params(labelsize=5)
+        )  # fmt: skip
+        ax.set_title(label, fontsize=7)
+        ax.set_xlabel("latent, in matched order", fontsize=7)
+        ax.tick_params(labelsize=6, length=0)
+        ax.tick_params(axis="x", labelrotation=90)
+        if active is not None:
+            for tick, j in zip(ax.get_xticklabels(), order, strict=True):
+                tick.set_color("black" if j in set(active) else "0.7")
+    axes[0][0].set_ylabel("factor (joint j, coefficient k)", fontsize=7)
+    if any(active is not None for _, active in panels.values()):
+        fig.text(0.0, 0.0, "grey latent: inactive (Var(mu) at most evaluation.active_threshold)",
+                 fontsize=6, ha="left", va="bottom")  # fmt: skip
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, fontsize=8)
     return fig
 
 
@@ -261,51 +314,75 @@ def _hyper_axis(ax, axis: str, values) -> None:
 
 SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_corr", "kl_latent"))
 HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
+# Every metric's axis label, with its unit, in every figure
+AXIS_LABELS = {"recon_mae": "recon. MAE (normalised)", "kl_latent": "latent KL (nats)",
+               "mean_corr": "mean corr. (|r|)", "active_units": "active units",
+               "decorrelation": "decorrelation (DeCov of the codes)", "beta": "beta",
+               "gamma": "gamma"}  # fmt: skip
+REFERENCE_STYLES = {"AE": ("0.2", ":"), "VAE": ("tab:red", "--")}  # figure 4's baselines
 
 
 @styled
-def sweep_scatter(sweeps: dict, title: str = ""):
+def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
     """Figure 4: per family (a row each; ``sweeps[family]`` its configurations) its sweep: MAE vs
     mean corr, MAE vs KL, mean corr vs KL, then each hyper-parameter that varies in the family
-    (log axis) against KL, MAE and decorrelation."""
+    (log axis) against KL, MAE and decorrelation. Points are coloured by the family's other
+    hyper-parameter (the one not on the x axis); a column's metric axes are shared by every row;
+    ``baselines`` (name -> a configuration's row: AE, VAE) are drawn as lines where they have a
+    value."""
     if not sweeps:
         return message([title, "no family with two or more completed configurations to draw"])
+    baselines = baselines or {}
     rows = [
         (family, data, [h for h in ("beta", "gamma") if data[h].nunique() > 1])
         for family, data in sweeps.items()
     ]
     columns = len(SWEEP_PAIRS) + len(HYPER_TARGETS) * max(len(v) for _, _, v in rows)
     fig, axes = plt.subplots(
-        len(rows),
-        columns,
-        figsize=(2.4 * columns, 2.4 * len(rows)),
-        squeeze=False,
-        layout="constrained",
-    )
+        len(rows), columns, figsize=(1.75 * columns + 0.9, 1.9 * len(rows) + 0.4), squeeze=False,
+        layout="constrained", sharey="col",
+    )  # fmt: skip
+    for c in range(len(SWEEP_PAIRS)):  # metric against metric: both axes shared down the column
+        for ax in axes[1:, c]:
+            ax.sharex(axes[0, c])
     for ax_row, (family, data, varying) in zip(axes, rows, strict=True):
-        hue = varying[-1] if varying else None
-        if hue:  # a categorical colour per value: the values are log-spaced
-            order = [f"{v:g}" for v in sorted(data[hue].unique())]
-            data = data.assign(**{f"{hue} ": data[hue].map("{:g}".format)})
-        panels = [(x, y, False) for x, y in SWEEP_PAIRS]
-        panels += [(h, target, True) for h in varying for target in HYPER_TARGETS]
-        for ax, (x, y, hyper) in zip(ax_row, panels, strict=False):  # spare axes are hidden below
-            colour = (
-                {"hue": f"{hue} ", "hue_order": order, "palette": "viridis"}
-                if hue and not hyper
-                else {}
-            )
-            sns.scatterplot(
-                data=data, x=x, y=y, ax=ax, s=25, legend=bool(colour) and ax is ax_row[0], **colour
-            )
-            if hyper:
+        panels = [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
+        panels += [(h, target, next((o for o in varying if o != h), None))
+                   for h in varying for target in HYPER_TARGETS]  # fmt: skip
+        for ax, (x, y, hue) in zip(ax_row, panels, strict=False):  # spare axes hidden below
+            colour = {}
+            if hue:  # a categorical colour per value: the values are log-spaced
+                order = [f"{v:g}" for v in sorted(data[hue].unique())]
+                data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
+                colour = {"hue": hue + " ", "hue_order": order, "palette": "viridis"}
+            sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, **colour)
+            for name, row in baselines.items():
+                tint, dash = REFERENCE_STYLES[name]
+                if pd.notna(row.get(y)):
+                    ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
+                if x not in ("beta", "gamma") and pd.notna(row.get(x)):
+                    ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
+            if x in ("beta", "gamma"):
                 _hyper_axis(ax, "x", data[x])
-            ax.tick_params(labelsize=6)
+            ax.margins(0.1)
+            ax.set_xlabel(AXIS_LABELS[x], fontsize=7)
+            ax.set_ylabel(AXIS_LABELS[y], fontsize=7)
+            ax.tick_params(labelsize=6, labelleft=True)
         for ax in ax_row[len(panels) :]:
             ax.axis("off")
-        ax_row[0].set_title(family, loc="left", fontsize=9, fontweight="bold")
+        ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
+        handles = []
+        for hue in dict.fromkeys(h for _, _, h in panels if h):
+            values = sorted(data[hue].unique())
+            palette = sns.color_palette("viridis", len(values))
+            handles += [Line2D([], [], linestyle="", marker="o", color=palette[i],
+                               label=f"{hue} {v:g}") for i, v in enumerate(values)]  # fmt: skip
+        handles += [Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1],
+                           label=n) for n in baselines]  # fmt: skip
+        ax_row[len(panels) - 1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1),
+                                       fontsize=6, frameon=False)  # fmt: skip
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, fontsize=9)
     return fig
 
 
@@ -314,42 +391,71 @@ def traversals(blocks: dict, values):
     """Figure 5: one block per variant; in it a row per latent with its decoded end-effector paths
     at each value (left to right), start green and end red, all on one scale per block.
 
-    ``blocks[title] = (paths, scores)`` with ``paths[latent]`` (V, T, C) in metres and
-    ``scores[latent]`` that latent's traversal score.
+    ``blocks[title] = (paths, scores, origin)`` with ``paths[latent]`` (V, T, C) in metres,
+    ``scores[latent]`` that latent's traversal score and ``origin`` (T, C) the path of the code
+    z = 0, drawn faintly in every panel as the reference each traversal moves away from.
     """
     layout = [(title, len(paths), next(iter(paths.values())).shape[-1])
-              for title, (paths, _) in blocks.items()]  # fmt: skip
-    fig, grids = panel_grids(layout, len(values))
-    for axes, (paths, scores) in zip(grids, blocks.values(), strict=True):
-        limits = common_limits(p for latent_paths in paths.values() for p in latent_paths)
+              for title, (paths, _, _) in blocks.items()]  # fmt: skip
+    fig, grids = panel_grids(layout, len(values), lines=(("z = 0", ORIGIN),))
+    for axes, (paths, scores, origin) in zip(grids, blocks.values(), strict=True):
+        limits = common_limits([origin, *(p for ps in paths.values() for p in ps)])
         for r, (row, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
             for c, (ax, value, path) in enumerate(zip(row, values, latent_paths, strict=True)):
+                ax.plot(*origin.T, color=ORIGIN, linewidth=0.8)
                 path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
                 ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6, pad=2)
             row_label(row[0], f"latent {latent + 1}\ns = {scores[latent]:.3f}")
     return fig
 
 
+TERM_LABELS = {"total": "total loss", "recon": "recon. (sum of sq. errors)",
+               "kl": "KL to the prior (nats)", "decov": "DeCov"}  # fmt: skip
+
+
+def loss_axis(ax, values) -> None:
+    """A loss term's axis: log where every value is positive, else symmetric-log; labelled
+    ticks inside a decade too."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    positive = values[values > 0]
+    if positive.size and positive.size == values.size:
+        ax.set_yscale("log")
+        ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 1)))
+    elif positive.size:
+        ax.set_yscale("symlog", linthresh=positive.min())
+
+
 @styled
 def training_curves(histories: dict, title: str = ""):
-    """Loss terms per epoch of several runs: train solid, test dashed; one panel per term."""
-    fig, axes = plt.subplots(1, len(TERMS), figsize=(3.4 * len(TERMS), 3.2), layout="constrained")
-    palette = sns.color_palette("tab10", len(histories))
-    for color, (label, history) in zip(palette, histories.items(), strict=True):
+    """Loss terms per epoch of several runs: train solid, test dashed; one panel per term, the
+    runs' legend below the panels."""
+    fig, axes = plt.subplots(1, len(TERMS), figsize=(7.0, 2.6), layout="constrained", sharex=True)
+    palette = sns.color_palette("colorblind", len(histories))
+    markers = "osD^vP*Xh<>"
+    for i, (label, history) in enumerate(histories.items()):
         for ax, term in zip(axes, TERMS, strict=True):
-            ax.plot(history["epoch"], history[f"train_{term}"], color=color, label=label)
-            ax.plot(history["epoch"], history[f"test_{term}"], color=color, linestyle="--")
+            style = {"color": palette[i], "marker": markers[i % 11], "markersize": 2.5,
+                     "linewidth": 1}  # fmt: skip
+            ax.plot(history["epoch"], history[f"train_{term}"], label=label, **style)
+            ax.plot(history["epoch"], history[f"test_{term}"], linestyle="--", **style)
     for ax, term in zip(axes, TERMS, strict=True):
-        ax.set(title=term, xlabel="epoch", yscale="symlog" if term != "total" else "log")
-    axes[0].legend(fontsize=6, title="solid: train, dashed: test", title_fontsize=6)
+        columns = [h[f"{s}_{term}"] for h in histories.values() for s in ("train", "test")]
+        loss_axis(ax, np.concatenate(columns) if columns else [])
+        ax.set(xlabel="epoch", ylabel=TERM_LABELS[term])
+        ax.tick_params(labelsize=6, which="both")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    handles = axes[0].get_legend_handles_labels()[0]
+    handles += [Line2D([], [], color="0.3", label="train (solid)"),
+                Line2D([], [], color="0.3", linestyle="--", label="test (dashed)")]  # fmt: skip
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4),
+               fontsize=6, frameon=False)  # fmt: skip
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, fontsize=8)
     return fig
 
 
 CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "active_units")
-CURVE_UNITS = {"recon_mae": "Recon. MAE (normalised)", "kl_latent": "Latent KL (nats)",
-               "mean_corr": "Mean corr. (|r|)", "active_units": "Active units"}  # fmt: skip
 
 
 @styled
@@ -372,7 +478,7 @@ def metric_curves(curves: dict, title: str = ""):
         ax.set_xscale("log", base=2)
         ax.set_xticks(epochs, [str(e) for e in epochs])
         ax.xaxis.set_minor_formatter(NullFormatter())
-        ax.set(xlabel="epoch", ylabel=CURVE_UNITS[metric])
+        ax.set(xlabel="epoch", ylabel=AXIS_LABELS[metric])
         ax.tick_params(labelsize=6)
         ax.xaxis.label.set_size(7)
         ax.yaxis.label.set_size(7)
@@ -408,11 +514,47 @@ def sensitivity_ratios(long, title: str = ""):
         ax.set_yscale("log")
         ax.set_xticks(range(len(settings)), settings, rotation=60, ha="right", fontsize=6)
         ax.set_xlim(-0.6, len(settings) - 0.4)
-        ax.set_title(CURVE_UNITS[metric], fontsize=7)
+        ax.set_title(AXIS_LABELS[metric], fontsize=7)
         ax.tick_params(axis="y", labelsize=6)
     axes[0].set_ylabel("run / paper (log scale; 1: the paper's value)", fontsize=7)
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
                ncols=min(len(labels), 4), fontsize=6, frameon=False)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
+    return fig
+
+
+@styled
+def trajectory_panels(trajectories: dict, channels, title: str = ""):
+    """Whole trajectories (label -> (T, D) in metres and radians) as an arm would do them: the
+    end-effector path (equal axes; 3D for the 3d variant) and every joint angle against time,
+    one line style per trajectory, one colour per joint."""
+    channels = list(channels)
+    spatial = spatial_channels(channels)
+    joints = [i for i in range(len(channels)) if i not in spatial]
+    fig = plt.figure(figsize=(7.0, 3.0), layout="constrained")
+    path_ax = fig.add_subplot(1, 2, 1, projection="3d" if len(spatial) == 3 else None)
+    angle_ax = fig.add_subplot(1, 2, 2)
+    styles = ("-", "--", ":", "-.")
+    for (label, trajectory), style in zip(trajectories.items(), styles * 4, strict=False):
+        path = np.asarray(trajectory)[:, spatial]
+        path_ax.plot(*path.T, style, color="0.3", linewidth=1.2, label=label)
+        path_ax.plot(*path[:1].T, "o", color=START, markersize=4)
+        path_ax.plot(*path[-1:].T, "o", color=END, markersize=4)
+        for colour, j in zip(sns.color_palette("deep"), joints, strict=False):
+            angle_ax.plot(trajectory[:, j], style, color=colour, linewidth=1.2)
+    names = [f"{channels[i]} [m]" for i in spatial]
+    path_ax.set(xlabel=names[0], ylabel=names[1], title="end-effector path (start green, end red)")
+    if len(spatial) == 3:
+        path_ax.set_zlabel(names[2])
+        path_ax.set_box_aspect((1, 1, 1))
+    else:
+        path_ax.set_aspect("equal", adjustable="datalim")
+    path_ax.legend(loc="best", fontsize=7)
+    angle_ax.set(xlabel="time step t", ylabel="joint angle [rad]", title="joint angles")
+    joint_handles = [Line2D([], [], color=c, label=channels[j])
+                     for c, j in zip(sns.color_palette("deep"), joints, strict=False)]  # fmt: skip
+    angle_ax.legend(handles=joint_handles, loc="best", fontsize=7)
+    if title:
+        fig.suptitle(title, fontsize=9)
     return fig

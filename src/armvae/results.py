@@ -8,7 +8,6 @@ import html
 import re
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from .files import read_json, replacing
@@ -250,8 +249,10 @@ def write_formats(stem, csv: str, markdown: str, latex: str, page: str) -> None:
             tmp.write_text(text)
 
 
-def mean_matrix(runs: pd.DataFrame, config: pd.Series) -> np.ndarray:
-    """The correlation matrix of a configuration, averaged over its completed seeds."""
+def first_seed(runs: pd.DataFrame, config: pd.Series) -> pd.Series:
+    """The final row of a configuration's first completed seed: one model's correlation matrix
+    and active latents (figure 3). Seeds are not averaged: latent j of one seed has nothing to do
+    with latent j of another."""
     rows = completed(runs)
     rows = rows[(rows["variant"] == config["variant"]) & (rows["model"] == config["model"])]
-    return np.mean([np.asarray(m) for m in rows["corr_matrix"]], axis=0)
+    return rows.sort_values("seed").iloc[0]

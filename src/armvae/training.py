@@ -1,9 +1,10 @@
 """Training one run (docs/method.md §5): an in-memory loop with a seeded permutation per epoch.
 
 The whole training split is normalised into one tensor and batches are gathered from a seeded
-permutation each epoch (no per-sample DataLoader). After every epoch a resume checkpoint is saved
-atomically; a killed job started again continues from it and ends with the same weights as an
-uninterrupted run. A non-finite loss ends the run cleanly with status ``diverged``.
+permutation each epoch (no per-sample DataLoader). After every epoch history.csv gains its row
+and a resume checkpoint is saved, each atomically; a killed job started again continues from it
+and ends with the same weights as an uninterrupted run. A non-finite loss ends the run cleanly
+with status ``diverged``.
 """
 
 import contextlib
@@ -342,6 +343,7 @@ def _train(
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
         if epoch in run.snapshots:
             snapshots[epoch] = cpu_copy(model.state_dict())
+        write_history(history, files.history)  # so that a long run can be watched
         save_resume(
             files.resume, identity, epoch, model, optimizer, order_rng, history, seconds, snapshots
         )
@@ -389,15 +391,22 @@ def cpu_copy(state_dict: dict) -> dict:
     return {k: v.detach().to("cpu", copy=True) for k, v in state_dict.items()}
 
 
+HISTORY_COLUMNS = ("epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds")
+
+
+def write_history(history: list, path: Path) -> None:
+    """history.csv, a row per epoch so far, replaced whole: a reader never sees half a row."""
+    with replacing(path) as tmp, open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=HISTORY_COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(history)
+
+
 def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dict) -> None:
     """Write the model, history and summary, each under a temporary name until all are done."""
-    columns = ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds"]
-    with replacing(files.model) as model_tmp, replacing(files.history) as history_tmp:
+    with replacing(files.model) as model_tmp:
         save_checkpoint(checkpoint, model_tmp)
-        with open(history_tmp, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
-            writer.writeheader()
-            writer.writerows(history)
+        write_history(history, files.history)
         write_json(summary, files.summary)
 
 

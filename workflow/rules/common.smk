@@ -5,7 +5,14 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from armvae.layout import DATASET_FILES, REFERENCE_METRICS, RUN_FOLDER, RunFiles
+from armvae.layout import (
+    DATASET_FILES,
+    FIGURES,
+    REFERENCE_METRICS,
+    RUN_FOLDER,
+    TABLES,
+    RunFiles,
+)
 from armvae.study import (
     BASELINE,
     MODEL_PATTERN,
@@ -48,21 +55,29 @@ def dataset_params(variant):
     }
 
 
+FIGURES_DIR = f"{RESULTS}/figures"
+TABLES_DIR = f"{RESULTS}/tables"
+EXECUTED = f"{RESULTS}/notebooks"  # the executed notebooks, each run in this folder
+
+
 def figure(name, ext="png"):
-    return f"{RESULTS}/figures/{name}.{ext}"
-
-
-def stem(path):
-    """A figure's path without its extension: notebooks write every format of it."""
-    return str(Path(path).with_suffix(""))
+    """A figure drawn by a notebook, by its name in armvae.layout.FIGURES."""
+    return f"{FIGURES_DIR}/{FIGURES[name]}.{ext}"
 
 
 # Every notebook rule runs this; each passes its own parameters (only its own, so that a notebook
-# re-runs only when what it draws changes).
+# re-runs only when what it draws changes). The kernel runs in the executed notebook's folder and
+# its paths are relative to it, so that the executed copy can be run again where it lies.
 PAPERMILL = (
     "papermill {input.notebook} {output.notebook} -k python3 --no-progress-bar"
+    f" --cwd {shlex.quote(EXECUTED)}"
     " {params.parameters} > {log} 2>&1"
 )
+
+
+def from_notebook(path):
+    """A path as an executed notebook reads it: relative to its folder."""
+    return os.path.relpath(path, EXECUTED)
 
 
 def notebook_parameters(**values):
@@ -71,7 +86,7 @@ def notebook_parameters(**values):
 
 
 def executed_notebook(name):
-    return f"{RESULTS}/notebooks/{name}.ipynb"
+    return f"{EXECUTED}/{name}.ipynb"
 
 
 # --- training runs: the grid expanded once (armvae.study), keyed by (variant, model, seed) ---
@@ -217,13 +232,18 @@ refuse_outside_grid(
 
 
 def table1(variant, ext):
-    return f"{RESULTS}/tables/table1_{variant}.{ext}"
+    return f"{TABLES_DIR}/table1_{variant}.{ext}"
 
 
 def paper_table(name, variant, ext):
-    """A table of a variant beside Table 1: the comparison with the paper ("paper"), the claims
-    ("claims") or the sensitivity study's summary ("sensitivity")."""
-    return f"{RESULTS}/tables/{name}_{variant}.{ext}"
+    """A table of a variant beside Table 1: the comparison with the paper ("paper") or the claims
+    ("claims")."""
+    return f"{TABLES_DIR}/{name}_{variant}.{ext}"
+
+
+def notebook_table(name, ext):
+    """A table written by a notebook, by its name in armvae.layout.TABLES."""
+    return f"{TABLES_DIR}/{TABLES[name]}.{ext}"
 
 
 def selected_files(model, name):

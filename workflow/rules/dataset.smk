@@ -27,19 +27,19 @@ rule dataset_notebook:
     output:
         notebook=executed_notebook("dataset_{variant}"),
         fig1=report(
-            figure("fig1_trajectories_{variant}"),
+            figure("trajectories"),
             caption="../report/fig1.rst",
             category="Figure 1",
             labels={"variant": "{variant}"},
         ),
-        fig1_pdf=figure("fig1_trajectories_{variant}", "pdf"),
+        fig1_pdf=figure("trajectories", "pdf"),
         fig2=report(
-            figure("fig2_arm_{variant}"),
+            figure("arm"),
             caption="../report/fig2.rst",
             category="Figure 2",
             labels={"variant": "{variant}"},
         ),
-        fig2_pdf=figure("fig2_arm_{variant}", "pdf"),
+        fig2_pdf=figure("arm", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/dataset_{{variant}}.log",
     benchmark:
@@ -48,9 +48,8 @@ rule dataset_notebook:
         ENVIRONMENT
     params:
         parameters=lambda wildcards, output: notebook_parameters(
-            dataset_dir=dataset_dir(wildcards.variant),
-            trajectories_figure=stem(output.fig1),
-            arm_figure=stem(output.fig2),
+            dataset_dir=from_notebook(dataset_dir(wildcards.variant)),
+            figures_dir=from_notebook(FIGURES_DIR),
             seed=config["figures"]["seed"],
             examples=config["figures"]["examples"],
         ),

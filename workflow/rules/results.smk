@@ -86,19 +86,19 @@ rule results_notebook:
     output:
         notebook=executed_notebook("results_{variant}"),
         fig3=report(
-            figure("fig3_correlations_{variant}"),
+            figure("correlations"),
             caption="../report/fig3.rst",
             category="Figure 3",
             labels={"variant": "{variant}"},
         ),
-        fig3_pdf=figure("fig3_correlations_{variant}", "pdf"),
+        fig3_pdf=figure("correlations", "pdf"),
         fig4=report(
-            figure("fig4_sweeps_{variant}"),
+            figure("sweeps"),
             caption="../report/fig4.rst",
             category="Figure 4",
             labels={"variant": "{variant}"},
         ),
-        fig4_pdf=figure("fig4_sweeps_{variant}", "pdf"),
+        fig4_pdf=figure("sweeps", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
     benchmark:
@@ -107,10 +107,9 @@ rule results_notebook:
         ENVIRONMENT
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
-            metrics_json=input.runs,
+            metrics_json=from_notebook(input.runs),
             variant=wildcards.variant,
-            correlations_figure=stem(output.fig3),
-            sweeps_figure=stem(output.fig4),
+            figures_dir=from_notebook(FIGURES_DIR),
         ),
     shell:
         PAPERMILL
@@ -126,12 +125,12 @@ rule trajectories_notebook:
     output:
         notebook=executed_notebook("trajectories_{model}"),
         fig5=report(
-            figure("fig5_traversals_{model}"),
+            figure("traversals"),
             caption="../report/fig5.rst",
             category="Figure 5",
             labels={"model": "{model}"},
         ),
-        fig5_pdf=figure("fig5_traversals_{model}", "pdf"),
+        fig5_pdf=figure("traversals", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
     benchmark:
@@ -141,10 +140,14 @@ rule trajectories_notebook:
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
             runs={
-                v: {"model": m, "metrics": j, "dataset": dataset_dir(v)}
+                v: {
+                    "model": from_notebook(m),
+                    "metrics": from_notebook(j),
+                    "dataset": from_notebook(dataset_dir(v)),
+                }
                 for v, m, j in zip(config["variants"], input.models, input.metrics)
             },
-            traversals_figure=stem(output.fig5),
+            figures_dir=from_notebook(FIGURES_DIR),
             top_latents=3,
             traversal_values=config["evaluation"]["traversal_values"],
             traversal_range=config["evaluation"]["traversal_range"],
@@ -166,19 +169,19 @@ rule training_curves_notebook:
     output:
         notebook=executed_notebook("training_curves_{variant}"),
         curves=report(
-            figure("training_curves_{variant}"),
+            figure("training_curves"),
             caption="../report/curves.rst",
             category="Training curves",
             labels={"variant": "{variant}", "figure": "loss terms"},
         ),
-        curves_pdf=figure("training_curves_{variant}", "pdf"),
+        curves_pdf=figure("training_curves", "pdf"),
         metric_curves=report(
-            figure("metric_curves_{variant}"),
+            figure("metric_curves"),
             caption="../report/metric_curves.rst",
             category="Training curves",
             labels={"variant": "{variant}", "figure": "metrics"},
         ),
-        metric_curves_pdf=figure("metric_curves_{variant}", "pdf"),
+        metric_curves_pdf=figure("metric_curves", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/training_curves_{{variant}}.log",
     benchmark:
@@ -187,10 +190,12 @@ rule training_curves_notebook:
         ENVIRONMENT
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
-            histories={selected_label(m): h for m, h in zip(SELECTED, input.histories)},
-            metrics={selected_label(m): j for m, j in zip(SELECTED, input.metrics)},
-            curves_figure=stem(output.curves),
-            metric_curves_figure=stem(output.metric_curves),
+            histories={
+                selected_label(m): from_notebook(h) for m, h in zip(SELECTED, input.histories)
+            },
+            metrics={selected_label(m): from_notebook(j) for m, j in zip(SELECTED, input.metrics)},
+            variant=wildcards.variant,
+            figures_dir=from_notebook(FIGURES_DIR),
             title=f"{wildcards.variant}, config {config['name']}, seed {FIRST_SEED}",
         ),
     shell:
@@ -205,19 +210,19 @@ rule sensitivity_notebook:
     output:
         notebook=executed_notebook("sensitivity_{variant}"),
         figure=report(
-            figure("sensitivity_{variant}"),
+            figure("sensitivity"),
             caption="../report/sensitivity.rst",
             category="Sensitivity",
             labels={"variant": "{variant}", "figure": "run / paper"},
         ),
-        figure_pdf=figure("sensitivity_{variant}", "pdf"),
+        figure_pdf=figure("sensitivity", "pdf"),
         table=report(
-            paper_table("sensitivity", "{variant}", "md"),
+            notebook_table("sensitivity", "md"),
             caption="../report/sensitivity.rst",
             category="Sensitivity",
             labels={"variant": "{variant}", "figure": "table"},
         ),
-        table_csv=paper_table("sensitivity", "{variant}", "csv"),
+        table_csv=notebook_table("sensitivity", "csv"),
     log:
         f"{RESULTS}/logs/notebooks/sensitivity_{{variant}}.log",
     benchmark:
@@ -226,10 +231,10 @@ rule sensitivity_notebook:
         ENVIRONMENT
     params:
         parameters=lambda wildcards, input, output: notebook_parameters(
-            metrics_json=input.runs,
+            metrics_json=from_notebook(input.runs),
             variant=wildcards.variant,
-            table_stem=stem(output.table),
-            figure_stem=stem(output.figure),
+            tables_dir=from_notebook(TABLES_DIR),
+            figures_dir=from_notebook(FIGURES_DIR),
             title=f"{wildcards.variant}, config {config['name']}",
         ),
     shell:
