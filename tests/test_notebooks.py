@@ -4,9 +4,10 @@ the explore notebook on a finished study."""
 import hashlib
 import json
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
-import papermill
 import pytest
 from helpers import ROOT
 
@@ -15,11 +16,12 @@ WIDGET = "application/vnd.jupyter.widget-view+json"
 
 
 def execute(notebook: Path, output: Path, cwd: Path, **parameters) -> list[dict]:
-    """Run a notebook headless as papermill does in the workflow; its code cells, executed."""
-    papermill.execute_notebook(
-        str(notebook), str(output), parameters=parameters, kernel_name="python3",
-        cwd=str(cwd), progress_bar=False,
-    )  # fmt: skip
+    """Run a notebook headless with papermill's command, as the workflow does; its code cells,
+    executed."""
+    command = [sys.executable, "-m", "papermill", str(notebook), str(output), "-k", "python3",
+               "--no-progress-bar", "--cwd", str(cwd), "-y", json.dumps(parameters)]  # fmt: skip
+    result = subprocess.run(command, capture_output=True, text=True, timeout=900)
+    assert result.returncode == 0, result.stderr[-3000:]
     cells = json.loads(output.read_text())["cells"]
     code = [c for c in cells if c["cell_type"] == "code"]
     errors = [o for c in code for o in c["outputs"] if o.get("output_type") == "error"]
@@ -62,8 +64,10 @@ def test_a_hand_run_of_any_notebook_leaves_the_results_as_they_were(
             tmp_path / f"hand_{notebook.name}",
             project / "notebooks",
         )
-        images = [o for c in code for o in c["outputs"] if "image/png" in o.get("data", {})]
-        assert images, f"{notebook.name} showed no figure"
+        # each figure the workflow would have saved is shown instead
+        saved = sum("plots.save_figure(" in "".join(c["source"]) for c in code)
+        shown = sum("image/png" in o.get("data", {}) for c in code for o in c["outputs"])
+        assert shown >= max(saved, 1), f"{notebook.name} showed {shown} of {saved} figures"
     assert digests(smoke_run, sensitivity_run) == before
     assert sorted(p.name for p in (project / "results").iterdir()) == sorted(
         [*(p.name for p in smoke_run.iterdir()), "sensitivity"]

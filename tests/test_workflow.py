@@ -219,6 +219,8 @@ def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run
     assert set(pd.read_csv(sensitivity_run / "metrics.csv")["setting"]) == {"baseline"}
     table = (sensitivity_run / "tables" / "sensitivity_2d.md").read_text()
     assert all(f"| {s} |" in table for s in settings) and "config smoke" in table
+    shown = (sensitivity_run / "tables" / "sensitivity_2d.html").read_text()  # in the report
+    assert all(f"<td>{s}</td>" in shown for s in settings)
     png = (sensitivity_run / "figures" / "sensitivity_2d.png").read_bytes()
     assert png.startswith(PNG_MAGIC) and len(png) > 10_000
     notebook = json.loads((sensitivity_run / "notebooks" / "sensitivity_2d.ipynb").read_text())

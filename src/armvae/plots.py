@@ -7,6 +7,7 @@ these functions only: importing the module changes nobody's matplotlib settings.
 import functools
 from pathlib import Path
 
+import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -37,7 +38,12 @@ def styled(draw):
     @functools.wraps(draw)
     def in_style(*args, **kwargs):
         with plt.rc_context(STYLE):
-            return draw(*args, **kwargs)
+            result = draw(*args, **kwargs)
+            interactive = mpl.is_interactive()
+        # a backend chosen while drawing (IPython's inline one, on the first figure) switches
+        # interactive mode on, which the context would undo: later figures would not be shown
+        mpl.interactive(interactive)
+        return result
 
     return in_style
 

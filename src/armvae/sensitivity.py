@@ -12,7 +12,7 @@ import pandas as pd
 
 from .files import replacing
 from .paper import paper_table1
-from .results import LABELS, TABLE_METRICS, markdown_table
+from .results import LABELS, TABLE_METRICS, html_table, markdown_table
 from .study import BASELINE, model_name
 
 
@@ -72,8 +72,9 @@ def summary(long: pd.DataFrame) -> pd.DataFrame:
     return table
 
 
-def summary_markdown(table: pd.DataFrame, caption: str) -> str:
-    """Settings as rows; per metric the geometric-mean ratio run / paper and the mean distance."""
+def summary_text(table: pd.DataFrame) -> pd.DataFrame:
+    """Settings as rows; per metric the geometric-mean ratio run / paper and the mean distance,
+    as strings."""
     wide = table.pivot(index="setting", columns="metric", values=["ratio", "distance"])
     settings = list(dict.fromkeys(table["setting"]))
     text = pd.DataFrame({"Setting": settings})
@@ -83,14 +84,20 @@ def summary_markdown(table: pd.DataFrame, caption: str) -> str:
                 f"{wide.loc[s, (part, metric)]:.2f}" if pd.notna(wide.loc[s, (part, metric)])
                 else "–" for s in settings
             ]  # fmt: skip
-    return f"{caption}\n\n{markdown_table(text)}"
+    return text
 
 
 def write_sensitivity(long: pd.DataFrame, stem, caption: str) -> pd.DataFrame:
-    """The long table as ``stem.csv`` and its summary as ``stem.md``; returns the summary."""
+    """The long table as ``stem.csv`` and its summary as ``stem.md`` and ``stem.html`` (shown in
+    the report); returns the summary."""
     table = summary(long)
-    with replacing(f"{stem}.csv") as tmp:
-        long.to_csv(tmp, index=False)
-    with replacing(f"{stem}.md") as tmp:
-        tmp.write_text(summary_markdown(table, caption) + "\n")
+    text = summary_text(table)
+    outputs = {
+        ".csv": long.to_csv(index=False),
+        ".md": f"{caption}\n\n{markdown_table(text)}\n",
+        ".html": html_table(text, caption),
+    }
+    for suffix, content in outputs.items():
+        with replacing(f"{stem}{suffix}") as tmp:
+            tmp.write_text(content)
     return table

@@ -217,12 +217,18 @@ rule sensitivity_notebook:
         ),
         figure_pdf=figure("sensitivity", "pdf"),
         table=report(
-            notebook_table("sensitivity", "md"),
+            notebook_table("sensitivity", "html"),
             caption="../report/sensitivity.rst",
             category="Sensitivity",
             labels={"variant": "{variant}", "figure": "table"},
         ),
-        table_csv=notebook_table("sensitivity", "csv"),
+        table_md=notebook_table("sensitivity", "md"),
+        table_csv=report(
+            notebook_table("sensitivity", "csv"),
+            caption="../report/sensitivity.rst",
+            category="Sensitivity",
+            labels={"variant": "{variant}", "figure": "every value (csv)"},
+        ),
     log:
         f"{RESULTS}/logs/notebooks/sensitivity_{{variant}}.log",
     benchmark:
