@@ -298,8 +298,8 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
                 tick.set_color("black" if j in set(active) else "0.7")
     axes[0][0].set_ylabel("factor (joint j, coefficient k)", fontsize=7)
     if any(active is not None for _, active in panels.values()):
-        fig.text(0.0, 0.0, "grey latent: inactive (Var(mu) at most evaluation.active_threshold)",
-                 fontsize=6, ha="left", va="bottom")  # fmt: skip
+        fig.supxlabel("grey latents are inactive: Var(mu) at most evaluation.active_threshold",
+                      fontsize=6)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -326,6 +326,7 @@ AXIS_LABELS = {"recon_mae": "recon. MAE (normalised)", "kl_latent": "latent KL (
                "decorrelation": "decorrelation (DeCov of the codes)", "beta": "beta",
                "gamma": "gamma"}  # fmt: skip
 REFERENCE_STYLES = {"AE": ("0.2", ":"), "VAE": ("tab:red", "--")}  # figure 4's baselines
+HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
 
 
 @styled
@@ -360,11 +361,11 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
             if hue:  # a categorical colour per value: the values are log-spaced
                 order = [f"{v:g}" for v in sorted(data[hue].unique())]
                 data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
-                colour = {"hue": hue + " ", "hue_order": order, "palette": "viridis"}
+                colour = {"hue": hue + " ", "hue_order": order, "palette": HUE_PALETTES[hue]}
             sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, **colour)
             for name, row in baselines.items():
                 tint, dash = REFERENCE_STYLES[name]
-                if pd.notna(row.get(y)):
+                if y != "decorrelation" and pd.notna(row.get(y)):  # the AE's codes are free
                     ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
                 if x not in ("beta", "gamma") and pd.notna(row.get(x)):
                     ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
@@ -380,13 +381,17 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
         handles = []
         for hue in dict.fromkeys(h for _, _, h in panels if h):
             values = sorted(data[hue].unique())
-            palette = sns.color_palette("viridis", len(values))
+            palette = sns.color_palette(HUE_PALETTES[hue], len(values))
             handles += [Line2D([], [], linestyle="", marker="o", color=palette[i],
                                label=f"{hue} {v:g}") for i, v in enumerate(values)]  # fmt: skip
         handles += [Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1],
                            label=n) for n in baselines]  # fmt: skip
-        ax_row[len(panels) - 1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1),
-                                       fontsize=6, frameon=False)  # fmt: skip
+        # in the row's first spare panel, else right of its last one: never over a point
+        spare = len(panels) < len(ax_row)
+        ax_row[min(len(panels), len(ax_row) - 1)].legend(
+            handles=handles, loc="upper left", bbox_to_anchor=(0, 1) if spare else (1.02, 1),
+            fontsize=6, frameon=False,
+        )  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=9)
     return fig
@@ -496,6 +501,9 @@ def metric_curves(curves: dict, title: str = ""):
     return fig
 
 
+RATIO_FLOOR = 0.01  # the sensitivity figure's lowest ratio: a collapsed KL would squash the rest
+
+
 @styled
 def sensitivity_ratios(long, title: str = ""):
     """The sensitivity study: per Table 1 metric (a panel), the ratio run / paper of each of the
@@ -513,18 +521,28 @@ def sensitivity_ratios(long, title: str = ""):
         rows = long[long["metric"] == metric]
         for i, label in enumerate(labels):
             mine = rows[rows["label"] == label]
-            x = [settings.index(s) + offsets[i] for s in mine["setting"]]
-            ax.scatter(x, mine["ratio"], color=palette[i], marker=markers[i % 11], s=14,
-                       label=label, zorder=3)  # fmt: skip
+            x = np.array([settings.index(s) + offsets[i] for s in mine["setting"]])
+            ratio = mine["ratio"].to_numpy(dtype=float)
+            ax.scatter(x, np.maximum(ratio, RATIO_FLOOR), color=palette[i],
+                       marker=markers[i % 11], s=14, label=label, zorder=3)  # fmt: skip
+            low = ratio < RATIO_FLOOR  # a collapsed KL: drawn on the floor, marked
+            ax.scatter(x[low], np.full(low.sum(), RATIO_FLOOR), marker="v", s=30,
+                       facecolors="none", edgecolors=palette[i], zorder=4)  # fmt: skip
         ax.axhline(1.0, color="0.3", linewidth=0.8, zorder=2)
         ax.set_yscale("log")
+        ax.set_ylim(RATIO_FLOOR / 1.5, None)
         ax.set_xticks(range(len(settings)), settings, rotation=60, ha="right", fontsize=6)
         ax.set_xlim(-0.6, len(settings) - 0.4)
         ax.set_title(AXIS_LABELS[metric], fontsize=7)
         ax.tick_params(axis="y", labelsize=6)
     axes[0].set_ylabel("run / paper (log scale; 1: the paper's value)", fontsize=7)
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
-               ncols=min(len(labels), 4), fontsize=6, frameon=False)  # fmt: skip
+    handles, names = axes[0].get_legend_handles_labels()
+    if (long["ratio"] < RATIO_FLOOR).any():
+        handles.append(Line2D([], [], linestyle="", marker="v", markerfacecolor="none",
+                              markeredgecolor="0.3"))  # fmt: skip
+        names.append(f"below {RATIO_FLOOR:g} (collapsed KL), drawn at it")
+    fig.legend(handles, names, loc="outside lower center", ncols=min(len(names), 4), fontsize=6,
+               frameon=False)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
