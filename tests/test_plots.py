@@ -56,3 +56,20 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     ticks = {t.get_text(): t.get_color() for t in ax.get_xticklabels()}
     assert [t.get_text() for t in ax.get_xticklabels()] == ["z2", "z3", "z1"]
     assert ticks["z2"] == "0.7" and ticks["z1"] == ticks["z3"] == "black"
+
+
+def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale_per_variant():
+    values = np.linspace(-3, 3, 4)
+    t = np.linspace(0, 1, 20)[:, None]
+    blocks = {}
+    for variant, dims, size in (("2d", 2, 1.0), ("3d", 3, 5.0)):
+        paths = {i: np.stack([size * v * t * np.ones(dims) for v in values]) for i in (4, 9)}
+        blocks[variant] = (paths, {4: 0.5, 9: 0.25}, np.zeros((20, dims)))
+    fig = plots.traversals(blocks, values)
+    panels = [ax for ax in fig.axes if ax.get_title()]
+    assert [ax.get_title() for ax in panels] == ["latent 5: s = 0.500", "latent 10: s = 0.250"] * 2
+    for ax in panels:  # z = 0, then each value's path with its start and end markers
+        assert len(ax.get_lines()) == 1 + 3 * len(values)
+        colours = [line.get_color() for line in ax.get_lines()[1::3]]
+        assert len(set(map(tuple, colours))) == len(values)  # one colour per value
+    assert panels[0].get_xlim() == panels[1].get_xlim() != panels[2].get_xlim()

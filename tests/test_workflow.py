@@ -1,6 +1,8 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
 import json
+import subprocess
+import sys
 
 import pandas as pd
 import pytest
@@ -9,12 +11,32 @@ from helpers import SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 from armvae import results
 from armvae.study import expand_runs, model_name
 from armvae.table import REFERENCES
+from armvae.workflow import logged
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
 VARIANTS = SMOKE_CONFIG["variants"]
 SMOKE_RUNS = expand_runs(SMOKE_CONFIG)  # run -> its families
 SMOKE_REFERENCES = SMOKE_CONFIG["references"]["encoders"]
 SELECTED = [model_name(float(b), float(g)) for b, g in SMOKE_CONFIG["figures"]["selected"]]
+
+
+def test_a_jobs_log_holds_what_its_child_processes_write(tmp_path, capfd):
+    log = tmp_path / "job.log"
+    child = "import sys; print('child out'); print('child err', file=sys.stderr)"
+    with logged(log):
+        print("python out")
+        subprocess.run([sys.executable, "-c", child], check=True)  # a notebook's kernel does this
+    print("after")
+    assert log.read_text().split() == ["python", "out", "child", "out", "child", "err"]
+    assert capfd.readouterr().out == "after\n"  # the terminal is restored
+
+
+def test_a_failing_jobs_traceback_goes_to_its_log_and_the_terminal_says_where(tmp_path, capfd):
+    log = tmp_path / "job.log"
+    with pytest.raises(ValueError), logged(log):
+        raise ValueError("no such run")
+    assert "ValueError: no such run" in log.read_text()
+    assert capfd.readouterr().err == f"error: see {log}\n"
 
 
 @pytest.mark.slow
@@ -133,6 +155,8 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "Feature Disentanglement of Robot Trajectories",  # the workflow-level description
     ):
         assert name in html, name
+    # a notebook's parameters are listed by name, not as one shell-quoted blob
+    assert "figures_dir=../figures" in html and "-y '" not in html
     # a caption with reStructuredText errors renders as docutils' system messages
     assert "System Message" not in html and "Docutils" not in result.stdout + result.stderr
 

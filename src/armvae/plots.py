@@ -23,7 +23,6 @@ from .metrics import matched_order
 from .models import TERMS
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
-ORIGIN = "#9ecae1"  # figure 5: the path of z = 0, a light blue line behind each traversal
 # What sns.set_theme(context="paper", style="whitegrid") would set globally
 STYLE = {
     **sns.axes_style("whitegrid"),
@@ -88,17 +87,16 @@ def draw_path(ax, path: np.ndarray, size: float = 2.0) -> None:
     ax.plot(*path[-1:].T, "o", markersize=1.6 * size, color=END, label="end")
 
 
-# The panel grids of figures 1 and 5, in inches: laid out by hand because a layout engine or a
-# tight bounding box measures every tick label of every panel, tens of seconds for 60 panels
+# Figure 1's panel grid, in inches: laid out by hand because a layout engine or a tight bounding
+# box measures every tick label of every panel, seconds for tens of panels
 CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.35, 0.2, 0.38, 1.15, 0.15, 0.45, 0.45
-PANEL_GRID = "armvae-panel-grid"  # the gid that marks such a figure
+PANEL_GRID = "armvae-panel-grid"  # the gid of a figure laid out by hand: saved uncropped
 
 
-def panel_grids(blocks: list[tuple[str, int, int]], cols: int, lines: tuple = ()):
+def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
     """A figure of blocks, each (title, rows, dims): a title line over a rows x cols grid of
-    square panels, 3D where dims is 3, under a legend of the start and end markers and of the
-    ``lines`` given as (label, colour). Returns the figure and one (rows, cols) axes array per
-    block."""
+    square panels, 3D where dims is 3, under a legend of the start and end markers. Returns the
+    figure and one (rows, cols) axes array per block."""
     heights = [TITLE + rows * (CELL + ROW_GAP) + BOTTOM for _, rows, _ in blocks]
     width, height = LEFT + cols * CELL + (cols - 1) * COL_GAP + RIGHT, sum(heights)
     fig = plt.figure(figsize=(width, height))
@@ -117,7 +115,6 @@ def panel_grids(blocks: list[tuple[str, int, int]], cols: int, lines: tuple = ()
         top -= block_height
     handles = [Line2D([], [], marker="o", linestyle="", color=c, label=n)
                for n, c in (("start", START), ("end", END))]  # fmt: skip
-    handles += [Line2D([], [], color=c, label=n) for n, c in lines]
     fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0, 1 - TITLE / height),
                fontsize=7, frameon=False)  # fmt: skip
     return fig, grids
@@ -131,18 +128,16 @@ def common_limits(paths) -> tuple[float, float]:
     return lo - margin, hi + margin
 
 
-def path_panel(ax, path: np.ndarray, limits: tuple[float, float], first_column: bool,
-               last_row: bool) -> None:  # fmt: skip
-    """One panel of a grid: ``path`` in metres on equal axes ``limits``, three ticks per axis,
-    tick labels and axis names on the grid's outer panels only."""
-    draw_path(ax, path)
-    for name in "xyz"[: path.shape[-1]]:
+def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_y: bool) -> None:
+    """Equal axes ``limits`` in metres, three ticks each; tick labels and axis names where asked
+    (a 3D panel labels all of its axes or none)."""
+    for name in "xyz"[:dims]:
         getattr(ax, f"set_{name}lim")(limits)
         getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
     ax.tick_params(labelsize=5, pad=0)
-    if path.shape[-1] == 3:
+    if dims == 3:
         ax.set_box_aspect((1, 1, 1))
-        if first_column:
+        if label_x and label_y:
             ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
             for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
                 axis.label.set_size(5)
@@ -151,11 +146,19 @@ def path_panel(ax, path: np.ndarray, limits: tuple[float, float], first_column: 
             ax.set(xticklabels=[], yticklabels=[], zticklabels=[])
         return
     ax.set_aspect("equal")
-    ax.tick_params(labelleft=first_column, labelbottom=last_row)
-    if first_column:
+    ax.tick_params(labelleft=label_y, labelbottom=label_x)
+    if label_y:
         ax.set_ylabel("y [m]", fontsize=6, labelpad=1)
-    if last_row:
+    if label_x:
         ax.set_xlabel("x [m]", fontsize=6, labelpad=1)
+
+
+def path_panel(ax, path: np.ndarray, limits: tuple[float, float], first_column: bool,
+               last_row: bool) -> None:  # fmt: skip
+    """One panel of a grid: ``path`` on equal axes ``limits``, tick labels and axis names on the
+    grid's outer panels only."""
+    draw_path(ax, path)
+    metre_axes(ax, limits, path.shape[-1], label_x=last_row, label_y=first_column)
 
 
 def row_label(ax, text: str) -> None:
@@ -397,26 +400,54 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
     return fig
 
 
+TRAVERSAL_COLOURS = "coolwarm"  # figure 5: the traversed latent's value, negative blue
+
+
 @styled
 def traversals(blocks: dict, values):
-    """Figure 5: one block per variant; in it a row per latent with its decoded end-effector paths
-    at each value (left to right), start green and end red, all on one scale per block.
+    """Figure 5: a row per variant, a panel per latent with its decoded end-effector paths at
+    every value v overlaid (coloured by v, start a circle, end a square) over the path of the
+    code z = 0 (dashed), on equal axes and one scale per row, so that the panels compare.
 
     ``blocks[title] = (paths, scores, origin)`` with ``paths[latent]`` (V, T, C) in metres,
-    ``scores[latent]`` that latent's traversal score and ``origin`` (T, C) the path of the code
-    z = 0, drawn faintly in every panel as the reference each traversal moves away from.
+    ``scores[latent]`` that latent's traversal score and ``origin`` (T, C) the path of z = 0.
     """
-    layout = [(title, len(paths), next(iter(paths.values())).shape[-1])
-              for title, (paths, _, _) in blocks.items()]  # fmt: skip
-    fig, grids = panel_grids(layout, len(values), lines=(("z = 0", ORIGIN),))
-    for axes, (paths, scores, origin) in zip(grids, blocks.values(), strict=True):
+    values = np.asarray(values, dtype=float)
+    colours = mpl.colormaps[TRAVERSAL_COLOURS]
+    norm = mpl.colors.Normalize(values.min(), values.max())
+    columns = max(len(paths) for paths, _, _ in blocks.values())
+    # laid out by hand, in figure fractions: a layout engine measures the 3D axes for seconds
+    row_height, legend = 2.5, 0.3
+    height = row_height * len(blocks) + legend
+    fig = plt.figure(figsize=(7.0, height))
+    fig.set_gid(PANEL_GRID)
+    for b, (title, (paths, scores, origin)) in enumerate(blocks.items()):
+        dims = origin.shape[-1]
+        top = 1 - b * row_height / height
+        bottom = top - row_height / height
+        fig.text(0.5, top - 0.1 / height, title, ha="center", va="top", fontsize=8)
+        grid = fig.add_gridspec(1, columns, left=0.08, right=0.88, top=top - 0.55 / height,
+                                bottom=bottom + 0.45 / height, wspace=0.3)  # fmt: skip
+        projection = "3d" if dims == 3 else None
+        axes = [fig.add_subplot(grid[0, i], projection=projection) for i in range(len(paths))]
         limits = common_limits([origin, *(p for ps in paths.values() for p in ps)])
-        for r, (row, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
-            for c, (ax, value, path) in enumerate(zip(row, values, latent_paths, strict=True)):
-                ax.plot(*origin.T, color=ORIGIN, linewidth=0.8)
-                path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
-                ax.set_title(f"z{latent + 1} = {value:.2g}", fontsize=6, pad=2)
-            row_label(row[0], f"latent {latent + 1}\ns = {scores[latent]:.3f}")
+        for i, (ax, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
+            ax.plot(*origin.T, color="0.15", linestyle="--", linewidth=0.8)
+            for value, path in zip(values, latent_paths, strict=True):
+                colour = colours(norm(value))
+                ax.plot(*path.T, color=colour, linewidth=0.9)
+                ax.plot(*path[:1].T, "o", color=colour, markersize=3)
+                ax.plot(*path[-1:].T, "s", color=colour, markersize=3)
+            metre_axes(ax, limits, dims, label_x=True, label_y=i == 0 or dims == 3)
+            ax.set_title(f"latent {latent + 1}: s = {scores[latent]:.3f}", fontsize=7, pad=2)
+        bar_ax = fig.add_axes((0.91, bottom + 0.6 / height, 0.012, (row_height - 1.2) / height))
+        bar = fig.colorbar(mpl.cm.ScalarMappable(norm, colours), cax=bar_ax)
+        bar.set_label("value v of the latent", fontsize=6)
+        bar.ax.tick_params(labelsize=5)
+    handles = [Line2D([], [], color="0.4", marker=m, linestyle="", markersize=3, label=name)
+               for m, name in (("o", "start"), ("s", "end"))]  # fmt: skip
+    handles.append(Line2D([], [], color="0.15", linestyle="--", linewidth=0.8, label="z = 0"))
+    fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=6, frameon=False)
     return fig
 
 

@@ -1,21 +1,30 @@
 """Glue for the Snakemake scripts: logging into the job's log file."""
 
 import contextlib
+import os
 import sys
 import traceback
 
 
 @contextlib.contextmanager
 def logged(path):
-    """Send stdout, stderr (progress bars included) and any traceback to the job's ``log:`` file."""
-    with (
-        open(path, "w", buffering=1) as log,
-        contextlib.redirect_stdout(log),
-        contextlib.redirect_stderr(log),
-    ):
+    """Send stdout, stderr (progress bars, and what child processes such as a notebook's kernel
+    write to the same file descriptors) and any traceback to the job's ``log:`` file."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    terminal = {fd: os.dup(fd) for fd in (1, 2)}
+    with open(path, "w", buffering=1) as log:
+        for fd in terminal:
+            os.dup2(log.fileno(), fd)
         try:
-            yield
+            with contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+                yield
         except BaseException:
             traceback.print_exc(file=log)
-            print(f"error: see {path}", file=sys.__stderr__)
+            os.write(terminal[2], f"error: see {path}\n".encode())
             raise
+        finally:
+            log.flush()
+            for fd, saved in terminal.items():
+                os.dup2(saved, fd)
+                os.close(saved)

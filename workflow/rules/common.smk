@@ -1,6 +1,4 @@
 # One definition of every output path and of each job's own parameters.
-import json
-import shlex
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -65,24 +63,15 @@ def figure(name, ext="png"):
     return f"{FIGURES_DIR}/{FIGURES[name]}.{ext}"
 
 
-# Every notebook rule runs this; each passes its own parameters (only its own, so that a notebook
-# re-runs only when what it draws changes). The kernel runs in the executed notebook's folder and
-# its paths are relative to it, so that the executed copy can be run again where it lies.
-PAPERMILL = (
-    "papermill {input.notebook} {output.notebook} -k python3 --no-progress-bar"
-    f" --cwd {shlex.quote(EXECUTED)}"
-    " {params.parameters} > {log} 2>&1"
-)
+# Every notebook rule runs this script, its params the notebook's parameters (only its own, so that
+# a notebook re-runs only when what it draws changes). The kernel runs in the executed notebook's
+# folder and its paths are relative to it, so that the executed copy can be run again where it lies.
+NOTEBOOK_SCRIPT = "../scripts/notebook.py"
 
 
 def from_notebook(path):
     """A path as an executed notebook reads it: relative to its folder."""
     return os.path.relpath(path, EXECUTED)
-
-
-def notebook_parameters(**values):
-    """Notebook parameters as papermill's -y YAML (JSON is YAML), quoted for the shell."""
-    return f"-y {shlex.quote(json.dumps(values))}"
 
 
 def executed_notebook(name):

@@ -47,11 +47,9 @@ rule dataset_notebook:
     conda:
         ENVIRONMENT
     params:
-        parameters=lambda wildcards, output: notebook_parameters(
-            dataset_dir=from_notebook(dataset_dir(wildcards.variant)),
-            figures_dir=from_notebook(FIGURES_DIR),
-            seed=config["figures"]["seed"],
-            examples=config["figures"]["examples"],
-        ),
-    shell:
-        PAPERMILL
+        dataset_dir=lambda wildcards: from_notebook(dataset_dir(wildcards.variant)),
+        figures_dir=from_notebook(FIGURES_DIR),
+        seed=config["figures"]["seed"],
+        examples=config["figures"]["examples"],
+    script:
+        NOTEBOOK_SCRIPT

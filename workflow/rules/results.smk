@@ -106,13 +106,11 @@ rule results_notebook:
     conda:
         ENVIRONMENT
     params:
-        parameters=lambda wildcards, input, output: notebook_parameters(
-            metrics_json=from_notebook(input.runs),
-            variant=wildcards.variant,
-            figures_dir=from_notebook(FIGURES_DIR),
-        ),
-    shell:
-        PAPERMILL
+        metrics_json=lambda wildcards, input: from_notebook(input.runs),
+        variant="{variant}",
+        figures_dir=from_notebook(FIGURES_DIR),
+    script:
+        NOTEBOOK_SCRIPT
 
 
 rule trajectories_notebook:
@@ -138,22 +136,20 @@ rule trajectories_notebook:
     conda:
         ENVIRONMENT
     params:
-        parameters=lambda wildcards, input, output: notebook_parameters(
-            runs={
-                v: {
-                    "model": from_notebook(m),
-                    "metrics": from_notebook(j),
-                    "dataset": from_notebook(dataset_dir(v)),
-                }
-                for v, m, j in zip(config["variants"], input.models, input.metrics)
-            },
-            figures_dir=from_notebook(FIGURES_DIR),
-            top_latents=3,
-            traversal_values=config["evaluation"]["traversal_values"],
-            traversal_range=config["evaluation"]["traversal_range"],
-        ),
-    shell:
-        PAPERMILL
+        runs=lambda wildcards, input: {
+            v: {
+                "model": from_notebook(m),
+                "metrics": from_notebook(j),
+                "dataset": from_notebook(dataset_dir(v)),
+            }
+            for v, m, j in zip(config["variants"], input.models, input.metrics)
+        },
+        figures_dir=from_notebook(FIGURES_DIR),
+        top_latents=3,
+        traversal_values=config["evaluation"]["traversal_values"],
+        traversal_range=config["evaluation"]["traversal_range"],
+    script:
+        NOTEBOOK_SCRIPT
 
 
 rule training_curves_notebook:
@@ -189,17 +185,17 @@ rule training_curves_notebook:
     conda:
         ENVIRONMENT
     params:
-        parameters=lambda wildcards, input, output: notebook_parameters(
-            histories={
-                selected_label(m): from_notebook(h) for m, h in zip(SELECTED, input.histories)
-            },
-            metrics={selected_label(m): from_notebook(j) for m, j in zip(SELECTED, input.metrics)},
-            variant=wildcards.variant,
-            figures_dir=from_notebook(FIGURES_DIR),
-            title=f"{wildcards.variant}, config {config['name']}, seed {FIRST_SEED}",
-        ),
-    shell:
-        PAPERMILL
+        histories=lambda wildcards, input: {
+            selected_label(m): from_notebook(h) for m, h in zip(SELECTED, input.histories)
+        },
+        metrics=lambda wildcards, input: {
+            selected_label(m): from_notebook(j) for m, j in zip(SELECTED, input.metrics)
+        },
+        variant="{variant}",
+        figures_dir=from_notebook(FIGURES_DIR),
+        title=f"{{variant}}, config {config['name']}, seed {FIRST_SEED}",
+    script:
+        NOTEBOOK_SCRIPT
 
 
 rule sensitivity_notebook:
@@ -236,12 +232,10 @@ rule sensitivity_notebook:
     conda:
         ENVIRONMENT
     params:
-        parameters=lambda wildcards, input, output: notebook_parameters(
-            metrics_json=from_notebook(input.runs),
-            variant=wildcards.variant,
-            tables_dir=from_notebook(TABLES_DIR),
-            figures_dir=from_notebook(FIGURES_DIR),
-            title=f"{wildcards.variant}, config {config['name']}",
-        ),
-    shell:
-        PAPERMILL
+        metrics_json=lambda wildcards, input: from_notebook(input.runs),
+        variant="{variant}",
+        tables_dir=from_notebook(TABLES_DIR),
+        figures_dir=from_notebook(FIGURES_DIR),
+        title=f"{{variant}}, config {config['name']}",
+    script:
+        NOTEBOOK_SCRIPT
