@@ -280,26 +280,33 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
     pairs ``mean_corr`` averages lie on the diagonal; inactive latents' labels are grey."""
     if not panels:
         return message([title, "no completed run: no correlation matrix to draw"])
-    fig, axes = plt.subplots(
-        1, len(panels), figsize=(2.6 * len(panels) + 0.9, 3.4), squeeze=False, layout="constrained"
-    )
-    for i, (ax, (label, (matrix, active))) in enumerate(zip(axes[0], panels.items(), strict=True)):
+    columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
+    rows = -(-len(panels) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(2.6 * columns + 1.0, 3.1 * rows + 0.3),
+                             squeeze=False, layout="constrained")  # fmt: skip
+    for i, (label, (matrix, active)) in enumerate(panels.items()):
+        ax = axes.flat[i]
         matrix = np.asarray(matrix)
         order = matched_order(matrix)
         sns.heatmap(
-            matrix[:, order], ax=ax, vmin=0, vmax=1, cmap="viridis", square=True,
-            cbar=i == len(panels) - 1, cbar_kws={"label": "|Pearson r|", "shrink": 0.8},
+            matrix[:, order], ax=ax, vmin=0, vmax=1, cmap="viridis", square=True, cbar=False,
             xticklabels=[f"z{j + 1}" for j in order],
-            yticklabels=list(factor_names) if i == 0 else False,
+            yticklabels=list(factor_names) if i % columns == 0 else False,
         )  # fmt: skip
         ax.set_title(label, fontsize=7)
         ax.set_xlabel("latent, in matched order", fontsize=7)
         ax.tick_params(labelsize=6, length=0)
         ax.tick_params(axis="x", labelrotation=90)
+        if i % columns == 0:
+            ax.set_ylabel("factor (joint j, coefficient k)", fontsize=7)
         if active is not None:
             for tick, j in zip(ax.get_xticklabels(), order, strict=True):
                 tick.set_color("black" if j in set(active) else "0.7")
-    axes[0][0].set_ylabel("factor (joint j, coefficient k)", fontsize=7)
+    for ax in axes.flat[len(panels) :]:
+        ax.set_visible(False)
+    bar = fig.colorbar(axes.flat[0].collections[0], ax=axes, shrink=0.6 / rows + 0.2)
+    bar.set_label("|Pearson r|", fontsize=7)
+    bar.ax.tick_params(labelsize=6)
     if any(active is not None for _, active in panels.values()):
         fig.supxlabel("grey latents are inactive: Var(mu) at most evaluation.active_threshold",
                       fontsize=6)  # fmt: skip

@@ -343,10 +343,11 @@ def _train(
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
         if epoch in run.snapshots:
             snapshots[epoch] = cpu_copy(model.state_dict())
-        write_history(history, files.history)  # so that a long run can be watched
         save_resume(
             files.resume, identity, epoch, model, optimizer, order_rng, history, seconds, snapshots
         )
+        # after the checkpoint that holds it: a history.csv is never ahead of what can resume
+        write_history(history, files.history)  # so that a long run can be watched
     bar.close()
     # a diverged run keeps the weights of its last finite epoch (None if it never had one)
     last_good = (
