@@ -89,7 +89,7 @@ def draw_path(ax, path: np.ndarray, size: float = 2.0) -> None:
 
 # Figure 1's panel grid, in inches: laid out by hand because a layout engine or a tight bounding
 # box measures every tick label of every panel, seconds for tens of panels
-CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.35, 0.2, 0.38, 1.15, 0.15, 0.45, 0.45
+CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.2, 0.2, 0.38, 0.95, 0.15, 0.45, 0.45
 PANEL_GRID = "armvae-panel-grid"  # the gid of a figure laid out by hand: saved uncropped
 
 
@@ -167,25 +167,36 @@ def row_label(ax, text: str) -> None:
                 textcoords="offset points", ha="right", va="center", fontsize=7)  # fmt: skip
 
 
+EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a page's width
+
+
 @styled
 def trajectory_examples(splits: dict, channels, examples: int, seed: int):
-    """Figure 1: ``examples`` random trajectories of each split (a row each), one panel each, on
-    one scale."""
+    """Figure 1: ``examples`` random trajectories of each split (rows of five each), one panel
+    each, on one scale."""
     rng = np.random.default_rng(seed)
     spatial = spatial_channels(channels)
     names = ", ".join(channels[i] for i in spatial)
     title = f"{examples} random trajectories per split: the end-effector path ({names})"
-    fig, (axes,) = panel_grids([(title, len(splits), len(spatial))], examples)
+    columns = min(examples, EXAMPLES_PER_ROW)
+    per_split = -(-examples // columns)  # rows of panels per split
+    fig, (axes,) = panel_grids([(title, len(splits) * per_split, len(spatial))], columns)
     chosen = {split: np.sort(rng.choice(len(data), examples, replace=False))
               for split, data in splits.items()}  # fmt: skip
     paths = {split: [np.asarray(data[i])[:, spatial] for i in chosen[split]]
              for split, data in splits.items()}  # fmt: skip
     limits = common_limits(p for split_paths in paths.values() for p in split_paths)
-    for r, (row, split) in enumerate(zip(axes, splits, strict=True)):
-        for c, (ax, index, path) in enumerate(zip(row, chosen[split], paths[split], strict=True)):
+    for ax in axes.flat:
+        ax.set_visible(False)  # until a trajectory is drawn in it
+    for s, split in enumerate(splits):
+        for k, (index, path) in enumerate(zip(chosen[split], paths[split], strict=True)):
+            r, c = s * per_split + k // columns, k % columns
+            ax = axes[r, c]
+            ax.set_visible(True)
             path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
             ax.set_title(f"#{index}", fontsize=6, pad=2)
-        row_label(row[0], split)
+        for r in range(s * per_split, (s + 1) * per_split):
+            row_label(axes[r, 0], split)
     return fig
 
 
@@ -282,14 +293,14 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
         return message([title, "no completed run: no correlation matrix to draw"])
     columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
     rows = -(-len(panels) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(2.6 * columns + 1.0, 3.1 * rows + 0.3),
+    fig, axes = plt.subplots(rows, columns, figsize=(2.6 * columns + 1.0, 3.6 * rows + 0.3),
                              squeeze=False, layout="constrained")  # fmt: skip
     for i, (label, (matrix, active)) in enumerate(panels.items()):
         ax = axes.flat[i]
         matrix = np.asarray(matrix)
         order = matched_order(matrix)
         sns.heatmap(
-            matrix[:, order], ax=ax, vmin=0, vmax=1, cmap="viridis", square=True, cbar=False,
+            matrix[:, order], ax=ax, vmin=0, vmax=1, cmap="viridis", cbar=False,
             xticklabels=[f"z{j + 1}" for j in order],
             yticklabels=list(factor_names) if i % columns == 0 else False,
         )  # fmt: skip
@@ -322,7 +333,7 @@ def _hyper_axis(ax, axis: str, values) -> None:
     setter = ax.set_xscale if axis == "x" else ax.set_yscale
     if (values == 0).any() and positive.size:
         setter("symlog", linthresh=positive.min())
-        (ax.set_xlim if axis == "x" else ax.set_ylim)(-0.5 * positive.min(), None)
+        (ax.set_xlim if axis == "x" else ax.set_ylim)(-0.5 * positive.min(), 2 * positive.max())
     elif positive.size:
         setter("log")
     (ax.xaxis if axis == "x" else ax.yaxis).set_minor_formatter(NullFormatter())
@@ -341,32 +352,36 @@ HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hy
 
 @styled
 def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
-    """Figure 4: per family (a row each; ``sweeps[family]`` its configurations) its sweep: MAE vs
-    mean corr, MAE vs KL, mean corr vs KL, then each hyper-parameter that varies in the family
-    (log axis) against KL, MAE and decorrelation. Points are coloured by the family's other
-    hyper-parameter (the one not on the x axis); a column's metric axes are shared by every row;
-    ``baselines`` (name -> a configuration's row: AE, VAE) are drawn as lines where they have a
-    value."""
+    """Figure 4: per family (``sweeps[family]`` its configurations) a row of its metrics against
+    each other (MAE vs mean corr, MAE vs KL, mean corr vs KL), then a row per hyper-parameter that
+    varies in the family (log axis) against KL, MAE and decorrelation: three panels abreast, so
+    that the figure reads at a page's width. Points are coloured by the family's other
+    hyper-parameter (the one not on the x axis); panels of the same metrics share their axes
+    across families; ``baselines`` (name -> a configuration's row: AE, VAE) are drawn as lines
+    where they have a value."""
     if not sweeps:
         return message([title, "no family with two or more completed configurations to draw"])
     baselines = baselines or {}
-    rows = [
-        (family, data, [h for h in ("beta", "gamma") if data[h].nunique() > 1])
-        for family, data in sweeps.items()
-    ]
-    columns = len(SWEEP_PAIRS) + len(HYPER_TARGETS) * max(len(v) for _, _, v in rows)
+    rows = []  # (family, x of the row or None for metric pairs, the family's varying ones, data)
+    for family, data in sweeps.items():
+        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
+        rows += [(family, x, varying, data) for x in (None, *varying)]
     fig, axes = plt.subplots(
-        len(rows), columns, figsize=(1.75 * columns + 0.9, 1.9 * len(rows) + 0.4), squeeze=False,
-        layout="constrained", sharey="col",
+        len(rows), len(SWEEP_PAIRS), figsize=(7.0, 1.95 * len(rows) + 0.4), squeeze=False,
+        layout="constrained",
     )  # fmt: skip
-    for c in range(len(SWEEP_PAIRS)):  # metric against metric: both axes shared down the column
-        for ax in axes[1:, c]:
-            ax.sharex(axes[0, c])
-    for ax_row, (family, data, varying) in zip(axes, rows, strict=True):
-        panels = [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
-        panels += [(h, target, next((o for o in varying if o != h), None))
-                   for h in varying for target in HYPER_TARGETS]  # fmt: skip
-        for ax, (x, y, hue) in zip(ax_row, panels, strict=False):  # spare axes hidden below
+    first = {}  # the first row of each kind: the others share its axes
+    for ax_row, (family, h, varying, data) in zip(axes, rows, strict=True):
+        if h is None:
+            panels = [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
+        else:
+            panels = [(h, y, next((o for o in varying if o != h), None)) for y in HYPER_TARGETS]
+        lead = first.setdefault(h, ax_row)
+        for ax, other, (x, y, hue) in zip(ax_row, lead, panels, strict=True):
+            if ax is not other:
+                ax.sharey(other)
+                if h is None:  # a hyper-parameter's axis is its own: symlog where it has 0
+                    ax.sharex(other)
             colour = {}
             if hue:  # a categorical colour per value: the values are log-spaced
                 order = [f"{v:g}" for v in sorted(data[hue].unique())]
@@ -384,24 +399,20 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
             ax.margins(0.1)
             ax.set_xlabel(AXIS_LABELS[x], fontsize=7)
             ax.set_ylabel(AXIS_LABELS[y], fontsize=7)
-            ax.tick_params(labelsize=6, labelleft=True)
-        for ax in ax_row[len(panels) :]:
-            ax.axis("off")
+            ax.tick_params(labelsize=6, labelleft=True, labelbottom=True)
+        if h is not None:
+            continue
         ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
         handles = []
-        for hue in dict.fromkeys(h for _, _, h in panels if h):
+        for hue in reversed(varying):  # the colours of this family's rows
             values = sorted(data[hue].unique())
             palette = sns.color_palette(HUE_PALETTES[hue], len(values))
             handles += [Line2D([], [], linestyle="", marker="o", color=palette[i],
                                label=f"{hue} {v:g}") for i, v in enumerate(values)]  # fmt: skip
         handles += [Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1],
                            label=n) for n in baselines]  # fmt: skip
-        # in the row's first spare panel, else right of its last one: never over a point
-        spare = len(panels) < len(ax_row)
-        ax_row[min(len(panels), len(ax_row) - 1)].legend(
-            handles=handles, loc="upper left", bbox_to_anchor=(0, 1) if spare else (1.02, 1),
-            fontsize=6, frameon=False,
-        )  # fmt: skip
+        ax_row[-1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1),
+                          fontsize=6, frameon=False)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=9)
     return fig
