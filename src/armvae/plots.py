@@ -134,13 +134,14 @@ def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_
     for name in "xyz"[:dims]:
         getattr(ax, f"set_{name}lim")(limits)
         getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
-    ax.tick_params(labelsize=5, pad=0)
+    ax.tick_params(labelsize=6, pad=0)
     if dims == 3:
         ax.set_box_aspect((1, 1, 1))
         if label_x and label_y:
             ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
+            ax.set_zorder(1)  # its z labels reach into the next panel: drawn over it
             for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-                axis.label.set_size(5)
+                axis.label.set_size(6)
                 axis.labelpad = -6
         else:
             ax.set(xticklabels=[], yticklabels=[], zticklabels=[])
@@ -461,7 +462,7 @@ def traversals(blocks: dict, values):
         bar_ax = fig.add_axes((0.91, bottom + 0.6 / height, 0.012, (row_height - 1.2) / height))
         bar = fig.colorbar(mpl.cm.ScalarMappable(norm, colours), cax=bar_ax)
         bar.set_label("value v of the latent", fontsize=6)
-        bar.ax.tick_params(labelsize=5)
+        bar.ax.tick_params(labelsize=6)
     handles = [Line2D([], [], color="0.4", marker=m, linestyle="", markersize=3, label=name)
                for m, name in (("o", "start"), ("s", "end"))]  # fmt: skip
     handles.append(Line2D([], [], color="0.15", linestyle="--", linewidth=0.8, label="z = 0"))
