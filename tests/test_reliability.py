@@ -37,7 +37,7 @@ from armvae import dataset, results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
 from armvae.dataset import Dataset, DatasetSpec, generate, load
 from armvae.evaluation import aggregate, evaluate
-from armvae.layout import RunFiles
+from armvae.layout import RunFiles, output_stem
 from armvae.study import expand_runs
 from armvae.training import load_trained, resume_identity, train
 
@@ -579,9 +579,8 @@ def test_table1_is_written_whatever_completed(tmp_path, case):
 @pytest.mark.parametrize("case", PLANTED)
 def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
     (tmp_path / "metrics.json").write_text(json.dumps(PLANTED[case][0]))
-    stems = {"correlations_figure": tmp_path / "fig3", "sweeps_figure": tmp_path / "fig4"}
     parameters = {"metrics_json": str(tmp_path / "metrics.json"), "variant": "3d",
-                  **{k: str(v) for k, v in stems.items()}}  # fmt: skip
+                  "figures_dir": str(tmp_path)}  # fmt: skip
     result = subprocess.run(
         [sys.executable, "-m", "papermill", str(ROOT / "notebooks" / "results.ipynb"),
          str(tmp_path / "out.ipynb"), "-k", "python3", "--no-progress-bar",
@@ -589,7 +588,8 @@ def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
         capture_output=True, text=True,
     )  # fmt: skip
     assert result.returncode == 0, result.stderr[-3000:]
-    for stem in stems.values():
+    for name in ("correlations", "sweeps"):  # each a figure that says why it is empty
+        stem = output_stem(tmp_path, name, variant="3d")
         assert Path(f"{stem}.png").stat().st_size > 1000 and Path(f"{stem}.pdf").is_file()
 
 
