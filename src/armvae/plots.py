@@ -420,6 +420,7 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
 
 
 TRAVERSAL_COLOURS = "coolwarm"  # figure 5: the traversed latent's value, negative blue
+ORIGIN = "0.15"  # figure 5: the path of the code z = 0, dashed
 
 
 @styled
@@ -451,7 +452,7 @@ def traversals(blocks: dict, values):
         axes = [fig.add_subplot(grid[0, i], projection=projection) for i in range(len(paths))]
         limits = common_limits([origin, *(p for ps in paths.values() for p in ps)])
         for i, (ax, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
-            ax.plot(*origin.T, color="0.15", linestyle="--", linewidth=0.8)
+            ax.plot(*origin.T, color=ORIGIN, linestyle="--", linewidth=0.8)
             for value, path in zip(values, latent_paths, strict=True):
                 colour = colours(norm(value))
                 ax.plot(*path.T, color=colour, linewidth=0.9)
@@ -465,7 +466,7 @@ def traversals(blocks: dict, values):
         bar.ax.tick_params(labelsize=6)
     handles = [Line2D([], [], color="0.4", marker=m, linestyle="", markersize=3, label=name)
                for m, name in (("o", "start"), ("s", "end"))]  # fmt: skip
-    handles.append(Line2D([], [], color="0.15", linestyle="--", linewidth=0.8, label="z = 0"))
+    handles.append(Line2D([], [], color=ORIGIN, linestyle="--", linewidth=0.8, label="z = 0"))
     fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=6, frameon=False)
     return fig
 
