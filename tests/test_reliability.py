@@ -366,10 +366,15 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(
     assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
     done = torch.load(folder / "resume.pt", weights_only=False)["epoch"]
     assert 1 <= done < run.epochs
-    # history.csv grows while the run trains (its row of an epoch comes before the checkpoint)
-    watched = pd.read_csv(folder / "history.csv")
+    # history.csv grows while the run trains, never ahead of the checkpoint that holds its rows:
+    # the kill may land between the checkpoint and the history write that follows it
+    watched = (
+        pd.read_csv(folder / "history.csv")
+        if (folder / "history.csv").exists()
+        else pd.DataFrame({"epoch": []})
+    )
     assert list(watched["epoch"]) == list(range(1, len(watched) + 1))
-    assert done <= len(watched) <= done + 1
+    assert done - 1 <= len(watched) <= done
 
     restarted = subprocess.run(cmd, env=env, capture_output=True, text=True)
     assert restarted.returncode == 0, restarted.stderr

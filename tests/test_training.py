@@ -64,7 +64,7 @@ def test_auto_precision_is_bf16_exactly_where_it_is_fast(data_dir, tmp_path, mak
     assert load_trained(tmp_path / "model.pt").run.precision == "auto"  # what the config said
 
 
-@pytest.mark.parametrize("beta, gamma", itertools.product((0.1, 100.0), (0.0, 100.0)))
+@pytest.mark.parametrize("beta, gamma", list(itertools.product((0.1, 100.0), (0.0, 100.0))))
 def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
     """On a fixed batch, after an epoch of fp32 training at these weights (so that each term has
     the size it has in such a run), with the same noise drawn."""
