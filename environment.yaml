@@ -24,3 +24,4 @@ dependencies:
       - ipykernel==7.4.0
       - jupyterlab==4.6.7
       - ipywidgets==8.1.9
+      - jsonschema==4.23.0   # pyproject.toml says why

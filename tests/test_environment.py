@@ -2,6 +2,8 @@
 same environment, pinned."""
 
 import re
+import subprocess
+import sys
 import tomllib
 
 import pytest
@@ -50,3 +52,17 @@ def test_every_rule_runs_in_the_one_environment(tmp_path):
         for rule in re.split(r"^rule ", path.read_text(), flags=re.M)[1:]:
             name = rule.split(":")[0]
             assert re.search(r"^    conda:\n        ENVIRONMENT\n", rule, re.M), (path.name, name)
+
+
+def test_starting_a_job_builds_no_iri_grammar():
+    """Every snakemake command validates the config with jsonschema, and every notebook job
+    imports it through papermill; a jsonschema that imports rfc3987-syntax (4.24 on) builds that
+    package's Earley parsers first, seconds of each start (pyproject.toml pins it below)."""
+    loaded = subprocess.run(
+        [sys.executable, "-c", "import sys, jsonschema, papermill; print(sorted(sys.modules))"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert "'jsonschema'" in loaded and "'nbformat'" in loaded
+    assert "rfc3987_syntax" not in loaded and "'lark'" not in loaded
