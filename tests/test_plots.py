@@ -51,7 +51,7 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     matrix = np.eye(3)[:, permutation]  # factor i is latent argsort(permutation)[i]
     fig = plots.correlation_matrices({"model": (matrix, [0, 2])}, ["f1", "f2", "f3"])
     ax = fig.axes[0]
-    drawn = np.asarray(ax.collections[0].get_array()).reshape(3, 3)
+    drawn = np.asarray(ax.images[0].get_array())
     np.testing.assert_array_equal(drawn, np.eye(3))  # the matched pairs on the diagonal
     ticks = {t.get_text(): t.get_color() for t in ax.get_xticklabels()}
     assert [t.get_text() for t in ax.get_xticklabels()] == ["z2", "z3", "z1"]

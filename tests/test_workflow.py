@@ -228,6 +228,7 @@ def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run
     settings = ["baseline", "reconstruction-mean", "matching-best"]
     assert list(dict.fromkeys(rows.index.get_level_values("setting"))) == settings
     assert (rows.groupby(level="setting").size() == 4).all()  # the AE's two seeds, two VAEs
+    rows = rows.sort_index()  # (for .loc on part of the index)
     assert set(rows.loc["reconstruction-mean", "model"]) == {
         "ae_reconstruction-mean", "vae_beta1_gamma0_reconstruction-mean",
         "vae_beta5_gamma0_reconstruction-mean"

@@ -300,11 +300,14 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
         ax = axes.flat[i]
         matrix = np.asarray(matrix)
         order = matched_order(matrix)
-        sns.heatmap(
-            matrix[:, order], ax=ax, vmin=0, vmax=1, cmap="viridis", cbar=False,
-            xticklabels=[f"z{j + 1}" for j in order],
-            yticklabels=list(factor_names) if i % columns == 0 else False,
-        )  # fmt: skip
+        # an image, not sns.heatmap: that draws the whole figure once per panel (9 s for five)
+        image = ax.imshow(matrix[:, order], vmin=0, vmax=1, cmap="viridis", aspect="auto",
+                          interpolation="nearest")  # fmt: skip
+        ax.grid(False)
+        ax.set_xticks(range(len(order)), [f"z{j + 1}" for j in order])
+        ax.set_yticks(range(len(factor_names)), factor_names if i % columns == 0 else [])
+        for spine in ax.spines.values():
+            spine.set_visible(False)
         ax.set_title(label, fontsize=7)
         ax.set_xlabel("latent, in matched order", fontsize=7)
         ax.tick_params(labelsize=6, length=0)
@@ -316,7 +319,7 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
                 tick.set_color("black" if j in set(active) else "0.7")
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
-    bar = fig.colorbar(axes.flat[0].collections[0], ax=axes, shrink=0.6 / rows + 0.2)
+    bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
     bar.set_label("|Pearson r|", fontsize=7)
     bar.ax.tick_params(labelsize=6)
     if any(active is not None for _, active in panels.values()):

@@ -104,8 +104,10 @@ def assert_same_results(a, b):
 
 @pytest.fixture(scope="module")
 def local(tmp_path_factory):
+    """The smoke study run locally, as far as the outputs compared (its notebooks left out)."""
     workdir = tmp_path_factory.mktemp("local")
-    result = snakemake(workdir, "--cores", "2", *SMOKE_ARGS)
+    targets = [f"results/smoke/{name}" for name in OUTPUTS]
+    result = snakemake(workdir, *targets, "--cores", "2", *SMOKE_ARGS)
     assert result.returncode == 0, result.stderr
     return workdir / "results" / "smoke"
 
