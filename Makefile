@@ -16,7 +16,7 @@ run: $(STAMP)
 	snakemake --cores $(CORES)
 
 test: $(DEV_STAMP)
-	pytest
+	pytest --numprocesses $(CORES) --dist loadgroup
 
 # The same four checks as .pre-commit-config.yaml; `make format` applies the two formatters.
 lint: $(DEV_STAMP)

@@ -20,6 +20,21 @@ SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=
                 reconstruction="sum", decov_on="z")  # fmt: skip
 
 
+# The studies that many tests read, each run once per session (below). `make test` spreads the
+# tests over the cores with pytest-xdist (--dist loadgroup), each worker a session of its own:
+# the tests of one study go to one worker, so that no study is run twice.
+SHARED_STUDIES = ("smoke_run", "sensitivity_run")
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        studies = [s for s in SHARED_STUDIES if s in getattr(item, "fixturenames", ())]
+        if len(studies) > 1:
+            raise pytest.UsageError(f"{item.nodeid} reads {studies}: one shared study per test")
+        if studies:
+            item.add_marker(pytest.mark.xdist_group(studies[0]))
+
+
 @pytest.fixture(scope="session")
 def default_config() -> dict:
     return yaml.safe_load((ROOT / "config.yaml").read_text())

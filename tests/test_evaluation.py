@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 from helpers import EVALUATION_SETTINGS
 
-from armvae.evaluation import ModelCoder, aggregate, evaluate, score
+from armvae.evaluation import ModelCoder, evaluate, score
 from armvae.files import write_json
-from armvae.table import scalar_table
+from armvae.table import aggregate, scalar_table
 from armvae.training import load_trained
 
 

@@ -39,39 +39,47 @@ def digests(*folders: Path) -> dict[str, str]:
     }
 
 
-@pytest.fixture
-def project(tmp_path, smoke_run, sensitivity_run) -> Path:
-    """A checkout's layout around finished studies: notebooks/ beside a results/ folder that
-    holds the smoke study (linked, not copied), and its sensitivity study as results/sensitivity."""
+def checkout(tmp_path: Path, links: dict[str, Path]) -> Path:
+    """A checkout's layout around finished studies: notebooks/ beside a results/ folder whose
+    entries link to ``links`` (name -> file or folder; linked, not copied)."""
     shutil.copytree(ROOT / "notebooks", tmp_path / "notebooks")
     results = tmp_path / "results"
     results.mkdir()
-    for entry in smoke_run.iterdir():
-        (results / entry.name).symlink_to(entry)
-    (results / "sensitivity").symlink_to(sensitivity_run)
+    for name, target in links.items():
+        (results / name).symlink_to(target)
     return tmp_path
+
+
+def assert_a_hand_run_only_shows(notebook: str, links: dict, study: Path, tmp_path: Path):
+    """Run ``notebook`` by hand, with its own defaults (the study in ../results), in a checkout
+    whose results/ links to ``links``: each figure the workflow would save is shown instead,
+    and nothing in ``study`` or results/ changes."""
+    project = checkout(tmp_path, links)
+    before = digests(study)
+    code = execute(project / "notebooks" / notebook, tmp_path / f"hand_{notebook}",
+                   project / "notebooks")  # fmt: skip
+    saved = sum("plots.save_figure(" in "".join(c["source"]) for c in code)
+    shown = sum("image/png" in o.get("data", {}) for c in code for o in c["outputs"])
+    assert shown >= max(saved, 1), f"{notebook} showed {shown} of {saved} figures"
+    assert digests(study) == before
+    assert sorted(p.name for p in (project / "results").iterdir()) == sorted(links)
 
 
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_a_hand_run_of_any_notebook_leaves_the_results_as_they_were(
-    project, smoke_run, sensitivity_run, tmp_path
+@pytest.mark.parametrize("notebook", [n.name for n in NOTEBOOKS if n.stem != "sensitivity"])
+def test_a_hand_run_of_a_notebook_leaves_the_study_as_it_was(notebook, smoke_run, tmp_path):
+    links = {entry.name: entry for entry in smoke_run.iterdir()}
+    assert_a_hand_run_only_shows(notebook, links, smoke_run, tmp_path)
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_a_hand_run_of_the_sensitivity_notebook_leaves_its_study_as_it_was(
+    sensitivity_run, tmp_path
 ):
-    before = digests(smoke_run, sensitivity_run)
-    for notebook in NOTEBOOKS:  # their own defaults: the study in ../results
-        code = execute(
-            project / "notebooks" / notebook.name,
-            tmp_path / f"hand_{notebook.name}",
-            project / "notebooks",
-        )
-        # each figure the workflow would have saved is shown instead
-        saved = sum("plots.save_figure(" in "".join(c["source"]) for c in code)
-        shown = sum("image/png" in o.get("data", {}) for c in code for o in c["outputs"])
-        assert shown >= max(saved, 1), f"{notebook.name} showed {shown} of {saved} figures"
-    assert digests(smoke_run, sensitivity_run) == before
-    assert sorted(p.name for p in (project / "results").iterdir()) == sorted(
-        [*(p.name for p in smoke_run.iterdir()), "sensitivity"]
-    )
+    links = {"sensitivity": sensitivity_run}
+    assert_a_hand_run_only_shows("sensitivity.ipynb", links, sensitivity_run, tmp_path)
 
 
 @pytest.mark.workflow

@@ -36,9 +36,10 @@ from snakemake.utils import validate
 from armvae import dataset, results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
 from armvae.dataset import Dataset, DatasetSpec, generate, load
-from armvae.evaluation import aggregate, evaluate
+from armvae.evaluation import evaluate
 from armvae.layout import RunFiles, output_stem
 from armvae.study import expand_runs
+from armvae.table import aggregate
 from armvae.training import load_trained, resume_identity, train
 
 SCHEMA_DATA = yaml.safe_load(SCHEMA.read_text())

@@ -15,7 +15,6 @@ import torch
 
 from . import metrics
 from .dataset import Dataset, Normalisation, spatial_channels
-from .files import read_json
 from .models import TrajectoryAutoencoder, decov, kl_standard_normal
 from .study import BASELINE
 from .training import Trained, chunked, flat_normalised, load_trained
@@ -207,8 +206,3 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
             for i in range(mu.shape[1])
         ],
     }
-
-
-def aggregate(paths) -> list[dict]:
-    """The rows of every metrics.json in one list, in the order of ``paths``."""
-    return [row for path in paths for row in read_json(path)]

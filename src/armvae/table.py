@@ -6,6 +6,8 @@ them through these names.
 
 import pandas as pd
 
+from .files import read_json
+
 # Who a row is: the run, the families it belongs to, the sensitivity setting it was trained or
 # scored in (armvae.study.Setting), how its training ended, and which of its weights were scored
 # (the final model, or the snapshot of an earlier epoch)
@@ -25,6 +27,12 @@ REFERENCES = {
     "ica_joints": "FastICA, joint angles",
     "random": "random codes",
 }
+
+
+def aggregate(paths) -> list[dict]:
+    """The rows of every metrics.json in one list, in the order of ``paths`` (torch-free, so
+    that the job that gathers them starts in a second)."""
+    return [row for path in paths for row in read_json(path)]
 
 
 def encode_families(families) -> str:

@@ -1,8 +1,7 @@
 """Rule `aggregate`: every run's metrics in one JSON list, and its scalars in one CSV table."""
 
-from armvae.evaluation import aggregate
 from armvae.files import replacing, write_json
-from armvae.table import scalar_table
+from armvae.table import aggregate, scalar_table
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):
