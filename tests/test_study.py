@@ -15,6 +15,7 @@ from armvae.study import (
     model_families,
     model_name,
     settings,
+    with_setting,
 )
 
 
@@ -102,6 +103,18 @@ def test_extra_seeds_train_the_named_models_again_and_only_them(config):
         seeds.setdefault((run.variant, run.model), []).append(run.seed)
     assert seeds[("3d", "ae")] == seeds[("3d", "vae_beta5_gamma0")] == [0, 1, 2, 3]  # no twice
     assert seeds[("3d", "vae_beta1_gamma0")] == [0, 1]
+
+
+def test_decov_on_trains_again_only_the_runs_where_decov_has_weight(config):
+    config["sensitivity"] = {"decov_on": ["mu"]}
+    runs = expand_runs(config)
+    baseline = [r for r in runs if r.setting == BASELINE]
+    again = [r for r in runs if r.setting == "decov_on-mu"]
+    assert again and all(r.gamma and r.decov_on == "mu" for r in again)
+    assert len(again) == sum(1 for r in baseline if r.gamma)
+    (setting,) = [s for s in settings(config) if s.choice]
+    assert [setting.retrains(r) for r in baseline] == [bool(r.gamma) for r in baseline]
+    assert baseline[0].beta is None and with_setting(baseline[0], setting) == baseline[0]
 
 
 def test_a_training_setting_trains_every_run_again_and_an_evaluation_setting_none(config):

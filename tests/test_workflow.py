@@ -261,5 +261,9 @@ def test_adding_a_sensitivity_study_trains_only_its_alternatives(smoke_run, tmp_
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
     jobs = planned_jobs(result)
     runs = len(SMOKE_RUNS)
-    assert jobs["train"] == jobs["evaluate"] == jobs["evaluate_setting"] == runs
+    # DeCov on mu trains only the runs where DeCov has weight; the others are re-scored as they are
+    decorrelated = sum(1 for run in SMOKE_RUNS if run.gamma)
+    assert 0 < decorrelated < runs
+    assert jobs["train"] == jobs["evaluate"] == decorrelated
+    assert jobs["evaluate_setting"] == runs + (runs - decorrelated)  # code: z, and decov_on: mu
     assert jobs["sensitivity_metrics"] == 1 and "aggregate" not in jobs and "dataset" not in jobs

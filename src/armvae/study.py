@@ -130,7 +130,9 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         for seed in seeds_of((beta, gamma), training, extra_models)
     }
     trained = [s for s in settings(config) if s.trains]
-    return baseline | {with_setting(run, s): f for s in trained for run, f in baseline.items()}
+    return baseline | {
+        with_setting(run, s): f for s in trained for run, f in baseline.items() if s.retrains(run)
+    }
 
 
 @dataclass(frozen=True)
@@ -150,6 +152,12 @@ class Setting:
         """Whether it needs runs of its own (a training choice), or re-scores the baseline's."""
         return self.choice in TRAINING_CHOICES
 
+    def retrains(self, run: "Run") -> bool:
+        """Whether ``run`` is trained anew in this setting: a training choice changes its
+        training, except ``decov_on`` where DeCov has no weight (the AE, gamma 0), whose
+        weights it cannot change; such a run is re-scored under the setting's name instead."""
+        return self.trains and (self.choice != "decov_on" or bool(run.gamma))
+
 
 def settings(config: dict) -> list[Setting]:
     """The baseline, then each alternative of ``sensitivity``, one choice varied at a time."""
@@ -158,8 +166,9 @@ def settings(config: dict) -> list[Setting]:
 
 
 def with_setting(run: Run, setting: Setting) -> Run:
-    """The run trained as ``setting`` says (the run itself for the baseline)."""
-    if not setting.trains:
+    """The run trained as ``setting`` says (the run itself where the setting does not change
+    its training: the baseline, an evaluation choice, ``Setting.retrains``)."""
+    if not setting.retrains(run):
         return run
     return dataclasses.replace(run, **{setting.choice: setting.value}, setting=setting.name)
 

@@ -129,7 +129,7 @@ SETTINGS = {setting.name: setting for setting in settings(config)}
 
 
 wildcard_constraints:
-    setting="|".join(n for n, s in SETTINGS.items() if s.choice and not s.trains) or "(?!)",
+    setting="|".join(n for n, s in SETTINGS.items() if s.choice) or "(?!)",
 
 
 def setting_metrics_file(variant="{variant}", model="{model}", seed="{seed}", setting="{setting}"):
@@ -138,20 +138,23 @@ def setting_metrics_file(variant="{variant}", model="{model}", seed="{seed}", se
 
 
 def setting_evaluation_params(wildcards):
-    """A run's metric settings with one evaluation choice at the setting's value."""
+    """A run's metric settings with one evaluation choice at the setting's value, or (a training
+    choice that leaves the run as it is: Setting.retrains) the baseline's, under its name."""
     setting = SETTINGS[wildcards.setting]
     params = evaluation_params(wildcards)
-    params["settings"][setting.choice] = setting.value
+    if not setting.trains:
+        params["settings"][setting.choice] = setting.value
     return params | {"setting": setting.name}
 
 
 def sensitivity_files():
     """Every row of the sensitivity table: each baseline run in each setting, as that setting
-    trains it (a training choice) or scores it (an evaluation choice)."""
+    trains it (a training choice) or re-scores it (an evaluation choice, or a training choice
+    that cannot change the run)."""
     files = []
     for setting in SETTINGS.values():
         for run in BASELINE_RUNS.values():
-            if setting.trains:
+            if setting.retrains(run):
                 files.append(run_file("metrics", *with_setting(run, setting).key))
             elif setting.choice:
                 files.append(setting_metrics_file(*run.key, setting.name))
