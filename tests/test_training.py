@@ -57,6 +57,19 @@ def test_same_run_twice_gives_identical_weights(data_dir, tmp_path, make_run, pr
     assert load_trained(tmp_path / "a" / "model.pt").precision == precision
 
 
+@pytest.mark.parametrize("beta, gamma", [(None, None), (1.0, 0.0), (1.0, 1.0)])
+def test_decov_on_changes_the_weights_only_where_decov_has_weight(
+    data_dir, tmp_path, make_run, beta, gamma
+):
+    """What lets the sensitivity study re-score, not re-train, the AE and gamma 0 runs for
+    decov_on (armvae.study.Setting.retrains)."""
+    for code in ("z", "mu"):
+        run_in_process(data_dir, tmp_path / code, make_run(beta=beta, gamma=gamma, decov_on=code))
+    a, b = (load_trained(tmp_path / code / "model.pt").model.state_dict() for code in ("z", "mu"))
+    same = all(torch.equal(a[key], b[key]) for key in a)
+    assert same == (not gamma)
+
+
 def test_auto_precision_is_bf16_exactly_where_it_is_fast(data_dir, tmp_path, make_run):
     summary = run_in_process(data_dir, tmp_path, make_run(precision="auto", epochs=1))
     assert summary["precision"] == ("bf16" if fast_bf16(torch.device("cpu")) else "fp32")
