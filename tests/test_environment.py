@@ -57,7 +57,7 @@ def test_every_rule_runs_in_the_one_environment(tmp_path):
 def test_starting_a_job_builds_no_iri_grammar():
     """Every snakemake command validates the config with jsonschema, and every notebook job
     imports it through papermill; a jsonschema that imports rfc3987-syntax (4.24 on) builds that
-    package's Earley parsers first, seconds of each start (pyproject.toml pins it below)."""
+    package's Earley parsers first, seconds of each start (pyproject.toml pins 4.23)."""
     loaded = subprocess.run(
         [sys.executable, "-c", "import sys, jsonschema, papermill; print(sorted(sys.modules))"],
         capture_output=True,

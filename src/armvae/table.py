@@ -1,7 +1,7 @@
 """The metrics table's one schema: a row per scored model (results/metrics.json, and its scalars
 as results/metrics.csv), that is per run its final model (``final``) and the snapshots it kept
-(earlier ``epoch``s), and per reference encoder one. Evaluation writes the rows and results reads
-them through these names.
+(earlier ``epoch``s), and per reference encoder one. Evaluation writes the rows, ``aggregate``
+gathers them and results reads them through these names.
 """
 
 import pandas as pd
