@@ -77,11 +77,20 @@ sensitivity: {reconstruction: [mean], matching: [best]}
 
 @pytest.fixture(scope="session")
 def sensitivity_run(tmp_path_factory) -> Path:
-    """The smoke study with a sensitivity section, run once: its results folder."""
+    """The smoke study with a sensitivity section, run once as far as its tests read (the
+    sensitivity notebook and what it needs, and metrics.csv; the other notebooks are
+    smoke_run's): its results folder."""
     workdir = tmp_path_factory.mktemp("sensitivity")
     (workdir / "sensitivity.yaml").write_text(SENSITIVITY_OVERLAY)
+    targets = [f"results/smoke/{t}" for t in ("notebooks/sensitivity_2d.ipynb", "metrics.csv")]
     result = snakemake(
-        workdir, "--cores", "2", "--configfile", str(SMOKE), str(workdir / "sensitivity.yaml")
+        workdir,
+        *targets,
+        "--cores",
+        "2",
+        "--configfile",
+        str(SMOKE),
+        str(workdir / "sensitivity.yaml"),
     )
     assert result.returncode == 0, result.stdout + result.stderr
     return workdir / "results" / "smoke"

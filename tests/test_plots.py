@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 
 from armvae import plots
-from armvae.models import TERMS
+from armvae.layout import TERMS
 
 IMPORT_CHANGES_NOTHING = """
 import matplotlib as mpl
@@ -22,6 +22,19 @@ assert not changed, changed
 def test_importing_the_module_changes_no_matplotlib_setting():
     result = subprocess.run([sys.executable, "-c", IMPORT_CHANGES_NOTHING], capture_output=True)
     assert result.returncode == 0, result.stderr.decode()
+
+
+def test_drawing_from_the_studys_files_imports_no_torch():
+    """The dataset, training-curve, results and sensitivity notebooks draw from files: their
+    kernels need not pay torch's import (seconds of every such notebook job)."""
+    modules = "armvae.plots, armvae.dataset, armvae.results, armvae.sensitivity, armvae.layout"
+    loaded = subprocess.run(
+        [sys.executable, "-c", f"import sys, {modules}; print(sorted(sys.modules))"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert "'armvae.plots'" in loaded and "'torch'" not in loaded
 
 
 def test_a_figure_is_drawn_in_the_style_and_the_settings_are_restored(tmp_path):

@@ -14,7 +14,8 @@ from helpers import assert_same_weights, run_in_process
 
 from armvae.dataset import load
 from armvae.evaluation import ModelCoder
-from armvae.models import TERMS, Objective, TrajectoryAutoencoder
+from armvae.layout import TERMS
+from armvae.models import Objective, TrajectoryAutoencoder
 from armvae.optim import FusedAdam
 from armvae.training import (
     autocast,

@@ -14,7 +14,6 @@ from torch import nn
 from torch.nn import functional as F
 
 ENCODER_HIDDEN = (512, 256, 128, 128)
-TERMS = ("total", "recon", "kl", "decov")  # the loss terms, as loss_terms returns them
 
 
 def mlp(sizes) -> nn.Sequential:
@@ -109,7 +108,7 @@ class Objective:
 
 def loss_terms(x: torch.Tensor, out: Output, objective: Objective) -> dict[str, torch.Tensor]:
     """recon (squared error summed or averaged over T*D, mean over the batch) + beta KL + gamma
-    DeCov, keyed by ``TERMS``."""
+    DeCov, keyed by ``layout.TERMS``."""
     reduction = objective.reconstruction
     recon = F.mse_loss(out.reconstruction, x, reduction=reduction)
     if reduction == "sum":

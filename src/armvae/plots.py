@@ -19,8 +19,8 @@ from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
 from .dataset import spatial_channels
 from .files import replacing
 from .kinematics import joint_positions
+from .layout import TERMS
 from .metrics import matched_order
-from .models import TERMS
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
 # What sns.set_theme(context="paper", style="whitegrid") would set globally

@@ -23,8 +23,8 @@ from tqdm import tqdm
 
 from .dataset import Dataset, Normalisation
 from .files import free_space, replacing, write_json
-from .layout import RunFiles
-from .models import TERMS, Objective, Output, TrajectoryAutoencoder, loss_terms
+from .layout import TERMS, RunFiles
+from .models import Objective, Output, TrajectoryAutoencoder, loss_terms
 from .optim import FusedAdam
 from .study import Run
 

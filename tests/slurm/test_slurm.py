@@ -1,7 +1,8 @@
 """The smoke study on a real SLURM cluster, through Snakemake's SLURM executor plugin.
 
 Run by `make test-slurm`, inside tests/slurm/cluster.sh (which brings a one-node cluster up and
-down); `make test` leaves these out (marker ``slurm``). The smoke config runs as SLURM jobs while
+down); `make test` leaves these out (marker ``slurm``). The smoke config (cut down to its 3d
+variant, smoke_3d.yaml) runs as SLURM jobs while
 one training job is cancelled as it runs (a planted failure, as when a node is lost); the same
 command run again must redo only the missing work, and the results must equal a local run's.
 """
@@ -10,6 +11,7 @@ import copy
 import re
 import subprocess
 import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -31,9 +33,10 @@ CLUSTER = [
 ]
 # A one-node cluster answers at once: check soon and often, to keep the test short.
 QUICK = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1"]
-SMOKE_ARGS = ["--configfile", str(SMOKE)]
+# the smoke study on its 3d variant with one reference encoder: every rule, fewer jobs
+SMOKE_ARGS = ["--configfile", str(SMOKE), str(Path(__file__).with_name("smoke_3d.yaml"))]
 SMOKE_ON_SLURM = [*CLUSTER, *QUICK, *SMOKE_ARGS]
-OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_2d.csv", "tables/table1_3d.csv"]
+OUTPUTS = ["metrics.csv", "metrics.json", "tables/table1_3d.csv"]
 CANCELLED = (
     "rule_train_wildcards_3d_ae_0"  # the SLURM job comment of the run whose job is cancelled
 )
