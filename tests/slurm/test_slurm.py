@@ -1,10 +1,10 @@
 """The smoke study on a real SLURM cluster, through Snakemake's SLURM executor plugin.
 
 Run by `make test-slurm`, inside tests/slurm/cluster.sh (which brings a one-node cluster up and
-down); `make test` leaves these out (marker ``slurm``). The smoke config (cut down to its 3d
-variant, smoke_3d.yaml) runs as SLURM jobs while
-one training job is cancelled as it runs (a planted failure, as when a node is lost); the same
-command run again must redo only the missing work, and the results must equal a local run's.
+down); `make test` leaves these out (marker ``slurm``). The smoke config, cut down to its 3d
+variant (smoke_3d.yaml), runs as SLURM jobs while one training job is cancelled as it runs (a
+planted failure, as when a node is lost); the same command run again must redo only the missing
+work, and the results must equal a local run's.
 """
 
 import copy
