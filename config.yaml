@@ -1,5 +1,6 @@
 # Default scale: the full grid on both variants, sized so that `snakemake --cores 2` finishes the
-# whole study in about 11 minutes on a 2-core machine with fast bf16 (18 in fp32). The other scales
+# whole study in about 11 minutes on a 2-core machine with fast bf16 (AMX), in 23 to 52 minutes in
+# fp32 on the 2-core machines without it measured so far (README, Results). The other scales
 # (configs/paper.yaml, configs/smoke.yaml) override only what differs: `snakemake --cores 2 --configfile configs/paper.yaml`.
 # Every key is documented in workflow/schemas/config.schema.yaml, which the Snakefile validates.
 name: default
