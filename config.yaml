@@ -32,7 +32,8 @@ training:
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
   compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
   precision: auto            # bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast, else fp32
-  # docs/method.md §9: what the paper leaves open in training (changing one re-trains every run)
+  # docs/method.md §9: what the paper leaves open in training (changing one re-trains every run
+  # it changes: decov_on only those with gamma > 0)
   normalisation: standardise # per channel: standardise (mean 0, sd 1) | minmax (to [0, 1]) | none
   reconstruction: sum        # squared error over a trajectory's T*D values: sum | mean
   decov_on: z                # the code DeCov decorrelates: z (the sample) | mu

@@ -749,14 +749,17 @@ def test_an_evaluation_choice_re_evaluates_and_trains_nothing(smoke_run, tmp_pat
 @pytest.mark.parametrize(
     "choice", ["normalisation: minmax", "reconstruction: mean", "decov_on: mu"]
 )
-def test_a_training_choice_re_trains_every_run_and_regenerates_no_dataset(
+def test_a_training_choice_re_trains_every_run_it_changes_and_regenerates_no_dataset(
     smoke_run, tmp_path, choice
 ):
-    """Only the normalisation changes what the reference encoders read: only it re-fits them."""
+    """Every run, except for decov_on those without DeCov weight (armvae.study.effective_choices).
+    Only the normalisation changes what the reference encoders read: only it re-fits them."""
     extra = overlay(tmp_path, f"training: {{{choice}}}")
     jobs = planned_jobs(snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), extra))
     assert "dataset" not in jobs
-    assert jobs["train"] == jobs["evaluate"] == len(expand_runs(SMOKE_CONFIG))
+    runs = expand_runs(SMOKE_CONFIG)
+    changed = [r for r in runs if r.gamma] if "decov_on" in choice else list(runs)
+    assert jobs["train"] == jobs["evaluate"] == len(changed)
     references = len(SMOKE_CONFIG["variants"]) * len(SMOKE_CONFIG["references"]["encoders"])
     assert jobs.get("reference", 0) == (references if "normalisation" in choice else 0)
 

@@ -117,6 +117,16 @@ def test_decov_on_trains_again_only_the_runs_where_decov_has_weight(config):
     assert baseline[0].beta is None and with_setting(baseline[0], setting) == baseline[0]
 
 
+def test_the_configs_decov_on_changes_only_the_runs_where_decov_has_weight(config):
+    """The AE and gamma 0 runs train the same either way (test_training): they stay the same
+    runs, so that changing decov_on re-trains only the others."""
+    before = list(expand_runs(config))
+    config["training"]["decov_on"] = "mu"
+    after = list(expand_runs(config))
+    assert [r.decov_on for r in after] == ["mu" if r.gamma else "z" for r in after]
+    assert [a == b for a, b in zip(before, after, strict=True)] == [not r.gamma for r in before]
+
+
 def test_a_training_setting_trains_every_run_again_and_an_evaluation_setting_none(config):
     config["sensitivity"] = {"normalisation": ["minmax", "none"], "matching": ["best"]}
     assert [s.name for s in settings(config)] == [

@@ -118,21 +118,30 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         "latent_dim": model["latent_dim"],
         "compile": training["compile"],
         "precision": training["precision"],
-        **{choice: training[choice] for choice in TRAINING_CHOICES},
     }
+    choices = {choice: training[choice] for choice in TRAINING_CHOICES}
     extra_models = extra_seed_models(training)
     baseline = {
         Run(
-            variant, beta, gamma, seed, **shared, snapshots=snapshots_of((beta, gamma), config)
+            variant, beta, gamma, seed, **shared, **effective_choices(choices, gamma),
+            snapshots=snapshots_of((beta, gamma), config),
         ): families
         for variant in config["variants"]
         for (beta, gamma), families in model_families(config["families"]).items()
         for seed in seeds_of((beta, gamma), training, extra_models)
-    }
+    }  # fmt: skip
     trained = [s for s in settings(config) if s.trains]
     return baseline | {
         with_setting(run, s): f for s in trained for run, f in baseline.items() if s.retrains(run)
     }
+
+
+def effective_choices(choices: dict, gamma: float | None) -> dict:
+    """The training choices as a run with DeCov weight ``gamma`` trains by them: ``decov_on``
+    cannot change the weights where DeCov has none (the AE, gamma 0), so such runs keep the
+    method's ``z`` whatever the config says, and changing ``decov_on`` re-trains only the runs it
+    changes (their history's DeCov column, a diagnostic there, is then that of z)."""
+    return choices | {"decov_on": "z"} if not gamma and "decov_on" in choices else choices
 
 
 @dataclass(frozen=True)
@@ -153,10 +162,13 @@ class Setting:
         return self.choice in TRAINING_CHOICES
 
     def retrains(self, run: "Run") -> bool:
-        """Whether ``run`` is trained anew in this setting: a training choice changes its
-        training, except ``decov_on`` where DeCov has no weight (the AE, gamma 0), whose
-        weights it cannot change; such a run is re-scored under the setting's name instead."""
-        return self.trains and (self.choice != "decov_on" or bool(run.gamma))
+        """Whether ``run`` is trained anew in this setting: where its choice changes what the run
+        trains by (``effective_choices``: not ``decov_on`` for the AE and gamma 0, whose weights
+        it cannot change); such a run is re-scored under the setting's name instead."""
+        if not self.trains:
+            return False
+        choice = effective_choices({self.choice: self.value}, run.gamma)
+        return choice[self.choice] != getattr(run, self.choice)
 
 
 def settings(config: dict) -> list[Setting]:

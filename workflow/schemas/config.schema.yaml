@@ -85,7 +85,8 @@ properties:
         enum: [z, mu]
         description: >
           The code whose batch covariance DeCov penalises: the posterior sample z, or its mean mu
-          (no sampling noise in the covariance).
+          (no sampling noise in the covariance). Runs without DeCov weight (the AE, gamma 0)
+          train with z either way.
       seeds:
         type: array
         minItems: 1
