@@ -137,10 +137,10 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
 
 
 def effective_choices(choices: dict, gamma: float | None) -> dict:
-    """The training choices as a run with DeCov weight ``gamma`` trains by them: ``decov_on``
-    cannot change the weights where DeCov has none (the AE, gamma 0), so such runs keep the
-    method's ``z`` whatever the config says, and changing ``decov_on`` re-trains only the runs it
-    changes (their history's DeCov column, a diagnostic there, is then that of z)."""
+    """The training choices that a run with DeCov weight ``gamma`` trains by. Where DeCov has no
+    weight (the AE, gamma 0) ``decov_on`` cannot change the weights, so those runs keep the
+    method's ``z`` whatever the config says (their history's DeCov column, only a diagnostic
+    there, is that of z): changing ``decov_on`` re-trains only the runs it changes."""
     return choices | {"decov_on": "z"} if not gamma and "decov_on" in choices else choices
 
 
