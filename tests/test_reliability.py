@@ -752,7 +752,7 @@ def test_an_evaluation_choice_re_evaluates_and_trains_nothing(smoke_run, tmp_pat
 def test_a_training_choice_re_trains_every_run_it_changes_and_regenerates_no_dataset(
     smoke_run, tmp_path, choice
 ):
-    """Every run, except for decov_on those without DeCov weight (armvae.study.effective_choices).
+    """Every run, except for decov_on those without DeCov weight (armvae.study.effective_choice).
     Only the normalisation changes what the reference encoders read: only it re-fits them."""
     extra = overlay(tmp_path, f"training: {{{choice}}}")
     jobs = planned_jobs(snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), extra))

@@ -63,7 +63,7 @@ def test_decov_on_changes_the_weights_only_where_decov_has_weight(
     data_dir, tmp_path, make_run, beta, gamma
 ):
     """What lets a change of decov_on leave the AE and gamma 0 runs as they are, and the
-    sensitivity study re-score them (armvae.study.effective_choices)."""
+    sensitivity study re-score them (armvae.study.effective_choice)."""
     for code in ("z", "mu"):
         run_in_process(data_dir, tmp_path / code, make_run(beta=beta, gamma=gamma, decov_on=code))
     a, b = (load_trained(tmp_path / code / "model.pt").model.state_dict() for code in ("z", "mu"))

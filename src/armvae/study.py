@@ -119,29 +119,31 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         "compile": training["compile"],
         "precision": training["precision"],
     }
-    choices = {choice: training[choice] for choice in TRAINING_CHOICES}
     extra_models = extra_seed_models(training)
     baseline = {
         Run(
-            variant, beta, gamma, seed, **shared, **effective_choices(choices, gamma),
+            variant, beta, gamma, seed, **shared,
+            **{c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES},
             snapshots=snapshots_of((beta, gamma), config),
         ): families
         for variant in config["variants"]
         for (beta, gamma), families in model_families(config["families"]).items()
         for seed in seeds_of((beta, gamma), training, extra_models)
     }  # fmt: skip
-    trained = [s for s in settings(config) if s.trains]
     return baseline | {
-        with_setting(run, s): f for s in trained for run, f in baseline.items() if s.retrains(run)
+        with_setting(run, s): f
+        for s in settings(config)
+        for run, f in baseline.items()
+        if s.retrains(run)
     }
 
 
-def effective_choices(choices: dict, gamma: float | None) -> dict:
-    """The training choices that a run with DeCov weight ``gamma`` trains by. Where DeCov has no
-    weight (the AE, gamma 0) ``decov_on`` cannot change the weights, so those runs keep the
-    method's ``z`` whatever the config says (their history's DeCov column, only a diagnostic
-    there, is that of z): changing ``decov_on`` re-trains only the runs it changes."""
-    return choices | {"decov_on": "z"} if not gamma and "decov_on" in choices else choices
+def effective_choice(choice: str, value: str, gamma: float | None) -> str:
+    """The value of a training choice that a run with DeCov weight ``gamma`` trains by. Where
+    DeCov has no weight (the AE, gamma 0) ``decov_on`` cannot change the weights, so those runs
+    keep the method's ``z`` whatever the config says (their history's DeCov column, only a
+    diagnostic there, is that of z): changing ``decov_on`` re-trains only the runs it changes."""
+    return "z" if choice == "decov_on" and not gamma else value
 
 
 @dataclass(frozen=True)
@@ -163,12 +165,11 @@ class Setting:
 
     def retrains(self, run: "Run") -> bool:
         """Whether ``run`` is trained anew in this setting: where its choice changes what the run
-        trains by (``effective_choices``: not ``decov_on`` for the AE and gamma 0, whose weights
+        trains by (``effective_choice``: not ``decov_on`` for the AE and gamma 0, whose weights
         it cannot change); such a run is re-scored under the setting's name instead."""
-        if not self.trains:
-            return False
-        choice = effective_choices({self.choice: self.value}, run.gamma)
-        return choice[self.choice] != getattr(run, self.choice)
+        return self.trains and (
+            effective_choice(self.choice, self.value, run.gamma) != getattr(run, self.choice)
+        )
 
 
 def settings(config: dict) -> list[Setting]:
