@@ -1,11 +1,15 @@
 """The figures carry the study's style without changing anybody else's matplotlib settings."""
 
+import ast
+import json
 import subprocess
 import sys
 
 import matplotlib as mpl
 import numpy as np
 import pandas as pd
+import pytest
+from helpers import ROOT
 
 from armvae import plots
 from armvae.layout import TERMS
@@ -24,17 +28,28 @@ def test_importing_the_module_changes_no_matplotlib_setting():
     assert result.returncode == 0, result.stderr.decode()
 
 
-def test_drawing_from_the_studys_files_imports_no_torch():
-    """The dataset, training-curve, results and sensitivity notebooks draw from files: their
-    kernels need not pay torch's import (seconds of every such notebook job)."""
-    modules = "armvae.plots, armvae.dataset, armvae.results, armvae.sensitivity, armvae.layout"
+def notebook_imports(name: str) -> str:
+    """The import statements of a notebook's code cells, as source."""
+    cells = json.loads((ROOT / "notebooks" / f"{name}.ipynb").read_text())["cells"]
+    trees = [ast.parse("".join(c["source"])) for c in cells if c["cell_type"] == "code"]
+    imports = [n for tree in trees for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)]
+    return "\n".join(ast.unparse(n) for n in imports)
+
+
+# the notebook whose imports load torch: it decodes models (explore does too, but loads torch on
+# first use, in armvae.load_run)
+IMPORTS_TORCH = {"trajectories"}
+
+
+@pytest.mark.parametrize("notebook", sorted(p.stem for p in (ROOT / "notebooks").glob("*.ipynb")))
+def test_only_the_notebook_that_decodes_models_imports_torch(notebook):
+    """The notebooks that draw from the study's files need not pay torch's import (seconds of
+    every such notebook job); the check reads each notebook's own imports."""
+    code = f"{notebook_imports(notebook)}\nimport sys\nprint('torch' in sys.modules)"
     loaded = subprocess.run(
-        [sys.executable, "-c", f"import sys, {modules}; print(sorted(sys.modules))"],
-        capture_output=True,
-        text=True,
-        check=True,
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout
-    assert "'armvae.plots'" in loaded and "'torch'" not in loaded
+    assert loaded.split() == [str(notebook in IMPORTS_TORCH)]
 
 
 def test_a_figure_is_drawn_in_the_style_and_the_settings_are_restored(tmp_path):
