@@ -1,5 +1,6 @@
 # Reference scale of the published study (docs/method.md §8): N = 1,000,000 per variant, 100 epochs.
-# GPU or cluster work: about an hour of a CPU core per training run.
+# GPU or cluster work: about 40 minutes of a CPU core per training run in compiled bf16 (AMX), up
+# to twice that in fp32 (README, Scales).
 #   snakemake --cores 2 --configfile configs/paper.yaml
 # Keys not named here keep their values from config.yaml (Snakemake merges the two); naming
 # `families` here would replace the whole grid (README, Scales).
@@ -9,7 +10,7 @@ dataset:
   n_trajectories: 1000000
 training:
   epochs: 100
-  compile: true              # ~30 s per job buys back ~7 % of an hour and a half
+  compile: true              # ~30 s of compiling per job, then ~25 % faster steps (README, Benchmarks)
   snapshots: {epochs: [1, 3, 10, 30], models: selected}
 evaluation:
   metric_samples: 10000

@@ -76,23 +76,16 @@ def test_every_model_name_matches_the_workflows_wildcard_pattern(config):
         assert not re.fullmatch(MODEL_PATTERN, other), other
 
 
-IMPORTS_WITHOUT_NUMPY = """
-import sys
-sys.modules["numpy"] = None  # any import of numpy now fails
-import armvae.layout, armvae.study
-"""
-
-
 def test_the_snakefiles_imports_need_only_the_standard_library():
-    """The Snakefile imports armvae.layout and armvae.study in whatever environment runs
+    """The Snakefile and its rules import parts of the library in whatever environment runs
     Snakemake; with --software-deployment-method conda that one need not have numpy."""
-    result = subprocess.run([sys.executable, "-c", IMPORTS_WITHOUT_NUMPY], capture_output=True)
+    workflow = [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]
+    source = "".join(p.read_text() for p in workflow)
+    modules = sorted(set(re.findall(r"^from (armvae\.\w+) import", source, re.M)))
+    assert {"armvae.config", "armvae.layout", "armvae.study"} <= set(modules)
+    code = f"import sys\nsys.modules['numpy'] = None\nimport {', '.join(modules)}"  # numpy fails
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True)
     assert result.returncode == 0, result.stderr.decode()
-    smk = "".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
-    assert set(re.findall(r"^from (armvae\.\w+) import", smk, re.M)) == {
-        "armvae.layout",
-        "armvae.study",
-    }
 
 
 def test_extra_seeds_train_the_named_models_again_and_only_them(config):

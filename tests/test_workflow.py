@@ -1,12 +1,14 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
 import json
+import re
+import shlex
 import subprocess
 import sys
 
 import pandas as pd
 import pytest
-from helpers import SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
+from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 
 from armvae import results
 from armvae.study import expand_runs, model_name
@@ -55,12 +57,34 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
     assert jobs["trajectories_notebook"] == len(default_config["figures"]["selected"])
 
 
+def readme_commands() -> list[str]:
+    """The arguments of every ``snakemake --cores 2`` command the README's Quick start shows."""
+    quick_start = (ROOT / "README.md").read_text().split("## Quick start")[1].split("\n## ")[0]
+    return re.findall(r"^    snakemake --cores 2 ?(.*?)\s*(?:#.*)?$", quick_start, re.M)
+
+
+# what each of those commands plans in a fresh folder, where the README says it does one step
+ONE_STEP = {
+    "results/data/3d/meta.json": {"dataset": 1},
+    "--until dataset": {"dataset": 2},
+    "results/runs/3d/vae_beta5_gamma0/seed0/model.pt": {"dataset": 1, "train": 1},
+}
+
+
 @pytest.mark.slow
-def test_one_run_is_trained_alone_when_targeted(tmp_path):
-    jobs = planned_jobs(
-        snakemake(tmp_path, "-n", "results/runs/3d/vae_beta5_gamma0/seed0/model.pt")
-    )
-    assert jobs == {"dataset": 1, "train": 1}
+@pytest.mark.parametrize("arguments", readme_commands())
+def test_the_readmes_commands_plan_what_it_says(tmp_path, arguments):
+    jobs = planned_jobs(snakemake(tmp_path, "-n", *shlex.split(arguments)))
+    if arguments in ONE_STEP:
+        assert jobs == ONE_STEP[arguments]
+    elif "variants=[3d]" in arguments:
+        assert jobs["dataset"] == jobs["results_table"] == 1
+    else:
+        assert jobs["all"] == 1 and jobs["dataset"] == 2
+
+
+def test_every_one_step_command_is_in_the_readme():
+    assert set(ONE_STEP) <= set(readme_commands())
 
 
 @pytest.mark.workflow

@@ -4,9 +4,10 @@
 #   snakemake --workflow-profile profiles/slurm --configfile configs/paper.yaml
 #
 # Sized for the paper scale (configs/paper.yaml: N = 1e6, 100 epochs) from this project's
-# benchmarks: one CPU core trains 3d at about 14,000 samples/s in a workflow job (test split
-# evaluated every epoch included), so 100 epochs of 700,000 trajectories take about 85 minutes
-# (2d: less); in memory a job holds both splits as float32 (2.4 GB for 3d). Smaller scales fit
+# benchmarks: a compiled bf16 training job does an epoch of 700,000 3d trajectories and its
+# test-split loss in about 24 s on one core with AMX, so 100 epochs take about 40 minutes; a node
+# without fast bf16 trains in fp32, up to twice as long (2d: less); in memory a job holds both
+# splits as float32 (2.4 GB for 3d). Smaller scales fit
 # the same requests with room to spare. At your site, set the partition and account below.
 executor: slurm
 jobs: 100                  # SLURM jobs queued at once
@@ -22,7 +23,7 @@ set-resources:
   dataset:                 # 1e6 trajectories in about 10 s, written chunk by chunk
     runtime: 15
     mem_mb: 2000
-  train:                   # about 85 min on one core (3d): twice that, for slower nodes
+  train:                   # 40 to 80 min on one core (3d): room for slower nodes
     runtime: 180
     mem_mb: 8000
     gpu: 0                 # 1: one GPU per training job (the job then picks CUDA by itself);

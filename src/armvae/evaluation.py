@@ -1,4 +1,4 @@
-"""Evaluate one trained run on its variant's test split (docs/method.md §6); gather all runs.
+"""Evaluate one trained run, or any Coder, on its variant's test split (docs/method.md §6).
 
 The latent code of a trajectory is the encoder's mean ``mu`` and reconstructions decode ``mu``,
 unless ``evaluation.code`` or ``evaluation.reconstruct_from`` asks for a posterior sample ``z``.

@@ -320,7 +320,7 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
-    bar.set_label("|Pearson r|", fontsize=7)
+    bar.set_label("|r| (evaluation.correlation)", fontsize=7)
     bar.ax.tick_params(labelsize=6)
     if any(active is not None for _, active in panels.values()):
         fig.supxlabel("grey latents are inactive: Var(mu) at most evaluation.active_threshold",

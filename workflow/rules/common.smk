@@ -197,7 +197,7 @@ def metrics_files():
     return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCE_ENCODERS]
 
 
-METRICS_TABLE = f"{RESULTS}/metrics.csv"  # one row per run, scalar metrics
+METRICS_TABLE = f"{RESULTS}/metrics.csv"  # scalar metrics: a row per run, snapshot and reference
 METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
 
 
