@@ -10,7 +10,7 @@ dataset:
   n_trajectories: 1000000
 training:
   epochs: 100
-  compile: true              # ~30 s of compiling per job, then ~25 % faster steps (README, Benchmarks)
+  compile: true              # ~30 s of compiling per job, then steps ~7 % (fp32) to ~25 % (bf16) faster
   snapshots: {epochs: [1, 3, 10, 30], models: selected}
 evaluation:
   metric_samples: 10000

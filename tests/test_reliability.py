@@ -389,7 +389,7 @@ def test_killed_job_resumes_and_ends_with_the_same_weights(
 def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path, make_run):
     (tmp_path / "b").mkdir()
     other = make_run(beta=9.0)
-    identity = resume_identity(other, load(data_dir))
+    identity = resume_identity(other, load(data_dir), torch.device("cpu"), "fp32")
     torch.save({"identity": identity, "epoch": 1}, tmp_path / "b" / "resume.pt")
     summary = run_in_process(data_dir, tmp_path / "b", make_run(epochs=1))
     assert summary["epochs_completed"] == 1
@@ -431,6 +431,26 @@ def test_a_checkpoint_is_resumed_only_on_its_own_dataset(
     train(run, data, fresh, config_name="test", progress=False)
     assert_same_weights(files.model, fresh.model)
     assert load_trained(files.model).dataset["seed"] == then_on
+
+
+def test_a_checkpoint_is_resumed_only_in_the_precision_it_trained_in(
+    two_datasets, make_run, tmp_path, monkeypatch, capsys
+):
+    """``precision: auto`` interrupted where it resolved to fp32, trained again where bf16 is fast
+    (a SLURM job re-run on another node): it starts again in bf16, the same weights as a fresh
+    bf16 run, rather than mix the two."""
+    run, data = make_run(epochs=2, precision="auto"), two_datasets[0]
+    files = RunFiles.in_folder(tmp_path / "run")
+    monkeypatch.setattr(training, "fast_bf16", lambda device: False)
+    interrupted_after_first_epoch(run, data, files, monkeypatch)
+    monkeypatch.setattr(training, "fast_bf16", lambda device: True)
+    summary = train(run, data, files, config_name="test", progress=False)
+    out = capsys.readouterr().out
+    assert "another precision (fp32 on cpu, not bf16 on cpu)" in out and "resuming" not in out
+    assert summary["precision"] == "bf16" and load_trained(files.model).precision == "bf16"
+    fresh = RunFiles.in_folder(tmp_path / "fresh")
+    train(run, data, fresh, config_name="test", progress=False)
+    assert_same_weights(files.model, fresh.model)
 
 
 HOLD_THE_LOCK = """

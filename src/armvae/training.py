@@ -45,9 +45,10 @@ def pick_device() -> torch.device:
 
 def fast_bf16(device: torch.device) -> bool:
     """Whether ``device`` computes bf16 matrix products fast: a CPU with AMX or AVX512-BF16
-    (elsewhere oneDNN only emulates bf16, slower than fp32), or a CUDA device with bf16."""
+    (elsewhere oneDNN only emulates bf16, slower than fp32), or a CUDA device that computes bf16
+    natively (compute capability 8 or more; older GPUs emulate it)."""
     if device.type == "cuda":
-        return torch.cuda.is_bf16_supported()
+        return torch.cuda.is_bf16_supported(including_emulation=False)
     return torch.cpu._is_amx_tile_supported() or torch.cpu._is_avx512_bf16_supported()
 
 
@@ -158,10 +159,17 @@ def evaluate_loss(model, x: torch.Tensor, loss: Objective, precision: str = "fp3
     return sums / len(x)
 
 
-def resume_identity(run: Run, data: Dataset) -> dict:
+def resume_identity(run: Run, data: Dataset, device: torch.device, precision: str) -> dict:
     """What a resume checkpoint must match to be continued: the run, the dataset it trains on
-    (everything that determines the dataset's bytes) and the optimizer whose state it holds."""
-    return {"run": run.params(), "dataset": asdict(data.spec), "optimizer": FusedAdam.__name__}
+    (everything that determines the dataset's bytes), the optimizer whose state it holds, and
+    the precision and device it trained in (``precision: auto`` resolves per machine: a run
+    started where bf16 is fast and resumed where it is not starts again rather than mix)."""
+    return {
+        "run": run.params(),
+        "dataset": asdict(data.spec),
+        "optimizer": FusedAdam.__name__,
+        "precision": f"{precision} on {device.type}",
+    }
 
 
 def load_resume(path: Path, identity: dict) -> dict | None:
@@ -311,7 +319,7 @@ def _train(
     step = make_step(model, optimizer, loss, compile=run.compile, precision=precision)
     history, first_epoch, seconds, snapshots = [], 1, 0.0, {}
 
-    identity = resume_identity(run, data)
+    identity = resume_identity(run, data, device, precision)
     state = load_resume(files.resume, identity)
     if state is not None:
         history, first_epoch, seconds, snapshots = restore(state, model, optimizer, order_rng)
