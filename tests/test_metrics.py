@@ -127,9 +127,17 @@ def test_mig_high_for_identity_and_near_zero_for_noise(planted):
     assert metrics.mig(planted.factors, planted.noise) < 0.05
 
 
+def test_fewer_latents_than_factors_average_over_every_factor(planted):
+    """Five latents that are five of the fifteen factors: a third of the factors recovered."""
+    corr = metrics.abs_correlation(planted.factors, planted.factors[:, :5])
+    assert metrics.mean_corr(corr) == pytest.approx(5 / K)
+    assert metrics.mean_corr_max(corr) >= metrics.mean_corr(corr)
+
+
 def test_sap_high_for_identity_and_near_zero_for_noise(planted):
-    assert metrics.sap(planted.factors, planted.identity) > 0.99
-    assert metrics.sap(planted.factors, planted.noise) < 0.01
+    assert metrics.sap(metrics.abs_correlation(planted.factors, planted.identity)) > 0.99
+    assert metrics.sap(metrics.abs_correlation(planted.factors, planted.noise)) < 0.01
+    assert metrics.sap(np.eye(K)[:, ::-1]) == 1.0  # each factor has one latent, exactly
 
 
 def test_dci_disentanglement_high_for_identity_low_for_noise(planted):
@@ -142,6 +150,14 @@ def test_dci_disentanglement_high_for_identity_low_for_noise(planted):
     assert good["dci_disentanglement"] > 0.9 and good["dci_completeness"] > 0.9
     assert good["dci_informativeness"] > 0.95
     assert bad["dci_disentanglement"] < 0.2 and bad["dci_informativeness"] < 0.05
+
+
+def test_dci_of_constant_codes_scores_nothing(planted):
+    """Codes that inform no regressor: no importance anywhere, so neither disentangled nor
+    complete (not a perfect 1, nor NaN)."""
+    f, codes = planted.factors, np.zeros((N, K))
+    scores = metrics.dci(f[: N // 2], codes[: N // 2], f[N // 2 :], codes[N // 2 :], trees=2)
+    assert scores["dci_disentanglement"] == scores["dci_completeness"] == 0.0
 
 
 def test_kl_latent_is_zero_for_standard_normal_posteriors():

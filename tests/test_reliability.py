@@ -37,6 +37,7 @@ from armvae import dataset, results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
 from armvae.dataset import Dataset, DatasetSpec, generate, load
 from armvae.evaluation import evaluate
+from armvae.files import write_json
 from armvae.layout import RunFiles, output_stem
 from armvae.study import expand_runs
 from armvae.table import aggregate
@@ -532,6 +533,13 @@ def test_a_damaged_metrics_file_is_named_when_gathering(tmp_path):
     (tmp_path / "metrics.json").write_text("[{")
     with pytest.raises(ValueError, match="metrics.json is not valid JSON"):
         results.load_runs(tmp_path / "metrics.json")
+
+
+def test_a_value_json_cannot_hold_is_refused_naming_the_file(tmp_path):
+    target = tmp_path / "metrics.json"
+    with pytest.raises(ValueError, match=f"{target}: Out of range float values"):
+        write_json([{"mean_corr": float("nan")}], target)
+    assert list(tmp_path.iterdir()) == []  # nothing written, not even the temporary file
 
 
 def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):

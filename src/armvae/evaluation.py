@@ -188,7 +188,7 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
         "active_units": int(active.sum()),
         "mean_corr_max": metrics.mean_corr_max(corr),
         "mig": metrics.mig(factors[pick], codes[pick], settings["mig_bins"]),
-        "sap": metrics.sap(factors, codes),
+        "sap": metrics.sap(corr),
         **metrics.dci(
             np.asarray(data.train_factors, dtype=np.float64)[train_pick],
             train_codes,

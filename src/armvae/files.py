@@ -50,5 +50,10 @@ def read_json(path):
 
 
 def write_json(obj, path) -> None:
+    """``obj`` as JSON; a NaN or infinity, which JSON cannot hold, is refused naming the file."""
+    try:
+        text = json.dumps(obj, indent=2, allow_nan=False)
+    except ValueError as err:
+        raise ValueError(f"{path}: {err} (a metric that is not finite belongs as null)") from err
     with replacing(path) as tmp:
-        tmp.write_text(json.dumps(obj, indent=2) + "\n")
+        tmp.write_text(text + "\n")

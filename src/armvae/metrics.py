@@ -47,13 +47,14 @@ def abs_correlation(factors: np.ndarray, codes: np.ndarray, method: str = "pears
 
 def mean_corr(corr: np.ndarray, matching: str = "assignment") -> float:
     """Mean matched |correlation| under the optimal one-to-one factor-latent assignment (MCC), or
-    with ``matching="best"`` each factor's best latent, a latent serving several factors."""
+    with ``matching="best"`` each factor's best latent, a latent serving several factors. The
+    mean is over factors: with fewer latents than factors the unmatched factors count 0."""
     if matching == "best":
         return mean_corr_max(corr)
     if matching != "assignment":
         raise ValueError(f"unknown matching {matching!r}: expected 'assignment' or 'best'")
     rows, cols = linear_sum_assignment(corr, maximize=True)
-    return float(corr[rows, cols].mean())
+    return float(corr[rows, cols].sum() / corr.shape[0])
 
 
 def matched_order(corr: np.ndarray) -> np.ndarray:
@@ -116,18 +117,21 @@ def mig(factors: np.ndarray, codes: np.ndarray, bins: int = 20) -> float:
     return float(np.mean((top[:, 0] - top[:, 1]) / entropy))
 
 
-def sap(factors: np.ndarray, codes: np.ndarray) -> float:
-    """Separated attribute predictability, continuous form: per factor, the gap between the two
-    largest squared correlations with a latent; averaged over factors."""
-    top = np.sort(abs_correlation(factors, codes) ** 2, axis=1)[:, ::-1]
+def sap(corr: np.ndarray) -> float:
+    """Separated attribute predictability, continuous form, of a factors x latents |correlation|
+    matrix: per factor, the gap between the two largest squared correlations with a latent;
+    averaged over factors."""
+    top = np.sort(np.asarray(corr) ** 2, axis=1)[:, ::-1]
     return float(np.mean(top[:, 0] - top[:, 1]))
 
 
 def _entropy_weights(p: np.ndarray, axis: int) -> np.ndarray:
-    """1 - entropy (base = number of outcomes) of ``p`` normalised along ``axis``."""
-    p = p / np.clip(p.sum(axis=axis, keepdims=True), 1e-12, None)
-    logs = np.log(np.where(p > 0, p, 1.0)) / np.log(p.shape[axis])
-    return 1.0 + (p * logs).sum(axis=axis)
+    """1 - entropy (base = number of outcomes) of ``p`` normalised along ``axis``; 0 where ``p``
+    is all zero there (a latent or factor with no importance is not disentangled)."""
+    total = p.sum(axis=axis, keepdims=True)
+    q = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
+    logs = np.log(np.where(q > 0, q, 1.0)) / np.log(p.shape[axis])
+    return np.where(total.squeeze(axis) > 0, 1.0 + (q * logs).sum(axis=axis), 0.0)
 
 
 def dci(
@@ -147,7 +151,8 @@ def dci(
         model.fit(train_codes, train_factors[:, k])
         importance[:, k] = model.feature_importances_
         r2.append(r2_score(test_factors[:, k], model.predict(test_codes)))
-    weights = importance.sum(axis=1) / importance.sum()
+    total = importance.sum()  # 0 where no code informs any regressor (constant codes)
+    weights = importance.sum(axis=1) / total if total > 0 else np.zeros(len(importance))
     return {
         "dci_disentanglement": float((_entropy_weights(importance, axis=1) * weights).sum()),
         "dci_completeness": float(_entropy_weights(importance, axis=0).mean()),

@@ -47,7 +47,7 @@ properties:
         minItems: 1
         items: {type: integer, minimum: 1}
         description: Encoder hidden layer sizes; the decoder mirrors them.
-      latent_dim: {type: integer, minimum: 1}
+      latent_dim: {type: integer, minimum: 2}  # MIG and SAP compare a factor's two best latents
   training:
     type: object
     additionalProperties: false
