@@ -325,6 +325,29 @@ def test_interrupted_generation_leaves_nothing_behind(two_datasets, tmp_path, mo
     assert list((tmp_path / "data").iterdir()) == []
 
 
+def test_a_dataset_regenerated_in_place_and_interrupted_does_not_look_finished(
+    two_datasets, tmp_path, monkeypatch
+):
+    """Killed between the renames at the end (new arrays in place, meta.json not yet): the
+    folder must not pass for the old dataset with the new arrays."""
+    folder = tmp_path / "data"
+    generate(folder, two_datasets[0].spec, config_name="test")
+    real = os.replace
+
+    def killed_before_meta(src, dst):
+        if Path(dst).name == "meta.json":
+            raise KeyboardInterrupt
+        real(src, dst)
+
+    monkeypatch.setattr(os, "replace", killed_before_meta)
+    with pytest.raises(KeyboardInterrupt):
+        generate(folder, two_datasets[1].spec, config_name="test")
+    monkeypatch.undo()
+    with pytest.raises(FileNotFoundError, match="meta.json"):
+        load(folder)
+    assert not list(folder.glob(".*.tmp"))
+
+
 # --- training: killed, a stale checkpoint, another dataset, a second process, a full disk, NaN ---
 
 
@@ -604,7 +627,8 @@ def test_table1_is_written_whatever_completed(tmp_path, case):
     table = results.write_table1(results.runs_frame(rows), "3d", tmp_path / "table1_3d")
     assert list(table["model"][:2]) == ["AE", "VAE"] and len(table) == 2 + 3 * 3
     assert (table["note"] == "no completed run").sum() == empty
-    assert "no completed run" in (tmp_path / "table1_3d.csv").read_text()
+    for ext in ("csv", "md", "tex", "html"):  # every format says so, not only the numbers' file
+        assert (tmp_path / f"table1_3d.{ext}").read_text().count("no completed run") == empty, ext
     assert "–" in (tmp_path / "table1_3d.md").read_text()
     assert "\\bottomrule" in (tmp_path / "table1_3d.tex").read_text()
 

@@ -213,10 +213,12 @@ def generate(
     """Write a whole dataset into ``directory`` atomically; return its metadata.
 
     Every file is first written under a temporary name and renamed only when all are complete,
-    ``meta.json`` last, so an interrupted run never leaves a dataset that looks finished.
+    ``meta.json`` last (an older dataset's is removed first), so an interrupted run never leaves a
+    dataset that looks finished.
     """
     directory = Path(directory)
     check_resources(directory, spec, chunk_size, workers)
+    (directory / "meta.json").unlink(missing_ok=True)  # an older dataset's: not complete now
     with contextlib.ExitStack() as stack:
         # entered meta.json first, so that it is renamed last: a folder with meta.json is complete
         tmp = {

@@ -172,12 +172,14 @@ def number(x, latex: bool) -> str:
 
 
 def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
-    """Table 1 as strings: mean ± std over seeds, the best value of each criterion in bold."""
+    """Table 1 as strings: mean ± std over seeds, the best value of each criterion in bold, a
+    row's note ("no completed run") beside its model."""
     highlight = best_cells(t1)
+    notes = [f" ({n})" if isinstance(n, str) else "" for n in t1["note"]]
     out = pd.DataFrame(
         {
             "Selection": t1["selection"],
-            "Model": t1["model"],
+            "Model": [f"{m}{n}" for m, n in zip(t1["model"], notes, strict=True)],
             "beta": [number(b, latex) for b in t1["beta"]],
             "gamma": [number(g, latex) for g in t1["gamma"]],
         }
@@ -228,8 +230,8 @@ def to_latex(t1: pd.DataFrame, caption: str) -> str:
 
 
 def write_table1(runs: pd.DataFrame, variant: str, stem: Path) -> pd.DataFrame:
-    """Table 1 of one variant as ``stem``.csv, .md and .tex (each written whole, the config's
-    name in each); returns it."""
+    """Table 1 of one variant as ``stem``.csv, .md, .tex and .html (each written whole, the
+    config's name in each); returns it."""
     table = table1(runs, variant)
     config_name = runs["config"].iloc[0]
     table.insert(0, "config", config_name)

@@ -412,7 +412,8 @@ def write_history(history: list, path: Path) -> None:
 
 
 def write_outputs(files: RunFiles, checkpoint: dict, history: list, summary: dict) -> None:
-    """Write the model, history and summary, each under a temporary name until all are done."""
+    """Write the history and summary, then the model, each under a temporary name until it is
+    complete: ``model.pt``, renamed last, says that the run's outputs are all there."""
     with replacing(files.model) as model_tmp:
         save_checkpoint(checkpoint, model_tmp)
         write_history(history, files.history)
