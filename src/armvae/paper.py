@@ -190,8 +190,8 @@ def formatted_claims(table: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
 
 
 def write_paper_tables(runs: pd.DataFrame, variant: str, comparison_stem, claims_stem) -> None:
-    """The comparison with the paper and the claims table of one variant, each as .csv, .md and
-    .tex, the config's name in each."""
+    """The comparison with the paper and the claims table of one variant, each as .csv, .md,
+    .tex and .html, the config's name in each."""
     config_name = runs["config"].iloc[0]
     where = f"{variant} variant, config {config_name}"
     for stem, table, text, caption in (

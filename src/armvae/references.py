@@ -17,7 +17,7 @@ from sklearn.decomposition import PCA, FastICA
 from sklearn.linear_model import LinearRegression
 
 from .dataset import Dataset, Normalisation
-from .evaluation import score
+from .evaluation import score, subsample
 from .study import BASELINE
 from .table import REFERENCE_FAMILY
 from .training import flat_normalised
@@ -67,7 +67,7 @@ def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int,
         raise ValueError(f"unknown reference encoder {name!r}: expected one of {list(METHODS)}")
     method, read = METHODS[name]
     rng = np.random.default_rng(seed)
-    rows = np.sort(rng.choice(len(data.train), min(len(data.train), fit_samples), replace=False))
+    rows = subsample(len(data.train), fit_samples, rng)
     normalised = data.normalisation(normalisation)
     x = flat_normalised(data, "train", normalised, torch.device("cpu"), rows).numpy()
     columns = read_columns(data.meta["channels"], data.meta["timesteps"], read)

@@ -1,7 +1,7 @@
 """Rule `aggregate`: every run's metrics in one JSON list, and its scalars in one CSV table."""
 
 from armvae.files import replacing, write_json
-from armvae.table import aggregate, scalar_table
+from armvae.table import REFERENCE_FAMILY, aggregate, scalar_table
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):
@@ -10,7 +10,10 @@ with logged(snakemake.log[0]):
     with replacing(snakemake.output.table) as tmp:
         table.to_csv(tmp, index=False)
     write_json(results, snakemake.output.runs)
+    final = table[table["final"]]
+    runs = final[final["families"] != REFERENCE_FAMILY]
     print(
-        f"{len(table)} runs ({(table['status'] == 'completed').sum()} completed) -> "
-        f"{snakemake.output.table}, {snakemake.output.runs}"
+        f"{len(runs)} runs ({(runs['status'] == 'completed').sum()} completed), "
+        f"{len(final) - len(runs)} reference encoders, {len(table) - len(final)} snapshots: "
+        f"{len(table)} rows -> {snakemake.output.table}, {snakemake.output.runs}"
     )

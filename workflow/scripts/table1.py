@@ -1,4 +1,4 @@
-"""Rule `results_table`: Table 1 of one variant as CSV, Markdown and LaTeX."""
+"""Rule `results_table`: Table 1 of one variant as CSV, Markdown, LaTeX and HTML."""
 
 from pathlib import Path
 
