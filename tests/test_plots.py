@@ -60,7 +60,7 @@ def test_a_figure_is_drawn_in_the_style_and_the_settings_are_restored(tmp_path):
     plots.save_figure(fig, tmp_path / "curves")
     assert {k for k, v in mpl.rcParams.items() if before[k] != v} == set()
     ax = fig.axes[0]
-    assert ax.xaxis.label.get_fontsize() == plots.STYLE["axes.labelsize"]  # seaborn's "paper"
+    assert ax.get_facecolor() == mpl.colors.to_rgba(plots.STYLE["axes.facecolor"])
     assert any(line.get_visible() for line in ax.get_xgridlines())  # "whitegrid"
     assert fig.get_suptitle() == "3d"
     assert (tmp_path / "curves.png").stat().st_size > 0 and (tmp_path / "curves.pdf").is_file()
@@ -83,7 +83,12 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     np.testing.assert_array_equal(drawn, np.eye(3))  # the matched pairs on the diagonal
     ticks = {t.get_text(): t.get_color() for t in ax.get_xticklabels()}
     assert [t.get_text() for t in ax.get_xticklabels()] == ["z2", "z3", "z1"]
-    assert ticks["z2"] == "0.7" and ticks["z1"] == ticks["z3"] == "black"
+    assert ticks["z2"] == "0.6" and ticks["z1"] == ticks["z3"] == "black"
+    faded = [p for p in ax.patches if p.get_facecolor()[:3] == (1, 1, 1)]
+    assert [(p.get_x(), p.get_width(), p.get_height()) for p in faded] == [(-0.5, 1, 3)]
+    assert "inactive" in fig.get_supxlabel()
+    every_active = plots.correlation_matrices({"model": (matrix, [0, 1, 2])}, ["f1", "f2", "f3"])
+    assert every_active.get_supxlabel() == ""  # no note where nothing is faded
 
 
 def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale_per_variant():

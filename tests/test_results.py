@@ -123,6 +123,16 @@ def test_a_family_with_no_completed_run_is_listed_not_dropped(runs):
     assert "–" in results.to_markdown(t1)
 
 
+def test_a_tied_best_value_is_bold_in_its_own_criterions_row(runs):
+    """beta-Decorr VAE (9, 9) is the best by mean correlation and by latent KL: the bold KL
+    belongs to the "best latent KL" row, not to the first row that shows the same value."""
+    t1 = results.table1(runs, "3d")
+    cells = results.best_cells(t1)
+    assert (t1["kl_latent"] == 1.0).sum() == 2
+    assert t1.loc[cells["kl_latent"], "selection"] == results.SELECTIONS["kl_latent"]
+    assert t1.loc[cells["mean_corr"], "selection"] == results.SELECTIONS["mean_corr"]
+
+
 def test_markdown_and_latex_mark_the_best_of_each_criterion(runs):
     t1 = results.table1(runs, "3d")
     md = results.to_markdown(t1)

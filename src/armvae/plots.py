@@ -14,6 +14,7 @@ import pandas as pd
 import seaborn as sns
 from cycler import cycler
 from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
 from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
 
 from .dataset import spatial_channels
@@ -28,6 +29,8 @@ STYLE = {
     **sns.axes_style("whitegrid"),
     **sns.plotting_context("paper"),
     "axes.prop_cycle": cycler(color=sns.color_palette("deep")),
+    "pdf.fonttype": 42,  # TrueType in the PDFs: publishers refuse matplotlib's Type 3 fonts
+    "ps.fonttype": 42,
 }
 
 
@@ -223,11 +226,12 @@ def draw_links(ax, points, names, offsets) -> None:
 
 
 @styled
-def arm_pose(q, link_lengths, channels):
+def arm_pose(q, link_lengths, channels, title: str = ""):
     """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3) as the variant with ``channels``
     observes its end effector (from above, x and y, for 2d; in 3D for 3d), and in the arm's
     vertical plane, where q2 (tilt of link 1) and q3 (elbow, relative to link 1) are drawn; q1
-    (pan about z) is drawn from above."""
+    (pan about z) is drawn from above. ``title`` (which variant and config) goes under the
+    pose's."""
     q1, q2, q3 = q
     l1, l2 = link_lengths
     reach = l1 + l2
@@ -277,10 +281,8 @@ def arm_pose(q, link_lengths, channels):
     ax.set(xlim=(-0.2 * reach, 1.05 * reach), ylim=(-0.45 * reach, 0.8 * reach), aspect="equal",
            xlabel="distance from the z axis [m]", ylabel="z [m]")  # fmt: skip
     ax.set_title("the arm's vertical plane: tilt q2, elbow q3", fontsize=8)
-    fig.suptitle(
-        f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad, l1 = {l1} m, l2 = {l2} m",
-        fontsize=9,
-    )
+    pose = f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad, l1 = {l1} m, l2 = {l2} m"
+    fig.suptitle(f"{pose}\n{title}" if title else pose, fontsize=9)
     return fig
 
 
@@ -289,7 +291,9 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
     """Figure 3: |correlation| matrices (factors x latents), one panel per model, one colour
     scale. ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model
     uses (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
-    pairs ``mean_corr`` averages lie on the diagonal; inactive latents' labels are grey."""
+    pairs ``mean_corr`` averages lie on the diagonal; inactive latents' columns are faded and
+    their labels grey: Pearson's r, blind to scale, may be high for a latent the model does not
+    use."""
     if not panels:
         return message([title, "no completed run: no correlation matrix to draw"])
     columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
@@ -315,16 +319,19 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
         if i % columns == 0:
             ax.set_ylabel("factor (joint j, coefficient k)", fontsize=7)
         if active is not None:
-            for tick, j in zip(ax.get_xticklabels(), order, strict=True):
-                tick.set_color("black" if j in set(active) else "0.7")
+            for column, (tick, j) in enumerate(zip(ax.get_xticklabels(), order, strict=True)):
+                tick.set_color("black" if j in set(active) else "0.6")
+                if j not in set(active):
+                    ax.add_patch(Rectangle((column - 0.5, -0.5), 1, len(matrix), color="white",
+                                           alpha=0.7, linewidth=0))  # fmt: skip
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
     bar.set_label("|r| (evaluation.correlation)", fontsize=7)
     bar.ax.tick_params(labelsize=6)
-    if any(active is not None for _, active in panels.values()):
-        fig.supxlabel("grey latents are inactive: Var(mu) at most evaluation.active_threshold",
-                      fontsize=6)  # fmt: skip
+    if any(active is not None and len(active) < len(m[0]) for m, active in panels.values()):
+        fig.supxlabel("faded columns, grey labels: inactive latents (Var(mu) at most "
+                      "evaluation.active_threshold)", fontsize=6)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -391,7 +398,8 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
                 order = [f"{v:g}" for v in sorted(data[hue].unique())]
                 data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
                 colour = {"hue": hue + " ", "hue_order": order, "palette": HUE_PALETTES[hue]}
-            sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, **colour)
+            # above the baselines' lines, which would hide the points on them
+            sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, zorder=3, **colour)
             for name, row in baselines.items():
                 tint, dash = REFERENCE_STYLES[name]
                 if y != "decorrelation" and pd.notna(row.get(y)):  # the AE's codes are free
@@ -474,8 +482,17 @@ def traversals(blocks: dict, values):
     return fig
 
 
-TERM_LABELS = {"total": "total loss", "recon": "recon. (sum of sq. errors)",
-               "kl": "KL to the prior (nats)", "decov": "DeCov"}  # fmt: skip
+# per trajectory, as the loss is (docs/method.md §4): sums over its T x D normalised values
+TERM_LABELS = {"total": "total loss per trajectory", "recon": "recon. (sum of sq. errors)",
+               "kl": "KL to the prior (nats)", "decov": "DeCov of the batch's codes"}  # fmt: skip
+
+
+class PlainLogFormatter(LogFormatter):
+    """LogFormatter's choice of which ticks to label, each written plainly (0.6, 20, 300)
+    rather than as 6e-01 or a power of ten, so that one axis reads in one notation."""
+
+    def _num_to_string(self, x, vmin, vmax):
+        return f"{x:g}"
 
 
 def loss_axis(ax, values) -> None:
@@ -486,7 +503,10 @@ def loss_axis(ax, values) -> None:
     positive = values[values > 0]
     if positive.size and positive.size == values.size:
         ax.set_yscale("log")
-        ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 1)))
+        ax.yaxis.set_major_formatter(PlainLogFormatter())
+        ax.yaxis.set_minor_formatter(
+            PlainLogFormatter(labelOnlyBase=False, minor_thresholds=(2, 1))
+        )
     elif positive.size:
         ax.set_yscale("symlog", linthresh=positive.min())
 
@@ -508,6 +528,8 @@ def training_curves(histories: dict, title: str = ""):
         columns = [h[f"{s}_{term}"] for h in histories.values() for s in ("train", "test")]
         loss_axis(ax, np.concatenate(columns) if columns else [])
         ax.set(xlabel="epoch", ylabel=TERM_LABELS[term])
+        ax.xaxis.label.set_size(7)
+        ax.yaxis.label.set_size(7)
         ax.tick_params(labelsize=6, which="both")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     handles = axes[0].get_legend_handles_labels()[0]

@@ -139,13 +139,18 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
 
 def best_cells(t1: pd.DataFrame) -> dict[str, int]:
     """Row index of the best value of each criterion column among the study's models (the cells
-    to highlight; the reference encoders are a yardstick, not contenders)."""
+    to highlight; the reference encoders are a yardstick, not contenders). Where rows tie (one
+    configuration selected under several criteria) the row of that criterion's own selection is
+    bold, else the first."""
     models = t1[t1["selection"] != REFERENCE_SELECTION]
-    return {
-        m: (models[m].idxmax() if CRITERIA[m] == "max" else models[m].idxmin())
-        for m in TABLE_METRICS
-        if models[m].notna().any()
-    }
+    cells = {}
+    for m in TABLE_METRICS:
+        if models[m].notna().any():
+            best = models[m].max() if CRITERIA[m] == "max" else models[m].min()
+            tied = models[models[m] == best]
+            own = tied[tied["selection"] == SELECTIONS[m]]
+            cells[m] = (own if len(own) else tied).index[0]
+    return cells
 
 
 def tex(text: str) -> str:

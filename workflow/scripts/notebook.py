@@ -5,18 +5,23 @@ parameters (so that the report lists them by name), the kernel in the executed n
 import logging
 from pathlib import Path
 
+import nbformat
 import papermill
 
+from armvae.files import replacing
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")  # cell by cell
     executed = Path(snakemake.output.notebook)
-    papermill.execute_notebook(
+    notebook = papermill.execute_notebook(  # kept in memory: papermill would save as it goes
         snakemake.input.notebook,
-        executed,
+        None,
         parameters=dict(snakemake.params.items()),
         kernel_name="python3",
         progress_bar=False,
         cwd=executed.parent,
     )
+    notebook.metadata.papermill.output_path = str(executed)
+    with replacing(executed) as tmp:  # written whole, under its name only when complete
+        nbformat.write(notebook, tmp)
