@@ -133,7 +133,8 @@ def common_limits(paths) -> tuple[float, float]:
 
 def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_y: bool) -> None:
     """Equal axes ``limits`` in metres, three ticks each; tick labels and axis names where asked
-    (a 3D panel labels all of its axes or none)."""
+    (a 3D panel labels all of its axes or none; z by its name alone, its ticks' labels being those
+    of x and y, which would reach into the next panel)."""
     for name in "xyz"[:dims]:
         getattr(ax, f"set_{name}lim")(limits)
         getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
@@ -141,11 +142,11 @@ def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_
     if dims == 3:
         ax.set_box_aspect((1, 1, 1))
         if label_x and label_y:
-            ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
-            ax.set_zorder(1)  # its z labels reach into the next panel: drawn over it
+            ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", zticklabels=[])
             for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
                 axis.label.set_size(6)
                 axis.labelpad = -6
+            ax.zaxis.labelpad = -14  # beside the axis, where no tick label stands
         else:
             ax.set(xticklabels=[], yticklabels=[], zticklabels=[])
         return
@@ -511,6 +512,9 @@ def loss_axis(ax, values) -> None:
         ax.set_yscale("symlog", linthresh=positive.min())
 
 
+CURVE_LEGEND = "family (beta, gamma)"  # what the workflow's labels of selected models say
+
+
 @styled
 def training_curves(histories: dict, title: str = ""):
     """Loss terms per epoch of several runs: train solid, test dashed; one panel per term, the
@@ -536,7 +540,7 @@ def training_curves(histories: dict, title: str = ""):
     handles += [Line2D([], [], color="0.3", label="train (solid)"),
                 Line2D([], [], color="0.3", linestyle="--", label="test (dashed)")]  # fmt: skip
     fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4),
-               fontsize=6, frameon=False)  # fmt: skip
+               fontsize=6, title=CURVE_LEGEND, title_fontsize=6, frameon=False)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -571,7 +575,8 @@ def metric_curves(curves: dict, title: str = ""):
         ax.yaxis.label.set_size(7)
     axes[-1].yaxis.set_major_locator(MaxNLocator(integer=True))
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
-               ncols=min(len(curves), 3), fontsize=6, frameon=False)  # fmt: skip
+               ncols=min(len(curves), 3), fontsize=6, title=CURVE_LEGEND, title_fontsize=6,
+               frameon=False)  # fmt: skip
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
