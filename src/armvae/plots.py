@@ -319,12 +319,12 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
         ax.tick_params(axis="x", labelrotation=90)
         if i % columns == 0:
             ax.set_ylabel("factor (joint j, coefficient k)", fontsize=7)
-        if active is not None:
-            for column, (tick, j) in enumerate(zip(ax.get_xticklabels(), order, strict=True)):
-                tick.set_color("black" if j in set(active) else "0.6")
-                if j not in set(active):
-                    ax.add_patch(Rectangle((column - 0.5, -0.5), 1, len(matrix), color="white",
-                                           alpha=0.7, linewidth=0))  # fmt: skip
+        inactive = set() if active is None else set(range(len(order))) - set(active)
+        for column, (tick, j) in enumerate(zip(ax.get_xticklabels(), order, strict=True)):
+            tick.set_color("0.6" if j in inactive else "black")
+            if j in inactive:
+                ax.add_patch(Rectangle((column - 0.5, -0.5), 1, len(matrix), color="white",
+                                       alpha=0.7, linewidth=0))  # fmt: skip
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
