@@ -435,6 +435,18 @@ TRAVERSAL_COLOURS = "coolwarm"  # figure 5: the traversed latent's value, negati
 ORIGIN = "0.15"  # figure 5: the path of the code z = 0, dashed
 
 
+def value_colours(values: np.ndarray):
+    """One colour per traversed value, as a discrete colour map and the norm that picks them:
+    ``TRAVERSAL_COLOURS`` without its pale middle, so that no path fades into the page (a value
+    of exactly 0, whose path is the dashed one of z = 0, keeps the middle)."""
+    u = (values - values.min()) / (np.ptp(values) or 1.0) - 0.5
+    picked = mpl.colormaps[TRAVERSAL_COLOURS](0.5 + np.sign(u) * (0.15 + 0.7 * np.abs(u)))
+    middles = (values[1:] + values[:-1]) / 2
+    step = np.diff(values).min() if len(values) > 1 else 1.0
+    edges = np.concatenate([[values[0] - step / 2], middles, [values[-1] + step / 2]])
+    return mpl.colors.ListedColormap(picked), mpl.colors.BoundaryNorm(edges, len(values))
+
+
 @styled
 def traversals(blocks: dict, values):
     """Figure 5: a row per variant, a panel per latent with its decoded end-effector paths at
@@ -445,8 +457,7 @@ def traversals(blocks: dict, values):
     ``scores[latent]`` that latent's traversal score and ``origin`` (T, C) the path of z = 0.
     """
     values = np.asarray(values, dtype=float)
-    colours = mpl.colormaps[TRAVERSAL_COLOURS]
-    norm = mpl.colors.Normalize(values.min(), values.max())
+    colours, norm = value_colours(values)
     columns = max(len(paths) for paths, _, _ in blocks.values())
     # laid out by hand, in figure fractions: a layout engine measures the 3D axes for seconds
     row_height, legend = 2.5, 0.3
@@ -468,15 +479,18 @@ def traversals(blocks: dict, values):
             for value, path in zip(values, latent_paths, strict=True):
                 colour = colours(norm(value))
                 ax.plot(*path.T, color=colour, linewidth=0.9)
-                ax.plot(*path[:1].T, "o", color=colour, markersize=3)
-                ax.plot(*path[-1:].T, "s", color=colour, markersize=3)
+                for end, marker in ((path[:1], "o"), (path[-1:], "s")):  # edged: seen on a line
+                    ax.plot(*end.T, marker, color=colour, markersize=3.5, markeredgecolor="0.2",
+                            markeredgewidth=0.4, zorder=3)  # fmt: skip
             metre_axes(ax, limits, dims, label_x=True, label_y=i == 0 or dims == 3)
             ax.set_title(f"latent {latent + 1}: s = {scores[latent]:.3f}", fontsize=7, pad=2)
         bar_ax = fig.add_axes((0.91, bottom + 0.6 / height, 0.012, (row_height - 1.2) / height))
-        bar = fig.colorbar(mpl.cm.ScalarMappable(norm, colours), cax=bar_ax)
+        bar = fig.colorbar(mpl.cm.ScalarMappable(norm, colours), cax=bar_ax, ticks=values,
+                           format="{x:.1f}")  # fmt: skip
         bar.set_label("value v of the latent", fontsize=6)
         bar.ax.tick_params(labelsize=6)
-    handles = [Line2D([], [], color="0.4", marker=m, linestyle="", markersize=3, label=name)
+    handles = [Line2D([], [], color="0.6", marker=m, linestyle="", markersize=3.5,
+                      markeredgecolor="0.2", markeredgewidth=0.4, label=name)
                for m, name in (("o", "start"), ("s", "end"))]  # fmt: skip
     handles.append(Line2D([], [], color=ORIGIN, linestyle="--", linewidth=0.8, label="z = 0"))
     fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=6, frameon=False)
