@@ -360,6 +360,7 @@ AXIS_LABELS = {"recon_mae": "recon. MAE (normalised)", "kl_latent": "latent KL (
                "gamma": "gamma"}  # fmt: skip
 REFERENCE_STYLES = {"AE": ("0.2", ":"), "VAE": ("tab:red", "--")}  # figure 4's baselines
 HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
+BETA_MARKERS = "osD^vPX*"  # figure 4: beta's marker where a family varies gamma too
 
 
 @styled
@@ -399,6 +400,10 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
                 order = [f"{v:g}" for v in sorted(data[hue].unique())]
                 data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
                 colour = {"hue": hue + " ", "hue_order": order, "palette": HUE_PALETTES[hue]}
+            if len(varying) == 2:  # both vary: beta's marker tells the points of one gamma apart
+                betas = sorted(data["beta"].unique())
+                data = data.assign(beta_marker=data["beta"].map(betas.index))
+                colour |= {"style": "beta_marker", "markers": dict(enumerate(BETA_MARKERS))}
             # above the baselines' lines, which would hide the points on them
             sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, zorder=3, **colour)
             for name, row in baselines.items():
@@ -417,10 +422,11 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
             continue
         ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
         handles = []
-        for hue in reversed(varying):  # the colours of this family's rows
+        for hue in reversed(varying):  # the colours of this family's rows, beta's markers
             values = sorted(data[hue].unique())
             palette = sns.color_palette(HUE_PALETTES[hue], len(values))
-            handles += [Line2D([], [], linestyle="", marker="o", color=palette[i],
+            shapes = BETA_MARKERS if hue == "beta" and len(varying) == 2 else "o" * len(values)
+            handles += [Line2D([], [], linestyle="", marker=shapes[i], color=palette[i],
                                label=f"{hue} {v:g}") for i, v in enumerate(values)]  # fmt: skip
         handles += [Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1],
                            label=n) for n in baselines]  # fmt: skip
