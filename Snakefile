@@ -61,7 +61,7 @@ onsuccess:
     if all(os.path.exists(path) for path in final_outputs()):
         tables = ", ".join(table1(v, "md") for v in config["variants"])
         print(
-            f"\nThe study is complete. Table 1: {tables} (also .csv and .tex); figures in "
+            f"\nThe study is complete. Table 1: {tables} (also .csv, .tex and .html); figures in "
             f"{RESULTS}/figures/, executed notebooks in {RESULTS}/notebooks/. "
             f"Report: snakemake --report {RESULTS}/report.html"
         )
