@@ -82,6 +82,7 @@ def overlay(tmp_path, text: str) -> str:
         (lambda c: c["training"].update(compile="yes"), ["compile", "boolean"]),
         (lambda c: c["training"].update(seeds=[0, 0]), ["seeds", "non-unique"]),
         (lambda c: c["families"]["beta-VAE"].update(beta=[5, 5]), ["beta-VAE", "non-unique"]),
+        (lambda c: c["model"].update(latent_dim=1), ["latent_dim", "minimum"]),
     ],
     ids=[
         "wrong-type",
@@ -100,6 +101,7 @@ def overlay(tmp_path, text: str) -> str:
         "non-boolean-compile",
         "duplicate-seed",
         "duplicate-beta",
+        "one-latent",
     ],
 )
 def test_bad_values_fail_naming_the_key(config, mutate, names):

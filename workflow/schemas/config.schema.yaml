@@ -47,7 +47,10 @@ properties:
         minItems: 1
         items: {type: integer, minimum: 1}
         description: Encoder hidden layer sizes; the decoder mirrors them.
-      latent_dim: {type: integer, minimum: 2}  # MIG and SAP compare a factor's two best latents
+      latent_dim:
+        type: integer
+        minimum: 2
+        description: Latents of the code; at least 2, as MIG and SAP compare a factor's two best latents.
   training:
     type: object
     additionalProperties: false
