@@ -1,6 +1,6 @@
 # Reference scale of the published study (docs/method.md §8): N = 1,000,000 per variant, 100 epochs.
-# GPU or cluster work: about 40 minutes of a CPU core per training run in compiled bf16 (AMX), up
-# to twice that in fp32 (README, Scales).
+# GPU or cluster work: about 40 minutes of a CPU core per training run in compiled bf16 (AMX),
+# an estimated 2 to 4.5 times that in fp32 on a CPU without fast bf16 (README, Scales).
 #   snakemake --cores 2 --configfile configs/paper.yaml
 # Keys not named here keep their values from config.yaml (Snakemake merges the two); naming
 # `families` here would replace the whole grid (README, Scales).

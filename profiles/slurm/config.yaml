@@ -6,7 +6,7 @@
 # Sized for the paper scale (configs/paper.yaml: N = 1e6, 100 epochs) from this project's
 # benchmarks: a compiled bf16 training job does an epoch of 700,000 3d trajectories and its
 # test-split loss in about 24 s on one core with AMX, so 100 epochs take about 40 minutes; a node
-# without fast bf16 trains in fp32, up to twice as long (2d: less); in memory a job holds both
+# without fast bf16 trains in fp32, an estimated 2 to 4.5 times as long (README, Scales; 2d: less); in memory a job holds both
 # splits as float32 (2.4 GB for 3d). Smaller scales fit
 # the same requests with room to spare. At your site, set the partition and account below.
 executor: slurm
@@ -23,8 +23,8 @@ set-resources:
   dataset:                 # 1e6 trajectories in about 10 s, written chunk by chunk
     runtime: 15
     mem_mb: 2000
-  train:                   # 40 to 80 min on one core (3d): room for slower nodes
-    runtime: 180
+  train:                   # 40 min (AMX, bf16) to about 3 h (fp32, slow core) on one core (3d)
+    runtime: 300
     mem_mb: 8000
     gpu: 0                 # 1: one GPU per training job (the job then picks CUDA by itself);
     # gpu_model: a100      # add the GPU partition as slurm_partition if your site has one
