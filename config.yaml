@@ -5,6 +5,7 @@
 # Every key is documented in workflow/schemas/config.schema.yaml, which the Snakefile validates.
 name: default
 results: results
+archives: docs/results       # finished studies kept in the repository: `snakemake ... archive`
 variants: [2d, 3d]
 
 dataset:
@@ -55,7 +56,7 @@ evaluation:                  # docs/method.md §6, on each variant's test split
   code: mu                   # the code the metrics read: mu | z (a sample of the posterior)
   reconstruct_from: mu       # what the MAE decodes: mu | z
   correlation: pearson       # |r| of factors and latents: pearson | spearman (ranks)
-  matching: assignment       # mean_corr: assignment (one latent per factor) | best (per factor)
+  matching: assignment       # mean_corr: assignment (one latent per factor) | best (per factor) | probe (linear regression)
   dci_trees: 10              # extra-trees regressor per factor for DCI
   prior_samples: 1000        # z ~ N(0, I) decodings for the kinematic error of the prior
   traversal_values: 10       # latent traversals (figure 5): values in [-range, range]

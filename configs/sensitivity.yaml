@@ -31,4 +31,4 @@ sensitivity:
   code: [z]
   reconstruct_from: [z]
   correlation: [spearman]
-  matching: [best]
+  matching: [best, probe]

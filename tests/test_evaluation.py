@@ -36,6 +36,8 @@ def test_completed_run_gets_every_metric(trained_2d):
         "mean_corr",
         "mean_corr_active",
         "mean_corr_max",
+        "probe_corr",
+        "probe_corr_trees",
         "mig",
         "sap",
         "dci_disentanglement",
@@ -49,10 +51,27 @@ def test_completed_run_gets_every_metric(trained_2d):
     assert "recon_mae_z" not in result
     assert np.array(result["corr_matrix"]).shape == (15, 15)
     assert len(result["traversal_scores"]) == 15
+    probes = np.array(result["probe_corr_factors"])
+    assert probes.shape == (15,) and result["probe_corr"] == probes.mean()
+    assert len(result["probe_corr_trees_factors"]) == 15
     assert 0 <= result["mean_corr"] <= result["mean_corr_max"] <= 1
     assert 0 <= result["mean_corr_active"] <= result["mean_corr"]
     assert result["active_units"] == len(result["active_latents"]) <= 15
     json.dumps(result, allow_nan=False)  # strict JSON: no NaN or infinity
+
+
+def test_probe_matching_makes_mean_corr_the_probe_reading(trained_2d):
+    """``evaluation.matching: probe`` scores mean_corr as probe_corr; every other metric as
+    the default reading scores it."""
+    data, paths = trained_2d
+    default = final(evaluate(paths["vae"], data, EVALUATION_SETTINGS, ["VAE"]))
+    probe = final(
+        evaluate(paths["vae"], data, EVALUATION_SETTINGS | {"matching": "probe"}, ["VAE"])
+    )
+    assert probe["mean_corr"] == probe["probe_corr"] == default["probe_corr"]
+    assert probe["mean_corr_active"] <= probe["mean_corr"] + 1e-12
+    changed = {k for k in default if default[k] != probe[k]}
+    assert changed <= {"mean_corr", "mean_corr_active"}
 
 
 def test_evaluation_is_reproducible(trained_2d):

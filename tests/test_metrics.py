@@ -160,6 +160,55 @@ def test_dci_of_constant_codes_scores_nothing(planted):
     assert scores["dci_disentanglement"] == scores["dci_completeness"] == 0.0
 
 
+def probe_split(codes, factors):
+    """The linear probe fitted on the first half of planted codes, scored on the second."""
+    half = len(codes) // 2
+    return metrics.probe_corr(codes[:half], factors[:half], codes[half:], factors[half:])
+
+
+def test_probe_corr_is_one_for_any_invertible_linear_map_of_the_factors(planted, rng):
+    """Mixed codes that the one-to-one matching scores low hold every factor exactly: the probe
+    reads them back (the "predicted against ground truth" reading)."""
+    mixed = planted.factors @ rng.standard_normal((K, K))
+    probes = probe_split(mixed, planted.factors)
+    assert probes == pytest.approx(np.ones(K), abs=1e-9)
+    assert metrics.mean_corr(metrics.abs_correlation(planted.factors, mixed)) < 0.6
+
+
+def test_probe_corr_of_noise_is_near_zero(planted):
+    probes = probe_split(planted.noise, planted.factors)
+    assert probes.shape == (K,)
+    assert probes.mean() < 0.05
+
+
+def test_probe_corr_of_a_code_carrying_half_the_factors_is_one_half(rng):
+    factors = rng.uniform(-np.pi, np.pi, size=(N, 14))
+    codes = np.column_stack([factors[:, :7] @ rng.standard_normal((7, 7)),
+                             rng.standard_normal((N, 7))])  # fmt: skip
+    probes = probe_split(codes, factors)
+    assert probes[:7] == pytest.approx(np.ones(7), abs=1e-9)
+    assert probes.mean() == pytest.approx(0.5, abs=0.03)
+
+
+def test_probe_corr_of_constant_codes_is_zero(planted):
+    assert probe_split(np.zeros((N, K)), planted.factors) == pytest.approx(np.zeros(K))
+
+
+def test_tree_probe_predicts_identity_codes_and_not_noise(planted):
+    """The DCI regressors' own predictions: a non-linear probe of the codes, fitted once."""
+    half, f = N // 2, planted.factors
+
+    def tree_corr(codes):
+        probe = metrics.tree_probe(f[:half], codes[:half], codes[half:], trees=10)
+        assert metrics.dci_scores(probe, f[half:]) == metrics.dci(
+            f[:half], codes[:half], f[half:], codes[half:], trees=10
+        )
+        return metrics.prediction_corr(probe.predictions, f[half:])
+
+    assert tree_corr(planted.identity).min() > 0.95
+    assert tree_corr(planted.noise).mean() < 0.1
+
+
 def test_kl_latent_is_zero_for_standard_normal_posteriors():
     mu, logvar = torch.zeros(100, K), torch.zeros(100, K)
     assert kl_standard_normal(mu, logvar).mean() == 0

@@ -17,7 +17,7 @@ def run(beta, gamma, seed, mae, kl, corr):
             "families": "AE" if beta is None else FAMILIES[(beta, gamma)], "beta": beta,
             "gamma": gamma, "seed": seed, "status": "completed", "epochs_completed": 1,
             "diverged_epoch": None, "recon_mae": mae, "kl_latent": kl,
-            "mean_corr": corr}  # fmt: skip
+            "mean_corr": corr, "probe_corr": corr + 0.3}  # fmt: skip
 
 
 def grid(ae_seeds) -> pd.DataFrame:
@@ -49,6 +49,11 @@ def test_the_comparison_puts_the_run_beside_the_paper():
     beta5 = table.loc[("best mean corr.", "beta-VAE")]  # (5, 0) is not in this grid
     assert beta5["seeds"] == 0 and np.isnan(beta5["recon_mae_run"])
     assert "not run" in paper.formatted_comparison(table.reset_index()).to_string()
+    # the probe reading beside the matched one, both against the paper's one mean correlation
+    assert (vae["mean_corr_paper"], vae["probe_corr_paper"]) == (0.39, 0.39)
+    assert vae["probe_corr_ratio"] == pytest.approx(0.56 / 0.39)
+    columns = paper.formatted_comparison(table.reset_index()).columns
+    assert {"Mean corr. (matched), run", "Mean corr. (probe), run"} <= set(columns)
 
 
 def test_with_one_seed_no_claim_holds_or_fails():
@@ -63,7 +68,8 @@ def test_a_margin_beyond_twice_the_seed_spread_holds_or_fails_and_within_it_is_n
     assert judged["b: gamma barely moves MAE"] == "holds"  # 0.001 moved, 0.012 allowed
     # the mean correlation has a spread of 0 over the AE's seeds: any margin resolves
     assert judged["d: beta-Decorr above beta-VAE"] == "holds"
-    assert judged["e: best mean corr about 0.64"] == "fails"  # 0.33 is not about 0.64
+    assert judged["e: best mean corr about 0.64 (matched)"] == "fails"  # 0.33 is not about 0.64
+    assert judged["e: best mean corr about 0.64 (probe)"] == "holds"  # 0.63 is
     noisy = verdicts(grid([(0, 0.08), (1, 0.10), (2, 0.12)]))  # spread 0.02: margin 0.02 is 1
     assert noisy["c: AE lowest MAE"] == "not resolved"
 
@@ -80,7 +86,7 @@ def test_a_claim_the_run_cannot_test_is_listed_as_not_evaluable():
     runs = grid([(0, 0.10)])
     judged = verdicts(runs[runs["families"] != "Decorr VAE"])  # no DeCov sweep at beta 1
     assert judged["b: gamma barely moves MAE"] == "not evaluable"
-    assert len(judged) == 6  # every claim has its row
+    assert len(judged) == 7  # every claim has its row
 
 
 def test_the_sensitivity_table_divides_each_setting_by_the_paper_exactly():

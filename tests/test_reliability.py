@@ -789,7 +789,14 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
 @pytest.mark.workflow
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "choice", ["code: z", "reconstruct_from: z", "correlation: spearman", "matching: best"]
+    "choice",
+    [
+        "code: z",
+        "reconstruct_from: z",
+        "correlation: spearman",
+        "matching: best",
+        "matching: probe",
+    ],
 )
 def test_an_evaluation_choice_re_evaluates_and_trains_nothing(smoke_run, tmp_path, choice):
     extra = overlay(tmp_path, f"evaluation: {{{choice}}}")

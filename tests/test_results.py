@@ -35,6 +35,7 @@ def run(beta, gamma, seed, mean_corr, kl, mae, status="completed"):
         row.update(
             {
                 "mean_corr": mean_corr,
+                "probe_corr": mean_corr + 0.1,
                 # a model that collapsed (beta 5 here) keeps 5 of its 15 latents
                 "mean_corr_active": mean_corr / 3 if beta == 5.0 else mean_corr,
                 "active_units": 5 if beta == 5.0 else 15,
@@ -81,10 +82,19 @@ def test_table1_rows_and_columns(runs):
         "recon_mae_std",
         "kl_latent",
         "mean_corr",
+        "probe_corr",
         "mean_corr_active",
         "active_units",
         "seeds",
     } <= set(t1.columns)
+
+
+def test_table1_shows_both_readings_of_the_mean_correlation(runs):
+    t1 = results.table1(runs, "3d").set_index(["selection", "model"])
+    picked = t1.loc[("best mean corr.", "beta-VAE")]  # selected by the matched reading
+    assert picked["probe_corr"] == pytest.approx(picked["mean_corr"] + 0.1)
+    md = results.to_markdown(t1.reset_index())
+    assert "| Mean corr. (matched) | Mean corr. (probe) | Mean corr. (active) |" in md
 
 
 def test_table1_shows_the_active_units_beside_the_mean_correlation(runs):

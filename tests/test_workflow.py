@@ -162,6 +162,21 @@ def test_smoke_run_writes_table1_per_variant(smoke_run):
 
 @pytest.mark.workflow
 @pytest.mark.slow
+def test_smoke_run_compares_the_papers_beta_vae_at_matched_kl(smoke_run):
+    """The smoke grid's beta-VAE (beta 1 and 5) is a curve of two points: a row per paper
+    point, its beta where one is in reach, and the run's metrics where that beta is inside."""
+    for variant in ("2d", "3d"):
+        table = pd.read_csv(smoke_run / "tables" / f"kl_matched_{variant}.csv")
+        assert list(table["beta_paper"]) == [1.0, 5.0, 100.0]
+        assert (table["config"] == "smoke").all()
+        assert table["beta_run"].dropna().gt(0).all()
+        inside = table[table["beta_run"].notna() & ~table["extrapolated"]]
+        assert inside[["recon_mae_run", "mean_corr_run", "probe_corr_run"]].notna().all().all()
+        assert (smoke_run / "tables" / f"kl_matched_{variant}.md").exists()
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
 def test_report_gathers_tables_and_figures(smoke_run):
     report = smoke_run / "report.html"
     result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
@@ -176,6 +191,7 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "table1_2d.csv",
         "table1_2d.html",  # Table 1 shown, not only offered for download
         "claims_3d.html",
+        "kl_matched_2d.html",
         "Feature Disentanglement of Robot Trajectories",  # the workflow-level description
     ):
         assert name in html, name

@@ -143,6 +143,20 @@ def read_code(mu: np.ndarray, logvar, which: str, rng: np.random.Generator) -> n
     return mu + np.exp(0.5 * logvar) * rng.standard_normal(mu.shape)
 
 
+def matched_corrs(
+    corr: np.ndarray, probes: np.ndarray, active_probes: np.ndarray, active: np.ndarray, matching
+) -> dict:
+    """``mean_corr`` and ``mean_corr_active`` in the configured reading (``evaluation.matching``):
+    from the |r| matrix (assignment, best), or from the linear probe's per-factor |r| of all codes
+    and of the active latents alone (probe)."""
+    if matching == "probe":
+        return {"mean_corr": float(probes.mean()), "mean_corr_active": float(active_probes.mean())}
+    return {
+        "mean_corr": metrics.mean_corr(corr, matching),
+        "mean_corr_active": metrics.mean_corr_active(corr, active, matching),
+    }
+
+
 def score(coder: Coder, data: Dataset, settings: dict) -> dict:
     """Every metric of a coder on the dataset's test split (docs/method.md §6)."""
     channels, link_lengths = data.meta["channels"], data.meta["link_lengths"]
@@ -156,7 +170,6 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
     reconstruction = physical(coder, decoded, data)
     corr = metrics.abs_correlation(data.test_factors, codes, settings["correlation"])
     active = metrics.active_latents(mu, settings["active_threshold"])  # Var(mu), by definition
-    matching = settings["matching"]
 
     pick = subsample(len(mu), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
@@ -166,6 +179,15 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
         draws,
     )
     factors = np.asarray(data.test_factors, dtype=np.float64)
+    train_factors = np.asarray(data.train_factors, dtype=np.float64)[train_pick]
+    probes = metrics.probe_corr(train_codes, train_factors, codes, factors)
+    active_probes = metrics.probe_corr(
+        train_codes[:, active], train_factors, codes[:, active], factors
+    )
+    trees = metrics.tree_probe(
+        train_factors, train_codes, codes[pick], settings["dci_trees"], settings["seed"]
+    )
+    tree_probes = metrics.prediction_corr(trees.predictions, factors[pick])
     prior = physical(
         coder, coder.decode(rng.standard_normal((settings["prior_samples"], mu.shape[1]))), data
     )
@@ -183,23 +205,19 @@ def score(coder: Coder, data: Dataset, settings: dict) -> dict:
         else float(kl_standard_normal(torch.from_numpy(mu), torch.from_numpy(logvar)).mean()),
         "kl_aggregate": finite_or_none(metrics.kl_aggregate(codes)),
         "decorrelation": float(decov(torch.from_numpy(codes))),
-        "mean_corr": metrics.mean_corr(corr, matching),
-        "mean_corr_active": metrics.mean_corr_active(corr, active, matching),
+        **matched_corrs(corr, probes, active_probes, active, settings["matching"]),
         "active_units": int(active.sum()),
         "mean_corr_max": metrics.mean_corr_max(corr),
+        "probe_corr": float(probes.mean()),
+        "probe_corr_trees": float(tree_probes.mean()),
         "mig": metrics.mig(factors[pick], codes[pick], settings["mig_bins"]),
         "sap": metrics.sap(corr),
-        **metrics.dci(
-            np.asarray(data.train_factors, dtype=np.float64)[train_pick],
-            train_codes,
-            factors[pick],
-            codes[pick],
-            trees=settings["dci_trees"],
-            seed=settings["seed"],
-        ),
+        **metrics.dci_scores(trees, factors[pick]),
         "kinematic_error_recon": metrics.kinematic_error(reconstruction, channels, link_lengths),
         "kinematic_error_prior": metrics.kinematic_error(prior, channels, link_lengths),
         "corr_matrix": corr.tolist(),
+        "probe_corr_factors": probes.tolist(),
+        "probe_corr_trees_factors": tree_probes.tolist(),
         "active_latents": [int(i) for i in np.flatnonzero(active)],
         "traversal_scores": [
             metrics.traversal_score(traversal_paths(coder, data, i, values))

@@ -48,8 +48,9 @@ FIGURES = {
     "training_curves": "training_curves_{variant}",
     "metric_curves": "metric_curves_{variant}",
     "sensitivity": "sensitivity_{variant}",
+    "budget": "budget_{variant}",
 }
-TABLES = {"sensitivity": "sensitivity_{variant}"}
+TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
 
 
 def output_stem(folder: str | None, name: str, **fields) -> str | None:

@@ -4,6 +4,8 @@ Conventions: ``factors`` is (n, K) ground truth, ``codes`` is (n, D) latent mean
 indexed [factor, latent]. Scores follow their papers' direction (see the README's metric table).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.stats import rankdata
@@ -48,7 +50,8 @@ def abs_correlation(factors: np.ndarray, codes: np.ndarray, method: str = "pears
 def mean_corr(corr: np.ndarray, matching: str = "assignment") -> float:
     """Mean matched |correlation| under the optimal one-to-one factor-latent assignment (MCC), or
     with ``matching="best"`` each factor's best latent, a latent serving several factors. The
-    mean is over factors: with fewer latents than factors the unmatched factors count 0."""
+    mean is over factors: with fewer latents than factors the unmatched factors count 0. (The
+    probe reading needs the codes, not their |r| matrix: ``probe_corr``.)"""
     if matching == "best":
         return mean_corr_max(corr)
     if matching != "assignment":
@@ -89,6 +92,29 @@ def channel_mae(trajectories: np.ndarray, truth: np.ndarray) -> np.ndarray:
 def mean_corr_max(corr: np.ndarray) -> float:
     """Mean over factors of the best |correlation| any latent reaches (latents may repeat)."""
     return float(corr.max(axis=1).mean())
+
+
+def prediction_corr(predictions: np.ndarray, factors: np.ndarray) -> np.ndarray:
+    """|Pearson r| of each factor with its prediction, columns paired (n, K) with (n, K); 0 for
+    a constant prediction, which predicts nothing."""
+    return np.diag(abs_correlation(factors, predictions))
+
+
+def linear_probe(train_codes, train_factors, test_codes) -> np.ndarray:
+    """Each factor predicted from the test codes by a least-squares linear regression (with an
+    intercept) fitted on the training codes: (n_test, K)."""
+    design = np.column_stack([np.asarray(train_codes, dtype=np.float64), np.ones(len(train_codes))])
+    weights, *_ = np.linalg.lstsq(design, np.asarray(train_factors, dtype=np.float64), rcond=None)
+    test = np.asarray(test_codes, dtype=np.float64)
+    return test @ weights[:-1] + weights[-1]
+
+
+def probe_corr(train_codes, train_factors, test_codes, test_factors) -> np.ndarray:
+    """The "predicted against ground truth" reading of a mean correlation: per factor, |Pearson
+    r| on the test codes between the factor and its linear probe's prediction (``linear_probe``).
+    Invariant to any invertible linear map of the codes; its mean over factors is ``probe_corr``
+    and its square the share of a factor's variance the code explains linearly."""
+    return prediction_corr(linear_probe(train_codes, train_factors, test_codes), test_factors)
 
 
 def discretize(x: np.ndarray, bins: int) -> np.ndarray:
@@ -134,23 +160,43 @@ def _entropy_weights(p: np.ndarray, axis: int) -> np.ndarray:
     return np.where(total.squeeze(axis) > 0, 1.0 + (q * logs).sum(axis=axis), 0.0)
 
 
-def dci(
-    train_factors, train_codes, test_factors, test_codes, trees: int = 50, seed: int = 0
-) -> dict:
-    """DCI (Eastwood & Williams 2018) with an extra-trees regressor per factor.
+@dataclass(frozen=True)
+class TreeProbe:
+    """An extra-trees regressor per factor, fitted on training codes: what DCI reads, and a
+    non-linear probe of the codes besides the linear one."""
 
-    The importance matrix R[latent, factor] comes from the regressors' feature importances.
-    Disentanglement: 1 - entropy of each latent's importance over factors, weighted by the latent's
-    share of the total importance. Completeness: 1 - entropy of each factor's importance over
-    latents, averaged. Informativeness: mean R^2 of the regressors on held-out codes (1 is perfect).
-    """
+    importance: np.ndarray  # R[latent, factor]: the regressors' feature importances
+    predictions: np.ndarray  # (n_test, K): each factor predicted from the test codes
+
+
+def tree_probe(train_factors, train_codes, test_codes, trees: int = 50, seed: int = 0) -> TreeProbe:
+    """Fit one extra-trees regressor (depth 8) per factor and predict the test codes' factors."""
     importance = np.zeros((train_codes.shape[1], train_factors.shape[1]))
-    r2 = []
+    predictions = np.zeros((len(test_codes), train_factors.shape[1]))
     for k in range(train_factors.shape[1]):
         model = ExtraTreesRegressor(n_estimators=trees, max_depth=8, random_state=seed)
         model.fit(train_codes, train_factors[:, k])
         importance[:, k] = model.feature_importances_
-        r2.append(r2_score(test_factors[:, k], model.predict(test_codes)))
+        predictions[:, k] = model.predict(test_codes)
+    return TreeProbe(importance, predictions)
+
+
+def dci(
+    train_factors, train_codes, test_factors, test_codes, trees: int = 50, seed: int = 0
+) -> dict:
+    """DCI (Eastwood & Williams 2018) with an extra-trees regressor per factor."""
+    return dci_scores(tree_probe(train_factors, train_codes, test_codes, trees, seed), test_factors)
+
+
+def dci_scores(probe: TreeProbe, test_factors) -> dict:
+    """DCI of fitted regressors. Disentanglement: 1 - entropy of each latent's importance over
+    factors, weighted by the latent's share of the total importance. Completeness: 1 - entropy of
+    each factor's importance over latents, averaged. Informativeness: mean R^2 of the regressors
+    on held-out codes (1 is perfect)."""
+    importance = probe.importance
+    r2 = [
+        r2_score(f, p) for f, p in zip(np.asarray(test_factors).T, probe.predictions.T, strict=True)
+    ]
     total = importance.sum()  # 0 where no code informs any regressor (constant codes)
     weights = importance.sum(axis=1) / total if total > 0 else np.zeros(len(importance))
     return {

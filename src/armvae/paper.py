@@ -26,6 +26,9 @@ from .study import model_name
 from .table import REFERENCE_FAMILY
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
+# The run's metrics compared with a column of the paper's Table 1: the mean correlation in both
+# readings (the matched latents', the linear probe's) against the paper's one "Mean corr."
+COMPARED = {**{m: m for m in TABLE_METRICS}, "probe_corr": "mean_corr"}
 BEST_MEAN_CORR = 0.64  # the paper's best mean correlation (its beta-Decorr VAE and its AE)
 ABOUT = 0.05  # "about 0.64": within this of it
 BARELY = 0.10  # "barely moves": by less than this fraction
@@ -52,8 +55,8 @@ def comparison(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
                "gamma": paper.gamma}  # fmt: skip
         ran = summary.loc[paper.run_model] if paper.run_model in summary.index else None
         row["seeds"] = 0 if ran is None else int(ran["seeds"])
-        for metric in TABLE_METRICS:
-            published = getattr(paper, metric)
+        for metric, column in COMPARED.items():
+            published = getattr(paper, column)
             value = np.nan if ran is None else ran[metric]
             row |= {
                 f"{metric}_paper": published,
@@ -143,17 +146,18 @@ def claims(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
     else:
         claim(*d, missing="no completed beta-VAE or beta-Decorr VAE")
 
-    e = (
-        "e: best mean corr about 0.64",
-        f"the best mean correlation is within {ABOUT} of {BEST_MEAN_CORR}",
-        "mean_corr",
-    )
-    if len(trained):
-        top = trained.loc[trained["mean_corr"].idxmax()]
-        claim(*e, f"{top['mean_corr']:.3f} ({top['model']})",
-              ABOUT - abs(top["mean_corr"] - BEST_MEAN_CORR))  # fmt: skip
-    else:
-        claim(*e, missing="no completed run")
+    for metric, reading in (("mean_corr", "matched"), ("probe_corr", "probe")):
+        e = (
+            f"e: best mean corr about 0.64 ({reading})",
+            f"the best mean correlation ({reading}) is within {ABOUT} of {BEST_MEAN_CORR}",
+            metric,
+        )
+        if len(trained) and trained[metric].notna().any():
+            top = trained.loc[trained[metric].idxmax()]
+            claim(*e, f"{top[metric]:.3f} ({top['model']})",
+                  ABOUT - abs(top[metric] - BEST_MEAN_CORR))  # fmt: skip
+        else:
+            claim(*e, missing="no completed run")
     return pd.DataFrame(rows)
 
 
@@ -163,7 +167,7 @@ def formatted_comparison(table: pd.DataFrame, latex: bool = False) -> pd.DataFra
     out = pd.DataFrame({"Selection": table["selection"], "Model": table["model"],
                         "beta": [number(b, latex) for b in table["beta"]],
                         "gamma": [number(g, latex) for g in table["gamma"]]})  # fmt: skip
-    for metric in TABLE_METRICS:
+    for metric in COMPARED:
         label = LABELS[metric]
         out[f"{label}, paper"] = [number(v, latex) for v in table[f"{metric}_paper"]]
         out[f"{label}, run"] = [

@@ -355,7 +355,8 @@ SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_co
 HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
 # Every metric's axis label, with its unit, in every figure
 AXIS_LABELS = {"recon_mae": "recon. MAE (normalised)", "kl_latent": "latent KL (nats)",
-               "mean_corr": "mean corr. (|r|)", "active_units": "active units",
+               "mean_corr": "mean corr. (|r|)", "probe_corr": "mean corr., probe (|r|)",
+               "mean_corr_active": "mean corr., active (|r|)", "active_units": "active units",
                "decorrelation": "decorrelation (DeCov of the codes)", "beta": "beta",
                "gamma": "gamma"}  # fmt: skip
 REFERENCE_STYLES = {"AE": ("0.2", ":"), "VAE": ("tab:red", "--")}  # figure 4's baselines
@@ -682,4 +683,67 @@ def trajectory_panels(trajectories: dict, channels, title: str = ""):
     angle_ax.legend(handles=joint_handles, loc="best", fontsize=7)
     if title:
         fig.suptitle(title, fontsize=9)
+    return fig
+
+
+STUDY_MARKERS = "osD^vP"  # the budget curves: one marker per study
+
+
+@styled
+def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float, title: str = ""):
+    """The budget curves: per metric (a panel), each configuration's value (a colour) against
+    the trajectories seen (log axis), a marker per study; the trend's value at the paper's budget
+    with its 95 % interval, and the paper's value as a dashed line in the configuration's colour."""
+    metrics = list(dict.fromkeys(table["metric"]))
+    labels = list(dict.fromkeys(table["label"]))
+    studies = list(dict.fromkeys(curve["study"]))
+    palette = dict(zip(labels, sns.color_palette("colorblind", len(labels)), strict=True))
+    cols = 3
+    rows = -(-len(metrics) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.2 * rows + 0.8), layout="constrained",
+                             sharex=True, squeeze=False)  # fmt: skip
+    label_of = dict(zip(table["model"], table["label"], strict=False))
+    offsets = dict(zip(labels, np.geomspace(0.8, 1.25, len(labels)), strict=True))
+    for ax, metric in zip(axes.flat, metrics, strict=False):
+        for model, group in curve.groupby("model", sort=False):
+            label = label_of.get(model)
+            if label is None or group[metric].isna().all():
+                continue
+            group = group.sort_values("seen")
+            colour = palette[label]
+            ax.plot(group["seen"], group[metric], color=colour, linewidth=0.8, zorder=2)
+            for study, marker in zip(studies, STUDY_MARKERS, strict=False):
+                mine = group[group["study"] == study]
+                ax.scatter(mine["seen"], mine[metric], color=colour, marker=marker, s=10, zorder=3)
+            row = table[(table["model"] == model) & (table["metric"] == metric)].iloc[0]
+            if pd.notna(row["at_paper_budget"]):
+                x = paper_budget * offsets[label]
+                ax.errorbar(x, row["at_paper_budget"], color=colour, fmt="_", markersize=6,
+                            yerr=[[row["at_paper_budget"] - row["low"]],
+                                  [row["high"] - row["at_paper_budget"]]],
+                            elinewidth=0.8, capsize=1.5, zorder=3)  # fmt: skip
+            if pd.notna(row["paper"]):
+                ax.axhline(row["paper"], color=colour, linestyle="--", linewidth=0.7, zorder=1)
+        ax.axvline(paper_budget, color="0.4", linewidth=0.6, linestyle=":", zorder=1)
+        ax.set_xscale("log")
+        if metric in ("recon_mae", "kl_latent"):
+            ax.set_yscale("log")
+        ax.set_ylabel(AXIS_LABELS[metric], fontsize=7)
+        ax.tick_params(labelsize=6)
+    for ax in axes[-1]:
+        ax.set_xlabel("trajectories seen in training", fontsize=7)
+    for ax in list(axes.flat)[len(metrics) :]:
+        ax.set_visible(False)
+    handles = [Line2D([], [], color=palette[label], linewidth=1.2) for label in labels]
+    handles += [
+        Line2D([], [], color="0.3", marker=m, linestyle="") for m in STUDY_MARKERS[: len(studies)]
+    ]
+    handles += [Line2D([], [], color="0.3", linestyle="--", linewidth=0.7),
+                Line2D([], [], color="0.3", marker="_", linestyle="", markersize=6),
+                Line2D([], [], color="0.4", linestyle=":", linewidth=0.6)]  # fmt: skip
+    names = [*labels, *(f"study {s}" for s in studies), "the paper's value",
+             "trend at the paper's budget (95 % interval)", "the paper's budget"]  # fmt: skip
+    fig.legend(handles, names, loc="outside lower center", ncols=3, fontsize=6, frameon=False)
+    if title:
+        fig.suptitle(title, fontsize=8)
     return fig

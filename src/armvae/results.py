@@ -24,11 +24,13 @@ BASELINES = ("AE", "VAE")
 # Table 1's selection criteria: metric -> which end is best
 CRITERIA = {"mean_corr": "max", "kl_latent": "min", "recon_mae": "min"}
 TABLE_METRICS = ("recon_mae", "kl_latent", "mean_corr")
-# Shown beside them, never a criterion: how many latents the model uses, and the mean correlation
-# that counts the unused ones as 0
-SHOWN = ("mean_corr_active", "active_units")
-LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr.",
-          "mean_corr_active": "Mean corr. (active)", "active_units": "Active units"}  # fmt: skip
+# Shown beside them, never a criterion: the mean correlation's other reading (each factor's |r|
+# with its linear prediction from all latents), the one that counts unused latents as 0, and how
+# many latents the model uses
+SHOWN = ("probe_corr", "mean_corr_active", "active_units")
+LABELS = {"recon_mae": "Recon. MAE", "kl_latent": "Latent KL", "mean_corr": "Mean corr. (matched)",
+          "probe_corr": "Mean corr. (probe)", "mean_corr_active": "Mean corr. (active)",
+          "active_units": "Active units"}  # fmt: skip
 DIGITS = {"active_units": ".3g"}  # a count: "5", or "5.33 ± 0.577" over seeds
 REFERENCE_SELECTION = "reference"  # the selection column of the reference encoders' rows
 SELECTIONS = {
@@ -242,7 +244,9 @@ def write_table1(runs: pd.DataFrame, variant: str, stem: Path) -> pd.DataFrame:
     table.insert(0, "config", config_name)
     caption = (
         f"Table 1 ({variant} variant, config {config_name}): "
-        "baselines, the best configuration of each family per criterion, and reference encoders."
+        "baselines, the best configuration of each family per criterion, and reference encoders. "
+        "Mean corr. (matched): each factor's matched latent's |r| (evaluation.matching); (probe): "
+        "each factor's |r| with its linear prediction from all latents."
     )
     write_formats(stem, table.to_csv(index=False), f"{caption}\n\n{to_markdown(table)}",
                   to_latex(table, caption), html_table(formatted(table), caption))  # fmt: skip
@@ -250,8 +254,13 @@ def write_table1(runs: pd.DataFrame, variant: str, stem: Path) -> pd.DataFrame:
 
 
 def write_formats(stem, csv: str, markdown: str, latex: str, page: str) -> None:
-    """One table as ``stem``.csv, .md, .tex and .html, each written whole then renamed."""
-    for suffix, text in ((".csv", csv), (".md", markdown), (".tex", latex), (".html", page)):
+    """One table as ``stem``.csv, .md, .tex and .html."""
+    write_texts(stem, {".csv": csv, ".md": markdown, ".tex": latex, ".html": page})
+
+
+def write_texts(stem, texts: dict[str, str]) -> None:
+    """Each text as ``stem`` + its suffix, each written whole then renamed."""
+    for suffix, text in texts.items():
         with replacing(f"{stem}{suffix}") as tmp:
             tmp.write_text(text)
 

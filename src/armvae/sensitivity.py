@@ -10,9 +10,8 @@ either way.
 import numpy as np
 import pandas as pd
 
-from .files import replacing
 from .paper import paper_table1
-from .results import LABELS, TABLE_METRICS, html_table, markdown_table
+from .results import LABELS, TABLE_METRICS, html_table, markdown_table, write_texts
 from .study import BASELINE, model_name
 
 
@@ -97,7 +96,5 @@ def write_sensitivity(long: pd.DataFrame, stem, caption: str) -> pd.DataFrame:
         ".md": f"{caption}\n\n{markdown_table(text)}\n",
         ".html": html_table(text, caption),
     }
-    for suffix, content in outputs.items():
-        with replacing(f"{stem}{suffix}") as tmp:
-            tmp.write_text(content)
+    write_texts(stem, outputs)
     return table

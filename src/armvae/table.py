@@ -16,7 +16,8 @@ IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "
 # A configuration: the rows that differ only in their seed, summarised together
 CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV
-PER_LATENT = ("corr_matrix", "traversal_scores", "active_latents")
+PER_LATENT = ("corr_matrix", "probe_corr_factors", "probe_corr_trees_factors", "traversal_scores",
+              "active_latents")  # fmt: skip
 FAMILY_SEPARATOR = ";"  # a run's families in one cell: "VAE;beta-VAE;Decorr VAE"
 # The reference encoders' rows (armvae.references): their family, and each one's name and label
 REFERENCE_FAMILY = "references"

@@ -3,6 +3,8 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
+from armvae.archive import STUDY_FILE
+from armvae.config import split_sizes
 from armvae.layout import (
     DATASET_FILES,
     FIGURES,
@@ -248,6 +250,32 @@ def selected_label(model):
     return model if run.beta is None else f"{'/'.join(GRID[run])} ({run.beta:g}, {run.gamma:g})"
 
 
+# --- the archives (armvae.archive): finished studies kept in the repository, joined by the
+# budget curves; this study's own archive is left out (its live results supersede it) ---
+ARCHIVES = config["archives"]
+
+
+def archived_studies():
+    """Every study archived under ``archives`` but this config's own, by name."""
+    folder = Path(ARCHIVES)
+    found = folder.glob(f"*/{STUDY_FILE}") if folder.is_dir() else []
+    return sorted(str(p.parent) for p in found if p.parent.name != config["name"])
+
+
+def archived_outputs():
+    """What an archive keeps of this study: its tables as Markdown and its figures as PNG."""
+    variants = config["variants"]
+    notebook_tables = ["budget"] + (["sensitivity"] if len(SETTINGS) > 1 else [])
+    tables = [table1(v, "md") for v in variants]
+    tables += [paper_table(n, v, "md") for n in ("paper", "claims", "kl_matched") for v in variants]
+    tables += [notebook_table(n, "md").format(variant=v) for n in notebook_tables for v in variants]
+    per_variant = ["trajectories", "arm", "correlations", "sweeps", "training_curves"]
+    per_variant += ["metric_curves", *notebook_tables]
+    figures = [figure(n).format(variant=v) for n in per_variant for v in variants]
+    figures += [figure("traversals").format(model=m) for m in SELECTED]
+    return {"tables": tables, "figures": figures}
+
+
 def final_outputs():
     """Everything the study produces: rule all's input."""
     variants = config["variants"]
@@ -257,7 +285,7 @@ def final_outputs():
         *[table1(v, ext) for v in variants for ext in ("md", "html")],
         *[
             paper_table(n, v, e)
-            for n in ("paper", "claims")
+            for n in ("paper", "claims", "kl_matched")
             for v in variants
             for e in ("md", "html")
         ],
@@ -265,4 +293,5 @@ def final_outputs():
         *[executed_notebook(f"trajectories_{m}") for m in SELECTED],
         *[executed_notebook(f"training_curves_{v}") for v in variants],
         *[executed_notebook(f"sensitivity_{v}") for v in variants if len(SETTINGS) > 1],
+        *[executed_notebook(f"budget_{v}") for v in variants],
     ]

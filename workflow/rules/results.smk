@@ -34,7 +34,8 @@ rule results_table:
 
 
 rule paper_tables:
-    """The paper's Table 1 beside this run, and the paper's findings judged on it, one variant."""
+    """The paper's Table 1 beside this run, the paper's findings judged on it, and its beta-VAE
+    points at matched latent KL, one variant."""
     input:
         runs=METRICS_JSON,
     output:
@@ -65,6 +66,14 @@ rule paper_tables:
             caption="../report/claims.rst",
             category="Table 1",
             labels={"variant": "{variant}", "table": "claims", "format": "shown"},
+        ),
+        kl_matched=paper_table("kl_matched", "{variant}", "csv"),
+        kl_matched_md=paper_table("kl_matched", "{variant}", "md"),
+        kl_matched_html=report(
+            paper_table("kl_matched", "{variant}", "html"),
+            caption="../report/kl_matched.rst",
+            category="Table 1",
+            labels={"variant": "{variant}", "table": "at matched KL", "format": "shown"},
         ),
     log:
         f"{RESULTS}/logs/tables/paper_{{variant}}.log",
@@ -237,5 +246,50 @@ rule sensitivity_notebook:
         tables_dir=from_notebook(TABLES_DIR),
         figures_dir=from_notebook(FIGURES_DIR),
         title=f"{{variant}}, config {config['name']}",
+    script:
+        NOTEBOOK_SCRIPT
+
+
+rule budget_notebook:
+    """The budget curves of one variant: this study's points and every archived study's, each
+    paper configuration's metrics against the trajectories seen, extrapolated to the paper's."""
+    input:
+        metrics=METRICS_TABLE,
+        archives=[f"{a}/{f}" for a in archived_studies() for f in (STUDY_FILE, "metrics.csv")],
+        notebook=f"{NOTEBOOKS}/budget.ipynb",
+    output:
+        notebook=executed_notebook("budget_{variant}"),
+        figure=report(
+            figure("budget"),
+            caption="../report/budget.rst",
+            category="Budget",
+            labels={"variant": "{variant}", "figure": "curves"},
+        ),
+        figure_pdf=figure("budget", "pdf"),
+        table=report(
+            notebook_table("budget", "html"),
+            caption="../report/budget.rst",
+            category="Budget",
+            labels={"variant": "{variant}", "figure": "table"},
+        ),
+        table_md=notebook_table("budget", "md"),
+        table_csv=notebook_table("budget", "csv"),
+    log:
+        f"{RESULTS}/logs/notebooks/budget_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/notebooks/budget_{{variant}}.tsv"
+    conda:
+        ENVIRONMENT
+    params:
+        archives=[from_notebook(a) for a in archived_studies()],
+        study_metrics=lambda wildcards, input: from_notebook(input.metrics),
+        study_name=config["name"],
+        n_train=split_sizes(
+            config["dataset"]["n_trajectories"], config["dataset"]["train_fraction"]
+        )[0],
+        variant="{variant}",
+        tables_dir=from_notebook(TABLES_DIR),
+        figures_dir=from_notebook(FIGURES_DIR),
+        title=f"{{variant}}, config {config['name']} and the archived studies",
     script:
         NOTEBOOK_SCRIPT

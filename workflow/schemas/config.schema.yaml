@@ -5,8 +5,8 @@ description: >
   so a typo fails loudly instead of being ignored.
 type: object
 additionalProperties: false
-required: [name, results, variants, dataset, model, training, families, evaluation, sensitivity,
-           references, figures]
+required: [name, results, archives, variants, dataset, model, training, families, evaluation,
+           sensitivity, references, figures]
 properties:
   name:
     type: string
@@ -16,6 +16,12 @@ properties:
     type: string
     minLength: 1
     description: Folder (relative to the working directory) that all outputs go under.
+  archives:
+    type: string
+    minLength: 1
+    description: >
+      Folder (relative to the working directory) of the studies archived as data (rule archive
+      writes <archives>/<name>/); the budget curves join every study archived there.
   variants:
     type: array
     minItems: 1
@@ -166,10 +172,12 @@ properties:
         enum: [pearson, spearman]
         description: The |correlation| of factors and latents in corr_matrix and the mean_corr measures.
       matching:
-        enum: [assignment, best]
+        enum: [assignment, best, probe]
         description: >
           How mean_corr pairs factors with latents: the optimal one-to-one assignment (the MCC),
-          or each factor's best latent (a latent may serve several).
+          each factor's best latent (a latent may serve several), or a linear regression on every
+          latent (probe: the |r| of prediction and factor, probe_corr). Every row has probe_corr
+          besides, whatever this says.
       dci_trees: {type: integer, minimum: 1}
       prior_samples: {type: integer, minimum: 1}
       traversal_values: {type: integer, minimum: 2}
@@ -189,7 +197,7 @@ properties:
       code: {type: array, uniqueItems: true, items: {enum: [mu, z]}}
       reconstruct_from: {type: array, uniqueItems: true, items: {enum: [mu, z]}}
       correlation: {type: array, uniqueItems: true, items: {enum: [pearson, spearman]}}
-      matching: {type: array, uniqueItems: true, items: {enum: [assignment, best]}}
+      matching: {type: array, uniqueItems: true, items: {enum: [assignment, best, probe]}}
   references:
     type: object
     additionalProperties: false

@@ -1,0 +1,120 @@
+"""A finished study kept as data in the repository (``docs/results/<study>/``), since the results
+folder is scratch space: its metrics table (final and snapshot rows), its tables as Markdown, its
+figures as PNG, and ``study.json`` with the config, the commit, the date and the machine. No
+weights: an archive is a few MB. The budget curves (armvae.budget) and the docs read archives.
+"""
+
+import json
+import os
+import platform
+import shutil
+import subprocess
+from dataclasses import asdict, dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+
+import pandas as pd
+
+from .config import split_sizes
+from .files import read_json
+
+STUDY_FILE = "study.json"
+METRICS_FILE = "metrics.csv"
+# The CPU features that decide which precision is fast (armvae.training.resolve_precision)
+CPU_FLAGS = ("amx_bf16", "avx512_bf16", "avx512f", "avx2")
+
+
+@dataclass(frozen=True)
+class Machine:
+    """What a measurement ran on: the CPU model, the flags among CPU_FLAGS it has, its cores."""
+
+    cpu: str
+    flags: tuple[str, ...]
+    cores: int
+
+    @classmethod
+    def this(cls) -> "Machine":
+        cpu, flags = platform.processor() or platform.machine(), set()
+        cpuinfo = Path("/proc/cpuinfo")
+        if cpuinfo.exists():
+            for line in cpuinfo.read_text().splitlines():
+                key, _, value = line.partition(":")
+                if key.strip() == "model name":
+                    cpu = value.strip()
+                elif key.strip() == "flags":
+                    flags = set(value.split())
+        return cls(cpu, tuple(f for f in CPU_FLAGS if f in flags), os.cpu_count() or 1)
+
+
+def commit_of(folder) -> str:
+    """The git commit of the checkout that holds ``folder``, with ``-dirty`` where it has
+    uncommitted changes to tracked files; ``unknown`` outside a git checkout."""
+
+    def git(*args: str) -> str:
+        return subprocess.run(
+            ["git", "-C", str(folder), *args], capture_output=True, text=True, check=True
+        ).stdout.strip()
+
+    try:
+        commit = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return f"{commit}-dirty" if dirty else commit
+
+
+@dataclass(frozen=True)
+class Study:
+    """An archived study: its name, the config that produced it, where and when."""
+
+    name: str
+    config: dict
+    commit: str
+    date: str  # ISO 8601, UTC
+    machine: Machine
+
+    @property
+    def n_train(self) -> int:
+        """Training trajectories per epoch: trajectories seen = epochs x this."""
+        data = self.config["dataset"]
+        return split_sizes(data["n_trajectories"], data["train_fraction"])[0]
+
+
+def write_archive(folder, study: Study, tables, figures, metrics_tables) -> None:
+    """``folder`` anew: ``study.json``, each metrics table under its own name, the tables under
+    ``tables/`` and the figures under ``figures/``; built beside it and swapped in whole."""
+    folder = Path(folder)
+    staging = folder.with_name(f".{folder.name}.tmp")
+    shutil.rmtree(staging, ignore_errors=True)
+    for sub, paths in (("tables", tables), ("figures", figures), (".", metrics_tables)):
+        (staging / sub).mkdir(parents=True, exist_ok=True)
+        for path in paths:
+            shutil.copyfile(path, staging / sub / Path(path).name)
+    record = asdict(study) | {"machine": asdict(study.machine)}
+    (staging / STUDY_FILE).write_text(json.dumps(record, indent=2) + "\n")
+    old = folder.with_name(f".{folder.name}.old")
+    if folder.exists():
+        folder.rename(old)
+    staging.rename(folder)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def load_study(folder) -> Study:
+    """The ``study.json`` of an archive; a folder without one is named."""
+    path = Path(folder) / STUDY_FILE
+    if not path.exists():
+        raise FileNotFoundError(f"{folder} is not a study archive: it has no {STUDY_FILE}")
+    record = read_json(path)
+    machine = record.pop("machine")
+    return Study(
+        **record, machine=Machine(machine["cpu"], tuple(machine["flags"]), machine["cores"])
+    )
+
+
+def load_metrics(folder) -> pd.DataFrame:
+    """An archive's metrics table (every run's final and snapshot rows)."""
+    return pd.read_csv(Path(folder) / METRICS_FILE)
+
+
+def now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")

@@ -1,0 +1,137 @@
+"""The budget curves and the archives they read, on planted studies."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.collections import PathCollection
+
+from armvae import budget, plots
+from armvae.archive import Machine, Study, commit_of, load_study, write_archive
+from armvae.study import model_name
+
+BUDGETS = (1, 2, 3, 5, 7, 10)  # epochs of the planted study
+N_TRAIN = 700_000
+WOBBLE = np.array([1.01, 0.99, 1.01, 0.99, 1.01, 0.99])  # a planted scatter about each trend
+
+
+def planted_metrics(epochs=BUDGETS) -> pd.DataFrame:
+    """An AE whose MAE follows a power law that reaches the paper's 0.022 at its budget, and a
+    VAE (1, 0) whose mean correlation stays at 0.3 whatever the budget (the paper: 0.39)."""
+    seen = np.array(epochs, dtype=float) * N_TRAIN
+    mae = 0.022 * (seen / budget.PAPER_BUDGET) ** -0.3 * WOBBLE[: len(epochs)]
+    rows = []
+    for e, m, w in zip(epochs, mae, WOBBLE, strict=False):
+        base = {"config": "planted", "variant": "2d", "seed": 0, "setting": "baseline",
+                "status": "completed", "epoch": e, "final": e == epochs[-1]}  # fmt: skip
+        rows.append(base | {"model": "ae", "families": "AE", "beta": None, "gamma": None,
+                            "recon_mae": m, "mean_corr": 0.5})  # fmt: skip
+        rows.append(base | {"model": model_name(1.0, 0.0), "families": "VAE", "beta": 1.0,
+                            "gamma": 0.0, "recon_mae": 0.2, "kl_latent": 24.0 * w,
+                            "mean_corr": 0.3 * w, "probe_corr": 0.45 * w})  # fmt: skip
+    rows.append(rows[-1] | {"model": "pca", "families": "references", "mean_corr": 0.9})
+    return pd.DataFrame(rows)
+
+
+def table_of(metrics) -> pd.DataFrame:
+    curve = budget.points(metrics, "planted", N_TRAIN)
+    return budget.budget_table(curve, "2d").set_index(["model", "metric"])
+
+
+def test_points_are_the_papers_configurations_at_their_trajectories_seen():
+    curve = budget.points(planted_metrics(), "planted", N_TRAIN)
+    assert set(curve["model"]) == {"ae", "vae_beta1_gamma0"}  # no reference encoder
+    ae = curve[curve["model"] == "ae"]
+    assert list(ae["seen"]) == [e * N_TRAIN for e in BUDGETS]
+    assert (curve["study"] == "planted").all()
+
+
+def test_a_power_law_that_reaches_the_paper_closes_and_a_flat_metric_does_not():
+    table = table_of(planted_metrics())
+    mae = table.loc[("ae", "recon_mae")]
+    assert mae["at_paper_budget"] == pytest.approx(0.022, rel=0.03)
+    assert mae["low"] < 0.022 < mae["high"] and mae["fit_points"] == budget.FIT_POINTS
+    assert mae["verdict"] == "closes"
+    corr = table.loc[("vae_beta1_gamma0", "mean_corr")]
+    assert corr["at_paper_budget"] == pytest.approx(0.3, abs=0.02)
+    assert corr["verdict"] == "does not close"  # the paper's 0.39, far outside
+    # the probe reading is compared with the paper's one mean correlation too
+    assert table.loc[("vae_beta1_gamma0", "probe_corr"), "paper"] == 0.39
+    # a metric the paper does not report, and one a configuration lacks
+    assert table.loc[("ae", "mean_corr"), "paper"] == 0.64
+    assert ("ae", "kl_latent") not in table.index
+
+
+def test_with_too_few_budgets_there_is_no_trend_and_no_verdict():
+    table = table_of(planted_metrics(epochs=(1, 2)))
+    assert table["at_paper_budget"].isna().all()
+    assert set(table["verdict"]) == {"not resolved"}
+    assert "–" in budget.formatted(table.reset_index()).to_string()
+
+
+def test_the_verdict_rule():
+    fitted = budget.Trend(slope=-1.0, at_paper=1.0, low=0.5, high=1.5, points=5)
+    assert budget.verdict(1.2, 3.0, fitted) == "closes"
+    assert budget.verdict(2.0, 3.0, fitted) == "does not close"
+    assert budget.verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
+    assert budget.verdict(np.nan, 1.4, fitted) == "no paper value"
+
+
+def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):
+    table = table_of(planted_metrics()).reset_index()
+    budget.write_budget_table(table, tmp_path / "budget_2d", "caption")
+    text = budget.formatted(table)
+    assert [c for c in text.columns if c[0].isdigit()] == [f"{e * N_TRAIN:.3g}" for e in BUDGETS]
+    markdown = (tmp_path / "budget_2d.md").read_text()
+    assert markdown.startswith("caption") and "| closes |" in markdown
+    assert len(pd.read_csv(tmp_path / "budget_2d.csv")) == len(table)
+
+
+def archive(folder, name="planted", epochs=BUDGETS) -> Study:
+    config = {"name": name, "dataset": {"n_trajectories": 1_000_000, "train_fraction": 0.7}}
+    study = Study(name, config, "abc", "2026-12-17T00:00:00+00:00", Machine("cpu", (), 2))
+    metrics = folder.parent / "results" / "metrics.csv"
+    metrics.parent.mkdir(exist_ok=True)
+    planted_metrics(epochs).to_csv(metrics, index=False)
+    write_archive(folder, study, [], [], [metrics])
+    return study
+
+
+def test_an_archive_keeps_the_study_and_is_replaced_whole(tmp_path):
+    folder = tmp_path / "archives" / "planted"
+    folder.mkdir(parents=True)
+    (folder / "stale.md").write_text("from an earlier archive")
+    study = archive(folder)
+    assert not (folder / "stale.md").exists()
+    assert load_study(folder) == study and load_study(folder).n_train == N_TRAIN
+    record = json.loads((folder / "study.json").read_text())
+    assert record["machine"] == {"cpu": "cpu", "flags": [], "cores": 2}
+    curve = budget.archive_points(folder)
+    assert list(curve[curve["model"] == "ae"]["seen"]) == [e * N_TRAIN for e in BUDGETS]
+    with pytest.raises(FileNotFoundError, match="is not a study archive"):
+        load_study(tmp_path)
+
+
+def test_the_commit_of_a_folder_outside_git_is_unknown(tmp_path):
+    assert commit_of(tmp_path) == "unknown"
+
+
+def test_the_budget_figure_draws_each_configuration_and_the_paper(tmp_path):
+    curve = budget.points(planted_metrics(), "planted", N_TRAIN)
+    table = budget.budget_table(curve, "2d")
+    fig = plots.budget_curves(curve, table, budget.PAPER_BUDGET, title="planted")
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_ylabel() for ax in panels] == [plots.AXIS_LABELS[m] for m in
+                                                  dict.fromkeys(table["metric"])]  # fmt: skip
+    mae = panels[0]
+    assert mae.get_xscale() == "log" and mae.get_yscale() == "log"
+    # each configuration's curve and its paper value (dashed), the paper's budget (dotted)
+    styles = [line.get_linestyle() for line in mae.get_lines()]
+    assert styles.count("-") == styles.count("--") == 2 and styles.count(":") == 1
+    drawn = [c for c in mae.collections if isinstance(c, PathCollection)]
+    assert sum(len(c.get_offsets()) for c in drawn) == 2 * len(BUDGETS)  # every point
+    assert len(mae.collections) - len(drawn) == 2  # an interval per configuration
+    names = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "study planted" in names and "AE" in names and "VAE (1, 0)" in names
+    assert panels[-1].get_xlabel() == "trajectories seen in training"

@@ -1,0 +1,22 @@
+# Stage 5: the finished study kept as data in the repository (armvae.archive), on request only:
+#   snakemake --cores 2 --configfile configs/budget.yaml archive
+
+
+rule archive:
+    """Archive the study: its metrics tables, its tables as Markdown, its figures as PNG and
+    study.json (config, commit, date, machine) in <archives>/<name>/, replaced whole."""
+    input:
+        **archived_outputs(),
+        metrics=METRICS_TABLE,
+        sensitivity=[SENSITIVITY_TABLE] if len(SETTINGS) > 1 else [],
+    output:
+        directory(f"{ARCHIVES}/{config['name']}"),
+    log:
+        f"{RESULTS}/logs/archive.log",
+    conda:
+        ENVIRONMENT
+    params:
+        config=config,
+        checkout=workflow.basedir,
+    script:
+        "../scripts/archive.py"
