@@ -6,9 +6,10 @@ import numpy as np
 import pandas as pd
 import pytest
 from matplotlib.collections import PathCollection
+from PIL import Image
 
 from armvae import budget, plots
-from armvae.archive import Machine, Study, commit_of, load_study, write_archive
+from armvae.archive import Machine, Study, commit_of, compact_png, load_study, write_archive
 from armvae.study import model_name
 
 BUDGETS = (1, 2, 3, 5, 7, 10)  # epochs of the planted study
@@ -104,6 +105,7 @@ def test_an_archive_keeps_the_study_and_is_replaced_whole(tmp_path):
     (folder / "stale.md").write_text("from an earlier archive")
     study = archive(folder)
     assert not (folder / "stale.md").exists()
+    assert not list(tmp_path.glob("archives/.*"))  # nothing left beside it
     assert load_study(folder) == study and load_study(folder).n_train == N_TRAIN
     record = json.loads((folder / "study.json").read_text())
     assert record["machine"] == {"cpu": "cpu", "flags": [], "cores": 2}
@@ -113,17 +115,30 @@ def test_an_archive_keeps_the_study_and_is_replaced_whole(tmp_path):
         load_study(tmp_path)
 
 
+def test_an_archived_figure_keeps_its_size_in_fewer_bytes(tmp_path):
+    fig = plots.budget_curves(*curve_and_table(), budget.PAPER_BUDGET)
+    (png,) = plots.save_figure(fig, tmp_path / "budget", formats=("png",))
+    compact_png(png, tmp_path / "kept.png")
+    with Image.open(png) as full, Image.open(tmp_path / "kept.png") as kept:
+        assert kept.size == full.size and kept.mode == "P"
+    assert (tmp_path / "kept.png").stat().st_size < png.stat().st_size / 2
+
+
 def test_the_commit_of_a_folder_outside_git_is_unknown(tmp_path):
     assert commit_of(tmp_path) == "unknown"
 
 
-def test_the_budget_figure_draws_each_configuration_and_the_paper(tmp_path):
+def curve_and_table():
     curve = budget.points(planted_metrics(), "planted", N_TRAIN)
-    table = budget.budget_table(curve, "2d")
+    return curve, budget.budget_table(curve, "2d")
+
+
+def test_the_budget_figure_draws_each_configuration_and_the_paper(tmp_path):
+    curve, table = curve_and_table()
     fig = plots.budget_curves(curve, table, budget.PAPER_BUDGET, title="planted")
     panels = [ax for ax in fig.axes if ax.get_visible()]
-    assert [ax.get_ylabel() for ax in panels] == [plots.AXIS_LABELS[m] for m in
-                                                  dict.fromkeys(table["metric"])]  # fmt: skip
+    drawn = [m for m in budget.CURVE_METRICS if m in set(table["metric"])]
+    assert [ax.get_ylabel() for ax in panels] == [plots.AXIS_LABELS[m] for m in drawn]
     mae = panels[0]
     assert mae.get_xscale() == "log" and mae.get_yscale() == "log"
     # each configuration's curve and its paper value (dashed), the paper's budget (dotted)

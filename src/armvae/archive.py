@@ -14,6 +14,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import pandas as pd
+from PIL import Image
 
 from .config import split_sizes
 from .files import read_json
@@ -89,7 +90,8 @@ def write_archive(folder, study: Study, tables, figures, metrics_tables) -> None
     for sub, paths in (("tables", tables), ("figures", figures), (".", metrics_tables)):
         (staging / sub).mkdir(parents=True, exist_ok=True)
         for path in paths:
-            shutil.copyfile(path, staging / sub / Path(path).name)
+            keep = compact_png if Path(path).suffix == ".png" else shutil.copyfile
+            keep(path, staging / sub / Path(path).name)
     record = asdict(study) | {"machine": asdict(study.machine)}
     (staging / STUDY_FILE).write_text(json.dumps(record, indent=2) + "\n")
     old = folder.with_name(f".{folder.name}.old")
@@ -97,6 +99,15 @@ def write_archive(folder, study: Study, tables, figures, metrics_tables) -> None
         folder.rename(old)
     staging.rename(folder)
     shutil.rmtree(old, ignore_errors=True)
+
+
+def compact_png(source, target) -> None:
+    """A figure in 256 colours: a third of the bytes, the same to a reader (flat colours and
+    anti-aliased text), so that the archives stay a few MB."""
+    with Image.open(source) as image:
+        image.convert("RGB").quantize(256, method=Image.Quantize.MEDIANCUT).save(
+            target, optimize=True
+        )
 
 
 def load_study(folder) -> Study:

@@ -17,6 +17,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
 
+from .budget import CURVE_METRICS as BUDGET_METRICS
 from .dataset import spatial_channels
 from .files import replacing
 from .kinematics import joint_positions
@@ -694,7 +695,7 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
     """The budget curves: per metric (a panel), each configuration's value (a colour) against
     the trajectories seen (log axis), a marker per study; the trend's value at the paper's budget
     with its 95 % interval, and the paper's value as a dashed line in the configuration's colour."""
-    metrics = list(dict.fromkeys(table["metric"]))
+    metrics = [m for m in BUDGET_METRICS if m in set(table["metric"])]
     labels = list(dict.fromkeys(table["label"]))
     studies = list(dict.fromkeys(curve["study"]))
     palette = dict(zip(labels, sns.color_palette("colorblind", len(labels)), strict=True))
@@ -728,12 +729,18 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
         ax.set_xscale("log")
         if metric in ("recon_mae", "kl_latent"):
             ax.set_yscale("log")
+            ax.yaxis.set_major_formatter(PlainLogFormatter())
+            ax.yaxis.set_minor_formatter(
+                PlainLogFormatter(labelOnlyBase=False, minor_thresholds=(2, 1))
+            )
         ax.set_ylabel(AXIS_LABELS[metric], fontsize=7)
-        ax.tick_params(labelsize=6)
-    for ax in axes[-1]:
-        ax.set_xlabel("trajectories seen in training", fontsize=7)
+        ax.tick_params(which="both", labelsize=6)
     for ax in list(axes.flat)[len(metrics) :]:
         ax.set_visible(False)
+    for column in axes.T:  # the x axis named under each column's lowest panel
+        lowest = [ax for ax in column if ax.get_visible()][-1]
+        lowest.xaxis.set_tick_params(labelbottom=True)
+        lowest.set_xlabel("trajectories seen in training", fontsize=7)
     handles = [Line2D([], [], color=palette[label], linewidth=1.2) for label in labels]
     handles += [
         Line2D([], [], color="0.3", marker=m, linestyle="") for m in STUDY_MARKERS[: len(studies)]
