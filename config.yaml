@@ -1,6 +1,5 @@
-# Default scale: the full grid on both variants, sized so that `snakemake --cores 2` finishes the
-# whole study in about 11 minutes on a 2-core machine with fast bf16 (AMX), in 23 to 52 minutes in
-# fp32 on the 2-core machines without it measured so far (README, Results). The other scales
+# Default scale: the full grid on both variants, sized for `snakemake --cores 2` on a 2-core
+# machine (what it takes on the machines measured so far: docs/benchmarks.md). The other scales
 # (configs/paper.yaml, configs/smoke.yaml) override only what differs: `snakemake --cores 2 --configfile configs/paper.yaml`.
 # Every key is documented in workflow/schemas/config.schema.yaml, which the Snakefile validates.
 name: default
@@ -31,7 +30,7 @@ training:
     epochs: [1, 2, 4]        # scored like the last one (metrics.csv's epoch column); [] for none
     models: selected         # the models of figures.selected | all
   threads: 1                 # per training job: two 1-thread jobs use 2 cores best
-  compile: false             # torch.compile: ~7 % faster steps, ~30 s to compile per job
+  compile: false             # torch.compile: faster steps after a compilation per job (docs/benchmarks.md)
   precision: auto            # bf16 where the CPU (AMX, AVX512-BF16) or GPU computes it fast, else fp32
   # docs/method.md §9: what the paper leaves open in training (changing one re-trains every run
   # it changes: decov_on only those with gamma > 0)
@@ -66,8 +65,8 @@ evaluation:                  # docs/method.md §6, on each variant's test split
 # varied at a time against this config's own; none here
 sensitivity: {}
 
-# docs/method.md §6: reference encoders scored with exactly the same metrics, each its own job of a
-# few seconds: PCA and FastICA (scikit-learn) of every channel or of the joint angles, random codes
+# docs/method.md §6: reference encoders scored with exactly the same metrics, each its own job:
+# PCA and FastICA (scikit-learn) of every channel or of the joint angles, random codes
 references:
   encoders: [pca, pca_joints, ica, ica_joints, random]
   fit_samples: 20000         # training trajectories each is fitted on (a seeded subsample)
@@ -75,6 +74,6 @@ references:
 figures:
   seed: 0          # picks the trajectories drawn in figure 1
   examples: 10     # trajectories per split in figure 1
-  # [beta, gamma] of the models drawn in figure 5 and the training curves (docs/method.md §7): VAE;
+  # [beta, gamma] of the models drawn in figure 5 and the training curves (docs/workflow.md): VAE;
   # beta-VAE beta 5, 100; Decorr VAE gamma 0.1, 5, 100; beta-Decorr VAE (5, 5), (100, 10), (0.1, 5)
   selected: [[1, 0], [5, 0], [100, 0], [1, 0.1], [1, 5], [1, 100], [5, 5], [100, 10], [0.1, 5]]

@@ -17,6 +17,7 @@ dependencies:
       - pandas==3.1.2
       - matplotlib==3.11.2
       - seaborn==0.13.2
+      - pillow==13.0.0
       - tqdm==4.70.1
       - pyyaml==6.0.4
       - snakemake==9.27.1

@@ -5,7 +5,9 @@ Goal (issue 2): N = 1,000,000 on a 2-core machine in at most 10 s wall, with pea
 (peak memory is per process) and the median is reported, since disk writes vary from run to run.
 The data land in the page cache and the kernel flushes them afterwards, as in a workflow run.
 
-    python benchmarks/dataset_generation.py [--n N] [--repeats R]
+    python benchmarks/dataset_generation.py [--n N] [--repeats R] [--record]
+
+``--record`` appends the figures to docs/measurements.csv (armvae.measurements).
 """
 
 import argparse
@@ -43,6 +45,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=1_000_000, help="trajectories (default 1e6)")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--record", action="store_true", help="append to docs/measurements.csv")
     parser.add_argument("--one", type=int, metavar="WORKERS", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
@@ -53,6 +56,7 @@ def main() -> None:
         f"generating N = {args.n:,} 3d trajectories, {args.repeats} runs per setting "
         f"(goal: <= 10 s wall, peak <= 1.5 x output)"
     )
+    figures, size = [], f"N = {args.n:,}"
     for workers in (1, 2):
         # one BLAS thread per worker, as Snakemake sets it for a 1-thread job
         env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -77,6 +81,21 @@ def main() -> None:
             f"output {written / 2**30:.2f} GiB, peak memory {peak / 2**30:.2f} GiB "
             f"= {peak / written:.2f} x output"
         )
+        label = f"{size}, {workers} thread{'s' if workers > 1 else ''}"
+        figures += [
+            (f"{label}: wall time, median", round(statistics.median(walls), 2), "s",
+             f"{len(walls)} runs, {min(walls):.2f} – {max(walls):.2f} s"),
+            (f"{label}: trajectories per second", round(args.n / statistics.median(walls)),
+             "trajectories/s", ""),
+            (f"{label}: peak memory", round(peak / 2**30, 2), "GiB", ""),
+            (f"{label}: peak memory / output", round(peak / written, 2), "x", ""),
+        ]  # fmt: skip
+    figures.insert(0, (f"{size}: output size", round(written / 2**30, 2), "GiB", ""))
+    if args.record:
+        from armvae.measurements import command_of, record_all
+
+        command = command_of("benchmarks/dataset_generation.py", sys.argv[1:])
+        record_all("dataset generation", command, figures)
 
 
 if __name__ == "__main__":

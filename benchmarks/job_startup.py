@@ -7,7 +7,9 @@ the figure follows the code), and for `snakemake --dry-run` of the smoke config 
 time; each the median of ``--repeats`` processes, with the three top-level imports that took
 longest (python -X importtime, from the first of them).
 
-    python benchmarks/job_startup.py [--repeats 3]
+    python benchmarks/job_startup.py [--repeats 3] [--record]
+
+``--record`` appends the figures to docs/measurements.csv (armvae.measurements).
 """
 
 import argparse
@@ -60,6 +62,7 @@ def measure(command: list[str], repeats: int) -> tuple[float, str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--record", action="store_true", help="append to docs/measurements.csv")
     args = parser.parse_args()
     rows = [
         (f"job {script.stem}", [sys.executable, "-c", imports_of(script)]) for script in SCRIPTS
@@ -70,9 +73,15 @@ def main() -> None:
         rows.append(("snakemake --dry-run (smoke)", [sys.executable, "-m", "snakemake", *dry_run,
                                                       *smoke]))  # fmt: skip
         print(f"{'what':<30} {'seconds':>8}  slowest imports (cumulative)", flush=True)
+        figures = []
         for name, command in rows:
             seconds, slowest = measure(command, args.repeats)
             print(f"{name:<30} {seconds:>8.2f}  {slowest}", flush=True)
+            figures.append((name, round(seconds, 2), "s", f"slowest imports: {slowest}"))
+    if args.record:
+        from armvae.measurements import command_of, record_all
+
+        record_all("job start-up", command_of("benchmarks/job_startup.py", sys.argv[1:]), figures)
 
 
 if __name__ == "__main__":

@@ -7,11 +7,15 @@ fp32 range of the seeds; last one line ``inside_fp32_range=<k>/<n> largest_shift
 
     snakemake --cores 2 --until train --directory <fp32 folder> --configfile <grid> <fp32 overlay>
     snakemake --cores 2 --until train --directory <bf16 folder> --configfile <grid> <bf16 overlay>
-    python benchmarks/precision_spread.py <fp32 results folder> <bf16 results folder>
+    python benchmarks/precision_spread.py <fp32 results folder> <bf16 results folder> [--record]
+
+``--record`` appends the last line's figures, the median shift and the number of configurations
+whose bf16 mean is the lower to docs/measurements.csv (armvae.measurements).
 """
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -56,6 +60,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("fp32", type=Path, help="results folder of the fp32 study")
     parser.add_argument("bf16", type=Path, help="results folder of the bf16 study")
+    parser.add_argument("--record", action="store_true", help="append to docs/measurements.csv")
     args = parser.parse_args()
     fp32, bf16 = final_losses(args.fp32), final_losses(args.bf16)
     for name, frame in (("fp32", fp32), ("bf16", bf16)):
@@ -66,8 +71,23 @@ def main() -> None:
                "min_bf16", "max_bf16", "shift_sd", "inside", "count_bf16"]  # fmt: skip
     print("final test loss over seeds (sum of squares per trajectory + beta KL + gamma DeCov)")
     print(table[columns].to_string(float_format="{:,.2f}".format))
-    print(f"inside_fp32_range={int(table['inside'].sum())}/{int(table['count_bf16'].sum())} "
-          f"largest_shift_sd={table['shift_sd'].abs().max():.2f}")  # fmt: skip
+    inside, runs = int(table["inside"].sum()), int(table["count_bf16"].sum())
+    shift, lower = table["shift_sd"].abs(), int((table["shift_sd"] < 0).sum())
+    print(f"median_shift_sd={shift.median():.2f} bf16_lower={lower}/{len(table)}")
+    print(f"inside_fp32_range={inside}/{runs} largest_shift_sd={shift.max():.2f}")
+    if args.record:
+        from armvae.measurements import command_of, record_all
+
+        figures = [
+            ("bf16 runs inside the fp32 range of their configuration's seeds", inside,
+             f"of {runs} runs", ""),
+            ("largest shift of a configuration's bf16 mean", round(shift.max(), 2), "fp32 sd", ""),
+            ("median shift of a configuration's bf16 mean", round(shift.median(), 2), "fp32 sd",
+             ""),
+            ("configurations whose bf16 mean is the lower", lower, f"of {len(table)}", ""),
+        ]  # fmt: skip
+        command = command_of("benchmarks/precision_spread.py", sys.argv[1:])
+        record_all("precision spread", command, figures)
 
 
 if __name__ == "__main__":

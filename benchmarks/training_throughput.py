@@ -11,7 +11,9 @@ that all see the same machine (its speed drifts by 10 % or more from minute to m
      one alone;
 and last one line: ``bf16_vs_fp32_eager=<x> step_vs_bf16_ceiling=<y> two_jobs=<z>``.
 
-    python benchmarks/training_throughput.py [--variant 3d] [--seconds 20]
+    python benchmarks/training_throughput.py [--variant 3d] [--seconds 20] [--record]
+
+``--record`` appends these figures to docs/measurements.csv (armvae.measurements).
 """
 
 import argparse
@@ -128,6 +130,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variant", choices=sorted(CHANNELS), default="3d")
     parser.add_argument("--seconds", type=float, default=20.0, help="per measurement")
+    parser.add_argument("--record", action="store_true", help="append to docs/measurements.csv")
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -139,6 +142,13 @@ def main() -> None:
     start = time.perf_counter()
     rates = interleaved(input_dim, 2 * args.seconds)
     minutes = (time.perf_counter() - start) / 60
+    rounds = f"medians of {len(rates['fp32'])} alternated rounds; torch {torch.__version__}"
+    figures = [("alternated rounds, wall time with the compilation", round(60 * minutes), "s", "")]
+    for name in PRECISIONS:
+        ceiling = round(statistics.median(rates[name]))
+        figures.append((f"matmul-only ceiling, {name}", ceiling, "samples/s", rounds))
+    bf16_vs_fp32 = round(ratio(rates, "bf16", "fp32")[0], 2)
+    figures.append(("bf16 ceiling / fp32 ceiling", bf16_vs_fp32, "x", rounds))
     one = side_by_side(args.variant, args.seconds, 1)
     two = side_by_side(args.variant, args.seconds, 2)
     print(
@@ -159,6 +169,16 @@ def main() -> None:
             f"(rounds {vs['bf16'][1]:.2f} to {vs['bf16'][2]:.2f}), "
             f"{ratio(rates, name, 'eager fp32')[0]:.2f} x eager fp32"
         )
+        loop = f"training loop, {name}"
+        spread = f"rounds {vs['bf16'][1]:.2f} – {vs['bf16'][2]:.2f}"
+        figures += [
+            (loop, round(statistics.median(rates[name])), "samples/s", rounds),
+            (f"{loop} / fp32 ceiling", round(vs["fp32"][0], 2), "x", rounds),
+            (f"{loop} / bf16 ceiling", round(vs["bf16"][0], 2), "x", spread),
+        ]
+        if name != "eager fp32":
+            eager = round(ratio(rates, name, "eager fp32")[0], 2)
+            figures.append((f"{loop} / eager fp32", eager, "x", rounds))
     print(f"one 1-thread job alone ({DEFAULT})      {one:9,.0f} samples/s")
     print(f"two 1-thread jobs side by side       {two:9,.0f} samples/s  = {two / one:.2f} x one")
     default = f"eager {DEFAULT}"
@@ -166,6 +186,18 @@ def main() -> None:
         f"bf16_vs_fp32_eager={ratio(rates, 'eager bf16', 'eager fp32')[0]:.2f} "
         f"step_vs_bf16_ceiling={ratio(rates, default, 'bf16')[0]:.2f} two_jobs={two / one:.2f}"
     )
+    auto = f"precision auto: {DEFAULT}"
+    figures += [
+        ("one 1-thread job alone", round(one), "samples/s", auto),
+        ("two 1-thread jobs side by side", round(two), "samples/s", auto),
+        ("two jobs / one", round(two / one, 2), "x", ""),
+    ]
+    if args.record:
+        from armvae.measurements import command_of, record_all
+
+        figures = [(f"{args.variant}: {what}", *rest) for what, *rest in figures]
+        command = command_of("benchmarks/training_throughput.py", sys.argv[1:])
+        record_all("training throughput", command, figures)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 # The budget study (docs/method.md §9): the paper's seven anchor configurations on 2d at the paper's
-# data size, N = 1,000,000 (700,000 training trajectories), for as many epochs as about 100 minutes
-# of a 2-core machine without fast bf16 allow, to see which of Table 1's gaps close with the budget.
+# data size, N = 1,000,000 (700,000 training trajectories), for as many epochs as the study's time
+# budget allows on a 2-core machine without fast bf16 (docs/method.md §8), to see which of Table 1's
+# gaps close with the budget.
 #   snakemake --cores 2 --configfile configs/budget.yaml
 # Keys not named here keep their values from config.yaml; `families` replaces the whole grid.
 name: budget

@@ -1,4 +1,4 @@
-# The sensitivity study (docs/method.md §9, README "The sensitivity study"): the paper's anchor
+# The sensitivity study (docs/method.md §9, docs/workflow.md): the paper's anchor
 # configurations on 2d, trained long enough for their numbers to settle (the metric curves show it),
 # once per alternative of each choice the paper leaves open, one choice varied at a time.
 #   snakemake --cores 2 --configfile configs/sensitivity.yaml

@@ -1,4 +1,4 @@
-# Tiny scale for the tests: a handful of configurations, tiny N, two epochs, in a few seconds a job.
+# Tiny scale for the tests: a handful of configurations, tiny N, two epochs.
 #   snakemake --cores 2 --configfile configs/smoke.yaml
 name: smoke
 results: results/smoke

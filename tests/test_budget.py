@@ -90,7 +90,12 @@ def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):
 
 
 def archive(folder, name="planted", epochs=BUDGETS) -> Study:
-    config = {"name": name, "dataset": {"n_trajectories": 1_000_000, "train_fraction": 0.7}}
+    config = {
+        "name": name,
+        "variants": ["2d"],
+        "training": {"epochs": epochs[-1]},
+        "dataset": {"n_trajectories": 1_000_000, "train_fraction": 0.7},
+    }
     study = Study(name, config, "abc", "2026-12-17T00:00:00+00:00", Machine("cpu", (), 2))
     metrics = folder.parent / "results" / "metrics.csv"
     metrics.parent.mkdir(exist_ok=True)

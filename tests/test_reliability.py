@@ -1,6 +1,6 @@
 """Faults and bad inputs a careful user tries, at the smoke scale: each is refused with a message
 that names the value or file, before expensive work starts, or the workflow recovers from it.
-The README's "Reliability" table lists every case and the test here that holds it."""
+docs/reliability.md's table lists every case and the test here that holds it."""
 
 import copy
 import json
@@ -603,6 +603,7 @@ def metrics_row(model: str, completed: bool = True) -> dict:
                 "kl_latent": None if beta is None else 9.0,
                 "decorrelation": 0.1,
                 "mean_corr": 0.3,
+                "probe_corr": 0.4,
                 "mean_corr_active": 0.3,
                 "active_units": 15,
                 "corr_matrix": [[0.3] * 15] * 15,

@@ -58,9 +58,13 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
 
 
 def readme_commands() -> list[str]:
-    """The arguments of every ``snakemake --cores 2`` command the README's Quick start shows."""
-    quick_start = (ROOT / "README.md").read_text().split("## Quick start")[1].split("\n## ")[0]
-    return re.findall(r"^    snakemake --cores 2 ?(.*?)\s*(?:#.*)?$", quick_start, re.M)
+    """The arguments of every ``snakemake --cores 2`` command the README shows as a command line:
+    those of its Quick start, then the others (the scales')."""
+    readme = (ROOT / "README.md").read_text()
+    quick_start = readme.split("## Quick start")[1].split("\n## ")[0]
+    pattern = re.compile(r"^    snakemake --cores 2 ?(.*?)\s*(?:#.*)?$", re.M)
+    commands = pattern.findall(quick_start)
+    return commands + [c for c in pattern.findall(readme) if c not in commands]
 
 
 # what each of those commands plans in a fresh folder, where the README says it does one step

@@ -1,14 +1,13 @@
 # Snakemake workflow profile: every job of the study as a SLURM job, through
-# snakemake-executor-plugin-slurm (`pip install -e ".[slurm]"`). README, "Running on a cluster":
+# snakemake-executor-plugin-slurm (`pip install -e ".[slurm]"`). docs/cluster.md:
 #
 #   snakemake --workflow-profile profiles/slurm --configfile configs/paper.yaml
 #
 # Sized for the paper scale (configs/paper.yaml: N = 1e6, 100 epochs) from this project's
-# benchmarks: a compiled bf16 training job does an epoch of 700,000 3d trajectories and its
-# test-split loss in about 24 s on one core with AMX, so 100 epochs take about 40 minutes; a node
-# without fast bf16 trains in fp32, an estimated 2 to 4.5 times as long (README, Scales; 2d: less); in memory a job holds both
-# splits as float32 (2.4 GB for 3d). Smaller scales fit
-# the same requests with room to spare. At your site, set the partition and account below.
+# benchmarks (docs/benchmarks.md: a paper-scale epoch of a compiled bf16 training job on one core
+# with AMX; a node without fast bf16 trains in fp32, several times as long); in memory a job holds
+# both splits as float32 (2.4 GB for 3d). Smaller scales fit the same requests with room to spare.
+# At your site, set the partition and account below.
 executor: slurm
 jobs: 100                  # SLURM jobs queued at once
 latency-wait: 60           # seconds to wait for a job's outputs on a shared file system
@@ -20,10 +19,10 @@ default-resources:
   # slurm_partition: cpu       # your site's partition (sinfo lists them)
   # slurm_account: my_group    # or pass --slurm-no-account where none is needed
 set-resources:
-  dataset:                 # 1e6 trajectories in about 10 s, written chunk by chunk
+  dataset:                 # 1e6 trajectories, written chunk by chunk
     runtime: 15
     mem_mb: 2000
-  train:                   # 40 min (AMX, bf16) to about 3 h (fp32, slow core) on one core (3d)
+  train:                   # one run of 100 epochs on one core, bf16 or fp32 (3d)
     runtime: 300
     mem_mb: 8000
     gpu: 0                 # 1: one GPU per training job (the job then picks CUDA by itself);

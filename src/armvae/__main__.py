@@ -1,11 +1,31 @@
-"""Command line: ``python -m armvae leaderboard results/metrics.csv --by mean_corr``."""
+"""Command line: ``python -m armvae leaderboard results/metrics.csv --by mean_corr``;
+``python -m armvae measurements render`` (docs/benchmarks.md's tables from docs/measurements.csv);
+``python -m armvae results-page`` (docs/results.md's tables from the study archives).
+"""
 
 import argparse
 import sys
+from pathlib import Path
 
 import pandas as pd
 
+from . import measurements, results_page
 from .leaderboard import leaderboard, read_table
+
+
+def rewrite_page(page: Path, new: str, source: Path, command: str, check: bool) -> int:
+    """Write ``new`` over ``page``, a page generated from ``source``; with ``check``, only say
+    whether the page is out of step with it (exit status 1)."""
+    text = page.read_text()
+    if check:
+        if new != text:
+            print(f"{page} is out of step with {source}: run python -m armvae {command}")
+            return 1
+        return 0
+    if new != text:
+        page.write_text(new)
+        print(f"rewrote the tables of {page} from {source}")
+    return 0
 
 
 def main(argv=None) -> int:
@@ -16,7 +36,30 @@ def main(argv=None) -> int:
     board.add_argument("--by", default="mean_corr", help="the metric to sort by (mean_corr)")
     board.add_argument("--variant", help="one variant only (2d or 3d)")
     board.add_argument("--top", type=int, help="show only the best TOP rows")
+    measured = commands.add_parser("measurements", help="the measurements and their tables")
+    measured.add_argument("action", choices=["render"], help="render: rewrite the tables")
+    measured.add_argument("--csv", type=Path, default=measurements.CSV, help="the records")
+    measured.add_argument("--page", type=Path, default=measurements.PAGE, help="the page")
+    measured.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
+    page = commands.add_parser("results-page", help="docs/results.md's tables from the archives")
+    page.add_argument("--page", type=Path, default=Path("docs/results.md"), help="the page")
+    page.add_argument("--archives", type=Path, default=Path("docs/results"), help="the archives")
+    page.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
     args = parser.parse_args(argv)
+    if args.command == "results-page":
+        try:
+            new = results_page.fill(args.page.read_text(), args.archives)
+            return rewrite_page(args.page, new, args.archives, "results-page", args.check)
+        except (FileNotFoundError, ValueError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+    if args.command == "measurements":
+        try:
+            new = measurements.rewrite(args.page.read_text(), measurements.render(args.csv))
+            return rewrite_page(args.page, new, args.csv, "measurements render", args.check)
+        except (FileNotFoundError, ValueError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
     try:
         board_frame = leaderboard(read_table(args.table), args.by, args.variant, args.top)
     except (FileNotFoundError, ValueError) as err:

@@ -18,9 +18,8 @@ from PIL import Image
 
 from .config import split_sizes
 from .files import read_json
+from .layout import ARCHIVED_METRICS, STUDY_FILE
 
-STUDY_FILE = "study.json"
-METRICS_FILE = "metrics.csv"
 # The CPU features that decide which precision is fast (armvae.training.resolve_precision)
 CPU_FLAGS = ("amx_bf16", "avx512_bf16", "avx512f", "avx2")
 
@@ -124,7 +123,7 @@ def load_study(folder) -> Study:
 
 def load_metrics(folder) -> pd.DataFrame:
     """An archive's metrics table (every run's final and snapshot rows)."""
-    return pd.read_csv(Path(folder) / METRICS_FILE)
+    return pd.read_csv(Path(folder) / ARCHIVED_METRICS)
 
 
 def now() -> str:

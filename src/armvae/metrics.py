@@ -1,7 +1,7 @@
 """Metrics of docs/method.md §6 as pure numpy functions of factors, codes and trajectories.
 
 Conventions: ``factors`` is (n, K) ground truth, ``codes`` is (n, D) latent means; matrices are
-indexed [factor, latent]. Scores follow their papers' direction (see the README's metric table).
+indexed [factor, latent]. Scores follow their papers' direction (docs/method.md §6's metric table).
 """
 
 from dataclasses import dataclass

@@ -22,7 +22,7 @@ pytestmark = pytest.mark.slurm
 
 PROFILE_DIR = ROOT / "profiles" / "slurm"
 PROFILE = yaml.safe_load((PROFILE_DIR / "config.yaml").read_text())
-# README, "Running on a cluster": the profile, plus what a cluster without an accounting database
+# docs/cluster.md: the profile, plus what a cluster without an accounting database
 # (like this one) needs.
 CLUSTER = [
     "--workflow-profile",
@@ -130,11 +130,14 @@ def cluster(tmp_path_factory):
     }
 
 
-def test_the_readme_shows_the_command_tested_here():
-    readme = (ROOT / "README.md").read_text()
+def test_the_cluster_page_shows_the_command_tested_here():
+    page = (ROOT / "docs" / "cluster.md").read_text()
     command = ["snakemake", *CLUSTER, *SMOKE_ARGS]
-    assert " ".join(command).replace(f"{ROOT}/", "") in readme
-    assert " ".join(QUICK) in readme
+    assert " ".join(command).replace(f"{ROOT}/", "") in page
+    assert " ".join(QUICK) in page
+    # the README's command and the page's are the same
+    paper = "snakemake --workflow-profile profiles/slurm --configfile configs/paper.yaml"
+    assert paper in page and paper in (ROOT / "README.md").read_text()
 
 
 def test_the_failed_job_is_reported_with_its_logs(cluster):
@@ -173,8 +176,8 @@ def test_every_job_ran_as_a_slurm_job_with_the_profiles_resources(cluster):
 
 
 def test_the_profiles_gpu_choice_trains_in_a_gpu_allocation(tmp_path):
-    """README: `gpu: 1` under train in the profile; the test node's GPU is a stand-in, so the job
-    still trains on the CPU, but SLURM schedules it as a GPU job."""
+    """docs/cluster.md: `gpu: 1` under train in the profile; the test node's GPU is a stand-in, so
+    the job still trains on the CPU, but SLURM schedules it as a GPU job."""
     profile = copy.deepcopy(PROFILE)
     profile["set-resources"]["train"]["gpu"] = 1
     (tmp_path / "profile").mkdir()

@@ -3,13 +3,14 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from armvae.archive import STUDY_FILE
 from armvae.config import split_sizes
 from armvae.layout import (
+    ARCHIVED_METRICS,
     DATASET_FILES,
     FIGURES,
     REFERENCE_METRICS,
     RUN_FOLDER,
+    STUDY_FILE,
     TABLES,
     RunFiles,
 )

@@ -255,7 +255,7 @@ rule budget_notebook:
     paper configuration's metrics against the trajectories seen, extrapolated to the paper's."""
     input:
         metrics=METRICS_TABLE,
-        archives=[f"{a}/{f}" for a in archived_studies() for f in (STUDY_FILE, "metrics.csv")],
+        archives=[f"{a}/{f}" for a in archived_studies() for f in (STUDY_FILE, ARCHIVED_METRICS)],
         notebook=f"{NOTEBOOKS}/budget.ipynb",
     output:
         notebook=executed_notebook("budget_{variant}"),

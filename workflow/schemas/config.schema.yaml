@@ -70,8 +70,8 @@ properties:
       compile:
         type: boolean
         description: >
-          Train through torch.compile: ~7 % faster steps for ~30 s of compilation per job, so
-          worth it only for long runs (configs/paper.yaml).
+          Train through torch.compile: faster steps for a compilation per job, so worth it only
+          for long runs (configs/paper.yaml; docs/benchmarks.md measures both).
       precision:
         enum: [auto, bf16, fp32]
         description: >

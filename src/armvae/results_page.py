@@ -1,0 +1,47 @@
+"""docs/results.md: findings written by hand around tables filled in from the study archives
+(docs/results/<study>/, armvae.archive), so that no number of a table is ever typed.
+
+A block ``<!-- archive: budget/tables/budget_2d.md -->`` ... ``<!-- end -->`` holds that archive
+file's text; ``<!-- archive: budget -->`` ... ``<!-- end -->`` holds one line saying where and when
+the study ran. ``fill`` rewrites every block from the archives; a test checks that the page is as
+``fill`` would leave it.
+"""
+
+import re
+from pathlib import Path
+
+from .archive import load_study
+
+BLOCK = re.compile(r"(<!-- archive: (?P<source>\S+) -->\n)(?P<body>.*?)(<!-- end -->)", re.DOTALL)
+
+
+def provenance(folder) -> str:
+    """One line on an archived study: its scale, commit, date and machine."""
+    study = load_study(folder)
+    config, machine = study.config, study.machine
+    flags = ", ".join(machine.flags) or "none of AMX-BF16, AVX512-BF16, AVX-512, AVX2"
+    return (
+        f"Study `{study.name}`: {', '.join(config['variants'])}, "
+        f"N = {config['dataset']['n_trajectories']:,}, {config['training']['epochs']} epochs; "
+        f"commit `{study.commit[:12]}`, archived {study.date[:10]} on {machine.cpu} "
+        f"({machine.cores} cores; {flags}).\n"
+    )
+
+
+def block_text(source: str, archives: Path) -> str:
+    """What the block of ``source`` holds: an archived file's text, or a study's provenance."""
+    path = archives / source
+    if "/" not in source:
+        return provenance(path)
+    if not path.exists():
+        raise FileNotFoundError(f"docs/results.md names {source}, which no archive holds ({path})")
+    text = path.read_text()
+    return text if text.endswith("\n") else text + "\n"
+
+
+def fill(page: str, archives) -> str:
+    """The page with every archive block rewritten from ``archives``."""
+    archives = Path(archives)
+    return BLOCK.sub(
+        lambda m: m.group(1) + block_text(m.group("source"), archives) + m.group(4), page
+    )
