@@ -7,7 +7,7 @@ The data land in the page cache and the kernel flushes them afterwards, as in a 
 
     python benchmarks/dataset_generation.py [--n N] [--repeats R] [--record]
 
-``--record`` appends the figures to docs/measurements.csv (armvae.measurements).
+``--record`` appends the figures to docs/measurements.csv (armvae.records.measurements).
 """
 
 import argparse
@@ -25,7 +25,7 @@ from pathlib import Path
 
 def one_run(n: int, workers: int) -> dict:
     """Generate once in this process; return wall time, output size and peak memory."""
-    from armvae.dataset import DatasetSpec, generate
+    from armvae.data.dataset import DatasetSpec, generate
 
     spec = DatasetSpec("3d", n, 0.7, 100, (0.5, 0.5), seed=0)
     out = Path(tempfile.mkdtemp(prefix="armvae-bench-", dir=Path.cwd()))
@@ -92,7 +92,7 @@ def main() -> None:
         ]  # fmt: skip
     figures.insert(0, (f"{size}: output size", round(written / 2**30, 2), "GiB", ""))
     if args.record:
-        from armvae.measurements import command_of, record_all
+        from armvae.records.measurements import command_of, record_all
 
         command = command_of("benchmarks/dataset_generation.py", sys.argv[1:])
         record_all("dataset generation", command, figures)

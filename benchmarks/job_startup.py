@@ -9,7 +9,7 @@ longest (python -X importtime, from the first of them).
 
     python benchmarks/job_startup.py [--repeats 3] [--record]
 
-``--record`` appends the figures to docs/measurements.csv (armvae.measurements).
+``--record`` appends the figures to docs/measurements.csv (armvae.records.measurements).
 """
 
 import argparse
@@ -79,7 +79,7 @@ def main() -> None:
             print(f"{name:<30} {seconds:>8.2f}  {slowest}", flush=True)
             figures.append((name, round(seconds, 2), "s", f"slowest imports: {slowest}"))
     if args.record:
-        from armvae.measurements import command_of, record_all
+        from armvae.records.measurements import command_of, record_all
 
         record_all("job start-up", command_of("benchmarks/job_startup.py", sys.argv[1:]), figures)
 

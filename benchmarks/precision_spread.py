@@ -10,7 +10,7 @@ fp32 range of the seeds; last one line ``inside_fp32_range=<k>/<n> largest_shift
     python benchmarks/precision_spread.py <fp32 results folder> <bf16 results folder> [--record]
 
 ``--record`` appends the last line's figures, the median shift and the number of configurations
-whose bf16 mean is the lower to docs/measurements.csv (armvae.measurements).
+whose bf16 mean is the lower to docs/measurements.csv (armvae.records.measurements).
 """
 
 import argparse
@@ -76,7 +76,7 @@ def main() -> None:
     print(f"median_shift_sd={shift.median():.2f} bf16_lower={lower}/{len(table)}")
     print(f"inside_fp32_range={inside}/{runs} largest_shift_sd={shift.max():.2f}")
     if args.record:
-        from armvae.measurements import command_of, record_all
+        from armvae.records.measurements import command_of, record_all
 
         figures = [
             ("bf16 runs inside the fp32 range of their configuration's seeds", inside,

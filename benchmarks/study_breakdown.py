@@ -9,9 +9,9 @@ Snakemake log of the run, its wall-clock time.
     python benchmarks/study_breakdown.py [results] [--log .snakemake/log/<the run>.snakemake.log]
         [--record [--study NAME] [--command "snakemake --cores 2 ..."]]
 
-``--record`` appends the figures to docs/measurements.csv (armvae.measurements), named after the
-study (``--study``; by default ``default`` for ``results``, else the results folder's name) and
-with the command that ran it (``--command``; by default ``snakemake --cores 2``, with
+``--record`` appends the figures to docs/measurements.csv (armvae.records.measurements), named
+after the study (``--study``; by default ``default`` for ``results``, else the results folder's
+name) and with the command that ran it (``--command``; by default ``snakemake --cores 2``, with
 ``--configfile configs/<study>.yaml`` for a study other than the default).
 """
 
@@ -101,7 +101,7 @@ def main() -> None:
         print(f"wall clock of the run ({args.log.name}): {wall_clock(args.log) / 60:.1f} min")
         figure("wall clock", round(wall_clock(args.log)))
     if args.record:
-        from armvae.measurements import record_all
+        from armvae.records.measurements import record_all
 
         configfile = "" if study == "default" else f" --configfile configs/{study}.yaml"
         record_all("study breakdown", args.command or f"snakemake --cores 2{configfile}", figures)

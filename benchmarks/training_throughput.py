@@ -4,7 +4,7 @@ Prints, measured in this one run on this machine, every figure in alternation ro
 that all see the same machine (its speed drifts by 10 % or more from minute to minute):
   1. the ceilings: samples/s if a training step did nothing but its matrix products (forward and
      backward at the model's own layer shapes, batch 256, one thread), in fp32 and in bf16;
-  2. the real training loop (armvae.training.train_epoch, one thread) in samples/s: eager fp32,
+  2. the real training loop (armvae.train.loop.train_epoch, one thread) in samples/s: eager fp32,
      eager bf16 (``training.precision: bf16``, what ``auto`` picks on a CPU with AMX or
      AVX512-BF16) and compiled bf16 (``training.compile``), each against both ceilings;
   3. two 1-thread training processes of the default loop (``precision: auto``) at once against
@@ -13,7 +13,7 @@ and last one line: ``bf16_vs_fp32_eager=<x> step_vs_bf16_ceiling=<y> two_jobs=<z
 
     python benchmarks/training_throughput.py [--variant 3d] [--seconds 20] [--record]
 
-``--record`` appends these figures to docs/measurements.csv (armvae.measurements).
+``--record`` appends these figures to docs/measurements.csv (armvae.records.measurements).
 """
 
 import argparse
@@ -29,14 +29,10 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import torch  # noqa: E402
 
-from armvae.dataset import CHANNELS  # noqa: E402
-from armvae.models import Objective, TrajectoryAutoencoder  # noqa: E402
-from armvae.training import (  # noqa: E402
-    make_optimizer,
-    make_step,
-    resolve_precision,
-    train_epoch,
-)
+from armvae.data.dataset import CHANNELS  # noqa: E402
+from armvae.model.autoencoder import Objective, TrajectoryAutoencoder  # noqa: E402
+from armvae.train.loop import make_optimizer, make_step, train_epoch  # noqa: E402
+from armvae.train.precision import resolve_precision  # noqa: E402
 
 BATCH, TIMESTEPS = 256, 100
 PRECISIONS = {"fp32": torch.float32, "bf16": torch.bfloat16}
@@ -193,7 +189,7 @@ def main() -> None:
         ("two jobs / one", round(two / one, 2), "x", ""),
     ]
     if args.record:
-        from armvae.measurements import command_of, record_all
+        from armvae.records.measurements import command_of, record_all
 
         figures = [(f"{args.variant}: {what}", *rest) for what, *rest in figures]
         command = command_of("benchmarks/training_throughput.py", sys.argv[1:])

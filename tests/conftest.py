@@ -8,10 +8,10 @@ import pytest
 import yaml
 from helpers import ROOT, SMOKE, snakemake
 
-from armvae.dataset import DatasetSpec, generate, load
+from armvae.data.dataset import DatasetSpec, generate, load
 from armvae.layout import RunFiles
 from armvae.study import Run
-from armvae.training import train
+from armvae.train.loop import train
 
 # A small run that trains in seconds: every test that trains builds its runs from this
 SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=64,

@@ -11,9 +11,9 @@ import yaml
 from snakemake.utils import update_config
 
 from armvae.config import replace_families
-from armvae.dataset import load
+from armvae.data.dataset import load
 from armvae.layout import RunFiles
-from armvae.training import train
+from armvae.train.loop import train
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOKE = ROOT / "configs" / "smoke.yaml"

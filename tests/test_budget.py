@@ -8,8 +8,8 @@ import pytest
 from matplotlib.collections import PathCollection
 from PIL import Image
 
-from armvae import budget, plots
-from armvae.archive import Machine, Study, commit_of, compact_png, load_study, write_archive
+from armvae.records.archive import Machine, Study, commit_of, compact_png, load_study, write_archive
+from armvae.report import budget, plots
 from armvae.study import model_name
 
 BUDGETS = (1, 2, 3, 5, 7, 10)  # epochs of the planted study

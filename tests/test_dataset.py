@@ -3,9 +3,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from armvae import dataset
-from armvae.dataset import DatasetSpec, generate, load
-from armvae.kinematics import forward_kinematics
+from armvae.data import dataset
+from armvae.data.dataset import DatasetSpec, generate, load
+from armvae.data.kinematics import forward_kinematics
 from armvae.layout import DATASET_FILES
 
 SPEC = DatasetSpec(

@@ -6,10 +6,10 @@ import numpy as np
 import pandas as pd
 from helpers import EVALUATION_SETTINGS
 
-from armvae.evaluation import ModelCoder, evaluate, score
+from armvae.evaluate.metrics_table import aggregate, scalar_table
+from armvae.evaluate.scoring import evaluate, score
 from armvae.files import write_json
-from armvae.table import aggregate, scalar_table
-from armvae.training import load_trained
+from armvae.model.checkpoint import load_trained
 
 
 def final(rows: list[dict]) -> dict:
@@ -101,7 +101,7 @@ def test_a_kept_snapshot_is_scored_as_its_own_row_before_the_final_one(trained_2
     assert snapshot.keys() == last.keys()
     assert snapshot["recon_mae"] != last["recon_mae"]
     trained = load_trained(paths["vae"])
-    by_hand = score(ModelCoder.of(trained, epoch=1), data, EVALUATION_SETTINGS)
+    by_hand = score(trained.at(1), data, EVALUATION_SETTINGS)
     assert {k: snapshot[k] for k in by_hand} == by_hand
     assert [r["epoch"] for r in evaluate(paths["ae"], data, EVALUATION_SETTINGS, ["AE"])] == [2]
 

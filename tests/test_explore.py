@@ -10,10 +10,11 @@ from helpers import EVALUATION_SETTINGS
 
 import armvae
 from armvae.__main__ import main
-from armvae.evaluation import ModelCoder, evaluate, physical
+from armvae.data.dataset import flat_normalised
+from armvae.evaluate.scoring import evaluate, physical
 from armvae.files import write_json
-from armvae.leaderboard import leaderboard
-from armvae.training import flat_normalised, load_trained
+from armvae.model.checkpoint import load_trained
+from armvae.report.leaderboard import leaderboard
 
 
 def test_load_run_maps_trajectories_in_metres_like_the_evaluation(trained_2d):
@@ -22,9 +23,9 @@ def test_load_run_maps_trajectories_in_metres_like_the_evaluation(trained_2d):
     assert (run.run.beta, run.epoch, run.latent_dim, run.timesteps) == (1.0, 2, 15, 100)
     assert run.channels == data.meta["channels"] and run.label == "2d VAE beta 1, gamma 0, seed 0"
     test = np.asarray(data.test[:50])
-    coder = ModelCoder.of(load_trained(paths["vae"]))
-    flat = flat_normalised(data, "test", coder.normalisation, "cpu", np.arange(50)).numpy()
-    expected = physical(coder, coder.decode(coder.encode(flat)[0]), data)
+    coder = load_trained(paths["vae"])
+    flat = flat_normalised(data, "test", coder.normalisation, np.arange(50))
+    expected = physical(coder, coder.decode_flat(coder.encode_flat(flat)[0]), data)
     np.testing.assert_array_equal(run.reconstruct(test), expected)
     assert run.decode(np.zeros(15)).shape == (1, 100, len(run.channels))
     assert list(run.history["epoch"]) == [1, 2] and run.metrics is None

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from armvae.kinematics import (
+from armvae.data.kinematics import (
     FACTOR_NAMES,
     forward_kinematics,
     joint_angles,

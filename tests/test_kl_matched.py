@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from armvae import kl_matched
+from armvae.report import kl_matched
 from armvae.study import model_name
 
 PAPER = {1.0: 30.09, 5.0: 17.26, 100.0: 2.48}  # the paper's latent KL at gamma 0

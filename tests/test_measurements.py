@@ -1,5 +1,5 @@
 """Measurements as data: docs/measurements.csv, its records, and docs/benchmarks.md's tables
-rendered from it (armvae.measurements)."""
+rendered from it (armvae.records.measurements)."""
 
 import math
 import re
@@ -8,10 +8,10 @@ from dataclasses import replace
 import pytest
 from helpers import ROOT
 
-from armvae import measurements
 from armvae.__main__ import main
-from armvae.archive import CPU_FLAGS, Machine
-from armvae.measurements import Measurement, append, read, render, rewrite
+from armvae.records import measurements
+from armvae.records.archive import CPU_FLAGS, Machine
+from armvae.records.measurements import Measurement, append, read, render, rewrite
 
 AMX = {"cpu": "Xeon Max", "flags": "amx_bf16 avx512_bf16 avx512f avx2", "cores": "2"}
 EPYC = {"cpu": "AMD EPYC", "flags": "avx2", "cores": "2"}

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import torch
 
-from armvae import metrics
-from armvae.dataset import DatasetSpec, trajectories
-from armvae.models import kl_standard_normal
+from armvae.data.dataset import DatasetSpec, trajectories
+from armvae.evaluate import metrics
+from armvae.model.autoencoder import kl_standard_normal
 
 N, K = 3000, 15
 

@@ -4,7 +4,7 @@ import pytest
 import torch
 from torch.distributions import Normal, kl_divergence
 
-from armvae.models import (
+from armvae.model.autoencoder import (
     Objective,
     TrajectoryAutoencoder,
     decov,

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from armvae import paper, sensitivity
+from armvae.report import claims, paper, sensitivity
 from armvae.study import model_name
 
 FAMILIES = {(1.0, 0.0): "VAE;beta-VAE;Decorr VAE", (100.0, 0.0): "beta-VAE",
@@ -30,7 +30,7 @@ def grid(ae_seeds) -> pd.DataFrame:
 
 
 def verdicts(runs) -> dict:
-    return dict(zip(*paper.claims(runs, "2d")[["claim", "verdict"]].T.values, strict=True))
+    return dict(zip(*claims.claims(runs, "2d")[["claim", "verdict"]].T.values, strict=True))
 
 
 def test_the_shipped_table_is_the_papers():
@@ -75,11 +75,12 @@ def test_a_margin_beyond_twice_the_seed_spread_holds_or_fails_and_within_it_is_n
 
 
 def test_the_verdict_rule():
-    assert paper.verdict(0.5, 0.1) == "holds" and paper.verdict(-0.5, 0.1) == "fails"
+    assert claims.verdict(0.5, 0.1) == "holds" and claims.verdict(-0.5, 0.1) == "fails"
     assert (
-        paper.verdict(0.15, 0.1) == "not resolved" and paper.verdict(5.0, np.nan) == "not resolved"
+        claims.verdict(0.15, 0.1) == "not resolved"
+        and claims.verdict(5.0, np.nan) == "not resolved"
     )
-    assert paper.verdict(np.nan, 0.1) == "not evaluable"
+    assert claims.verdict(np.nan, 0.1) == "not evaluable"
 
 
 def test_a_claim_the_run_cannot_test_is_listed_as_not_evaluable():

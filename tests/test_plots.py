@@ -11,13 +11,13 @@ import pandas as pd
 import pytest
 from helpers import ROOT
 
-from armvae import plots
 from armvae.layout import TERMS
+from armvae.report import plots
 
 IMPORT_CHANGES_NOTHING = """
 import matplotlib as mpl
 before = dict(mpl.rcParams)
-import armvae.plots
+import armvae.report.plots
 changed = [k for k, v in mpl.rcParams.items() if before[k] != v]
 assert not changed, changed
 """

@@ -6,10 +6,10 @@ import pytest
 import yaml
 from helpers import EVALUATION_SETTINGS, SCHEMA
 
-from armvae import references
-from armvae.dataset import load
-from armvae.evaluation import score
-from armvae.table import REFERENCES
+from armvae.data.dataset import load
+from armvae.evaluate import references
+from armvae.evaluate.metrics_table import REFERENCES
+from armvae.evaluate.scoring import score
 
 
 @pytest.fixture(scope="module")

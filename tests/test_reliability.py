@@ -33,15 +33,19 @@ from helpers import (
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from armvae import dataset, results, training
 from armvae.config import ConfigError, raise_if, size_problems, value_problems
-from armvae.dataset import Dataset, DatasetSpec, generate, load
-from armvae.evaluation import evaluate
+from armvae.data import dataset
+from armvae.data.dataset import Dataset, DatasetSpec, generate, load
+from armvae.evaluate.metrics_table import aggregate, load_runs, runs_frame
+from armvae.evaluate.scoring import evaluate
 from armvae.files import write_json
 from armvae.layout import RunFiles, output_stem
+from armvae.model.checkpoint import load_trained
+from armvae.report.table1 import write_table1
 from armvae.study import expand_runs
-from armvae.table import aggregate
-from armvae.training import load_trained, resume_identity, train
+from armvae.train import loop
+from armvae.train import precision as train_precision
+from armvae.train.loop import resume_identity, train
 
 SCHEMA_DATA = yaml.safe_load(SCHEMA.read_text())
 
@@ -355,10 +359,10 @@ def test_a_dataset_regenerated_in_place_and_interrupted_does_not_look_finished(
 
 TRAIN_SCRIPT = """
 import json, sys
-from armvae.dataset import load
+from armvae.data.dataset import load
 from armvae.layout import RunFiles
 from armvae.study import Run
-from armvae.training import train
+from armvae.train.loop import train
 data_dir, folder, params = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 train(Run.from_params(params), load(data_dir), RunFiles.in_folder(folder), config_name="test",
       progress=False)
@@ -425,14 +429,14 @@ def test_resume_checkpoint_of_other_parameters_is_ignored(data_dir, tmp_path, ma
 
 def interrupted_after_first_epoch(run, data, files, monkeypatch):
     """Train until the first resume checkpoint is written, then stop as if killed."""
-    real = training.save_resume
+    real = loop.save_resume
 
     def save_then_stop(*args, **kwargs):
         real(*args, **kwargs)
         raise KeyboardInterrupt
 
     with monkeypatch.context() as patch:
-        patch.setattr(training, "save_resume", save_then_stop)
+        patch.setattr(loop, "save_resume", save_then_stop)
         with pytest.raises(KeyboardInterrupt):
             train(run, data, files, config_name="test", progress=False)
     assert files.resume.is_file() and not files.model.exists()
@@ -467,9 +471,9 @@ def test_a_checkpoint_is_resumed_only_in_the_precision_it_trained_in(
     bf16 run, rather than mix the two."""
     run, data = make_run(epochs=2, precision="auto"), two_datasets[0]
     files = RunFiles.in_folder(tmp_path / "run")
-    monkeypatch.setattr(training, "fast_bf16", lambda device: False)
+    monkeypatch.setattr(train_precision, "fast_bf16", lambda device: False)
     interrupted_after_first_epoch(run, data, files, monkeypatch)
-    monkeypatch.setattr(training, "fast_bf16", lambda device: True)
+    monkeypatch.setattr(train_precision, "fast_bf16", lambda device: True)
     summary = train(run, data, files, config_name="test", progress=False)
     out = capsys.readouterr().out
     assert "another precision (fp32 on cpu, not bf16 on cpu)" in out and "resuming" not in out
@@ -482,7 +486,7 @@ def test_a_checkpoint_is_resumed_only_in_the_precision_it_trained_in(
 HOLD_THE_LOCK = """
 import sys, time
 from pathlib import Path
-from armvae.training import exclusive
+from armvae.model.checkpoint import exclusive
 with exclusive(Path(sys.argv[1]), "3d/ae/seed0"):
     print("holding", flush=True)
     time.sleep(60)
@@ -557,7 +561,7 @@ def test_a_damaged_metrics_file_is_named_when_gathering(tmp_path):
         aggregate([good, bad])
     (tmp_path / "metrics.json").write_text("[{")
     with pytest.raises(ValueError, match="metrics.json is not valid JSON"):
-        results.load_runs(tmp_path / "metrics.json")
+        load_runs(tmp_path / "metrics.json")
 
 
 def test_a_value_json_cannot_hold_is_refused_naming_the_file(tmp_path):
@@ -627,7 +631,7 @@ PLANTED = {  # the runs, and the rows of Table 1 that can only say "no completed
 @pytest.mark.parametrize("case", PLANTED)
 def test_table1_is_written_whatever_completed(tmp_path, case):
     rows, empty = PLANTED[case]
-    table = results.write_table1(results.runs_frame(rows), "3d", tmp_path / "table1_3d")
+    table = write_table1(runs_frame(rows), "3d", tmp_path / "table1_3d")
     assert list(table["model"][:2]) == ["AE", "VAE"] and len(table) == 2 + 3 * 3
     assert (table["note"] == "no completed run").sum() == empty
     for ext in ("csv", "md", "tex", "html"):  # every format says so, not only the numbers' file

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from armvae import results
+from armvae.report import summary, table1
 from armvae.study import model_name
 
 FAMILIES = {
@@ -70,9 +70,9 @@ def runs():
 
 
 def test_table1_rows_and_columns(runs):
-    t1 = results.table1(runs, "3d")
+    t1 = table1.table1(runs, "3d")
     assert list(t1["selection"]) == ["baseline"] * 2 + [
-        results.SELECTIONS[c] for c in results.CRITERIA for _ in range(3)
+        table1.SELECTIONS[c] for c in summary.CRITERIA for _ in range(3)
     ]
     assert list(t1["model"][:5]) == ["AE", "VAE", "beta-VAE", "Decorr VAE", "beta-Decorr VAE"]
     assert {
@@ -90,26 +90,26 @@ def test_table1_rows_and_columns(runs):
 
 
 def test_table1_shows_both_readings_of_the_mean_correlation(runs):
-    t1 = results.table1(runs, "3d").set_index(["selection", "model"])
+    t1 = table1.table1(runs, "3d").set_index(["selection", "model"])
     picked = t1.loc[("best mean corr.", "beta-VAE")]  # selected by the matched reading
     assert picked["probe_corr"] == pytest.approx(picked["mean_corr"] + 0.1)
-    md = results.to_markdown(t1.reset_index())
+    md = table1.to_markdown(t1.reset_index())
     assert "| Mean corr. (matched) | Mean corr. (probe) | Mean corr. (active) |" in md
 
 
 def test_table1_shows_the_active_units_beside_the_mean_correlation(runs):
-    t1 = results.table1(runs, "3d").set_index(["selection", "model"])
+    t1 = table1.table1(runs, "3d").set_index(["selection", "model"])
     collapsed = t1.loc[("best mean corr.", "beta-VAE")]  # beta 5, two seeds
     assert collapsed["active_units"] == 5 and collapsed["mean_corr_active"] == pytest.approx(
         0.55 / 3
     )
     assert t1.loc[("baseline", "AE"), "active_units"] == 15
-    md = results.to_markdown(t1.reset_index())
+    md = table1.to_markdown(t1.reset_index())
     assert "| Mean corr. (active) | Active units |" in md and "| 5 ± 0 |" in md
 
 
 def test_selection_uses_the_mean_over_seeds_and_skips_diverged_runs(runs):
-    t1 = results.table1(runs, "3d").set_index(["selection", "model"])
+    t1 = table1.table1(runs, "3d").set_index(["selection", "model"])
     best_corr = t1.loc["best mean corr."]
     assert best_corr.loc["beta-VAE", "beta"] == 5.0  # mean 0.55 beats 0.41
     assert best_corr.loc["beta-VAE", "mean_corr"] == pytest.approx(0.55)
@@ -125,29 +125,29 @@ def test_selection_uses_the_mean_over_seeds_and_skips_diverged_runs(runs):
 
 def test_a_family_with_no_completed_run_is_listed_not_dropped(runs):
     runs.loc[runs["families"] == "beta-Decorr VAE", "status"] = "diverged"
-    t1 = results.table1(runs, "3d")
+    t1 = table1.table1(runs, "3d")
     rows = t1[t1["model"] == "beta-Decorr VAE"]
     assert (
         len(rows) == 3 and (rows["note"] == "no completed run").all() and rows["beta"].isna().all()
     )
-    assert "–" in results.to_markdown(t1)
+    assert "–" in table1.to_markdown(t1)
 
 
 def test_a_tied_best_value_is_bold_in_its_own_criterions_row(runs):
     """beta-Decorr VAE (9, 9) is the best by mean correlation and by latent KL: the bold KL
     belongs to the "best latent KL" row, not to the first row that shows the same value."""
-    t1 = results.table1(runs, "3d")
-    cells = results.best_cells(t1)
+    t1 = table1.table1(runs, "3d")
+    cells = table1.best_cells(t1)
     assert (t1["kl_latent"] == 1.0).sum() == 2
-    assert t1.loc[cells["kl_latent"], "selection"] == results.SELECTIONS["kl_latent"]
-    assert t1.loc[cells["mean_corr"], "selection"] == results.SELECTIONS["mean_corr"]
+    assert t1.loc[cells["kl_latent"], "selection"] == table1.SELECTIONS["kl_latent"]
+    assert t1.loc[cells["mean_corr"], "selection"] == table1.SELECTIONS["mean_corr"]
 
 
 def test_markdown_and_latex_mark_the_best_of_each_criterion(runs):
-    t1 = results.table1(runs, "3d")
-    md = results.to_markdown(t1)
+    t1 = table1.table1(runs, "3d")
+    md = table1.to_markdown(t1)
     assert "**0.990**" in md and "**1.000**" in md and "**0.110 ± 0.014**" in md
-    tex = results.to_latex(t1, "caption")
+    tex = table1.to_latex(t1, "caption")
     assert "\\toprule" in tex and "\\midrule" in tex and "\\bottomrule" in tex
     assert "\\textbf{0.990}" in tex and "_" not in tex.replace("\\label{tab:results}", "")
     assert "–" not in tex and "±" not in tex  # plain LaTeX, no unicode

@@ -1,7 +1,9 @@
+import ast
 import dataclasses
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from helpers import ROOT
@@ -146,3 +148,47 @@ def test_a_sensitivity_alternative_that_is_the_baseline_is_refused(config):
         "sensitivity.correlation lists 'pearson', which is evaluation.correlation itself (the "
         "baseline): list only the alternatives"
     ]
+
+
+def own_imports(path: Path) -> set[str]:
+    """The armvae modules that a module of the library imports itself, relative imports
+    resolved (``from . import metrics`` as ``armvae.evaluate.metrics``)."""
+    package = ".".join(path.relative_to(ROOT / "src").with_suffix("").parts[:-1])
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = package.rsplit(".", node.level - 1)[0] if node.level else ""
+            module = ".".join(filter(None, [base, node.module or ""]))
+            found |= {f"{module}.{alias.name}" for alias in node.names} | {module}
+    return {name for name in found if name.startswith("armvae")}
+
+
+# What each part of the library may import besides itself: earlier stages, the shared modules at
+# the top (SHARED) and the trained run (model); never a later stage
+SHARED = ("config", "layout", "study", "files")
+MAY_IMPORT = {
+    "data": set(),
+    "model": {"data"},
+    "train": {"data", "model"},
+    "evaluate": {"data", "model"},
+    "records": set(),
+    "report": {"data", "model", "evaluate", "records"},
+    "explore": {"model", "evaluate"},
+}
+
+
+def test_no_module_imports_a_later_stage_and_none_after_training_imports_it():
+    """Read from each module's own imports: evaluation, the reports, the records and the
+    explorer never import the training package; no stage imports one after it."""
+    for path in sorted((ROOT / "src" / "armvae").rglob("*.py")):
+        name = ".".join(path.relative_to(ROOT / "src").with_suffix("").parts)
+        part = name.split(".")[1] if name.count(".") else ""
+        imported = {m.split(".")[1] for m in own_imports(path) if m != "armvae"}
+        if part in SHARED:
+            assert imported <= set(SHARED), name
+        if part not in MAY_IMPORT:  # the command line, the package itself
+            continue
+        assert part == "train" or "train" not in imported, name
+        assert imported <= {part, *MAY_IMPORT[part], *SHARED}, (name, imported)

@@ -12,21 +12,13 @@ import pytest
 import torch
 from helpers import assert_same_weights, run_in_process
 
-from armvae.dataset import load
-from armvae.evaluation import ModelCoder
+from armvae.data.dataset import flat_normalised, load
 from armvae.layout import TERMS
-from armvae.models import Objective, TrajectoryAutoencoder
-from armvae.optim import FusedAdam
-from armvae.training import (
-    autocast,
-    fast_bf16,
-    flat_normalised,
-    fp32_terms,
-    load_trained,
-    make_optimizer,
-    make_step,
-    train_epoch,
-)
+from armvae.model.autoencoder import Objective, TrajectoryAutoencoder
+from armvae.model.checkpoint import load_trained
+from armvae.train.loop import make_optimizer, make_step, train_epoch
+from armvae.train.optim import FusedAdam
+from armvae.train.precision import autocast, fast_bf16, fp32_terms
 
 
 @pytest.fixture
@@ -83,7 +75,7 @@ def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
     """On a fixed batch, after an epoch of fp32 training at these weights (so that each term has
     the size it has in such a run), with the same noise drawn."""
     data = load(data_dir)
-    x = flat_normalised(data, "train", data.normalisation("standardise"), torch.device("cpu"))
+    x = torch.from_numpy(flat_normalised(data, "train", data.normalisation("standardise")))
     torch.manual_seed(0)
     model = TrajectoryAutoencoder(600)
     loss = Objective(beta, gamma)
@@ -102,7 +94,7 @@ def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
 def test_fused_adam_updates_exactly_as_torch_optim_adam_and_resumes(data_dir):
     """Bit for bit, step by step, also after its state went through a state_dict."""
     data = load(data_dir)
-    x = flat_normalised(data, "train", data.normalisation("standardise"), torch.device("cpu"))[:512]
+    x = torch.from_numpy(flat_normalised(data, "train", data.normalisation("standardise"))[:512])
     models = []
     for _ in range(3):
         torch.manual_seed(0)
@@ -126,7 +118,7 @@ def test_fused_adam_updates_exactly_as_torch_optim_adam_and_resumes(data_dir):
 
 
 def test_a_training_job_does_not_import_the_compiler(data_dir, tmp_path, run):
-    """torch.optim's step imports torch._dynamo, a second of every job (armvae.optim)."""
+    """torch.optim's step imports torch._dynamo, a second of every job (armvae.train.optim)."""
     script = (
         "import json, sys; from pathlib import Path\n"
         "from helpers import run_in_process\n"
@@ -150,11 +142,11 @@ def test_a_snapshot_holds_the_weights_a_run_of_that_many_epochs_ends_with(
     kept, short = (load_trained(tmp_path / d / "model.pt") for d in ("kept", "short"))
     assert sorted(kept.snapshots) == [1, 2]
     for name, weights in short.model.state_dict().items():
-        assert torch.equal(kept.model_at(2).state_dict()[name], weights), name
-    assert not torch.equal(kept.model_at(1).state_dict()[name], weights)
-    assert kept.model_at(3) is kept.model
+        assert torch.equal(kept.at(2).network.state_dict()[name], weights), name
+    assert not torch.equal(kept.at(1).network.state_dict()[name], weights)
+    assert kept.at(3) is kept
     with pytest.raises(KeyError, match="kept no weights of epoch 4"):
-        kept.model_at(4)
+        kept.at(4)
 
 
 def test_a_run_is_trained_and_scored_on_data_normalised_as_it_says(data_dir, tmp_path, make_run):
@@ -163,7 +155,7 @@ def test_a_run_is_trained_and_scored_on_data_normalised_as_it_says(data_dir, tmp
         run_in_process(data_dir, tmp_path / kind, make_run(epochs=1, normalisation=kind))
     trained = {kind: load_trained(tmp_path / kind / "model.pt") for kind in ("standardise", "none")}
     assert trained["none"].run.normalisation == "none"
-    read = ModelCoder.of(trained["none"]).normalisation
+    read = trained["none"].normalisation
     assert (read.offset == 0).all() and (read.scale == 1).all()
     kept = trained["standardise"].normalisation
     np.testing.assert_array_equal(kept.offset, data.normalisation("standardise").offset)

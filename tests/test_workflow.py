@@ -10,9 +10,8 @@ import pandas as pd
 import pytest
 from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 
-from armvae import results
+from armvae.evaluate.metrics_table import REFERENCES, final_row
 from armvae.study import expand_runs, model_name
-from armvae.table import REFERENCES
 from armvae.workflow import logged
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
@@ -258,9 +257,7 @@ def test_smoke_run_gathers_one_metrics_row_per_run_snapshot_and_reference(smoke_
     assert (shared["families"] == "VAE;beta-VAE;Decorr VAE").all()
     assert (table["epoch"] == table["epochs_completed"]).all()
     for row in table.itertuples():
-        metrics = results.final_row(
-            smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json"
-        )
+        metrics = final_row(smoke_run / "runs" / row.variant / row.model / "seed0" / "metrics.json")
         assert len(metrics["corr_matrix"]) == 15 and len(metrics["traversal_scores"]) == 15
 
 

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import measurements, results_page
-from .leaderboard import leaderboard, read_table
+from .records import measurements, results_page
+from .report.leaderboard import leaderboard, read_table
 
 
 def rewrite_page(page: Path, new: str, source: Path, command: str, check: bool) -> int:

@@ -9,10 +9,10 @@ DATASET_ARRAYS = ("train", "test", "train_factors", "test_factors")  # each a .n
 DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + ("meta.json",)
 RUN_FOLDER = "{variant}/{model}/seed{seed}"  # a run's folder, below the results' runs/
 REFERENCE_METRICS = "{variant}/{reference}/metrics.json"  # below the results' references/
-# An archived study (armvae.archive): its record, and its metrics table beside it
+# An archived study (armvae.records.archive): its record, and its metrics table beside it
 STUDY_FILE, ARCHIVED_METRICS = "study.json", "metrics.csv"
-# The loss terms by name: the keys of models.loss_terms, and history.csv's train_<term> and
-# test_<term> columns (here, not in models, so that what draws them need not import torch)
+# The loss terms by name: the keys of model.autoencoder.loss_terms, and history.csv's
+# train_<term> and test_<term> columns (here, so that what draws them need not import torch)
 TERMS = ("total", "recon", "kl", "decov")
 
 

@@ -47,10 +47,10 @@ class Run:
     hidden: tuple[int, ...]  # encoder hidden sizes; the decoder mirrors them
     latent_dim: int
     compile: bool
-    precision: str  # "auto", "bf16" or "fp32" (armvae.training.resolve_precision)
-    normalisation: str  # what the model reads (armvae.dataset.NORMALISATIONS)
+    precision: str  # "auto", "bf16" or "fp32" (armvae.train.precision.resolve_precision)
+    normalisation: str  # what the model reads (armvae.data.dataset.NORMALISATIONS)
     reconstruction: str  # the reconstruction term over T*D values: "sum" or "mean"
-    decov_on: str  # the code DeCov decorrelates: "z" or "mu" (armvae.models.Objective)
+    decov_on: str  # the code DeCov decorrelates: "z" or "mu" (model.autoencoder.Objective)
     snapshots: tuple[int, ...]  # epochs before the last whose weights are kept (to be scored)
     setting: str = BASELINE  # the sensitivity study's training setting it belongs to (Setting)
 

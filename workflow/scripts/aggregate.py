@@ -1,7 +1,7 @@
 """Rule `aggregate`: every run's metrics in one JSON list, and its scalars in one CSV table."""
 
+from armvae.evaluate.metrics_table import REFERENCE_FAMILY, aggregate, scalar_table
 from armvae.files import replacing, write_json
-from armvae.table import REFERENCE_FAMILY, aggregate, scalar_table
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):

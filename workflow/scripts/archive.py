@@ -1,6 +1,6 @@
-"""Rule `archive`: the finished study as data in the repository (armvae.archive)."""
+"""Rule `archive`: the finished study as data in the repository (armvae.records.archive)."""
 
-from armvae.archive import Machine, Study, commit_of, now, write_archive
+from armvae.records.archive import Machine, Study, commit_of, now, write_archive
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):

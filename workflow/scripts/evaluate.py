@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
-from armvae.dataset import load
-from armvae.evaluation import evaluate
+from armvae.data.dataset import load
+from armvae.evaluate.scoring import evaluate
 from armvae.files import write_json
 from armvae.workflow import logged
 

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from armvae.dataset import DatasetSpec, generate
+from armvae.data.dataset import DatasetSpec, generate
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):

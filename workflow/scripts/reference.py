@@ -2,9 +2,9 @@
 
 from pathlib import Path
 
-from armvae.dataset import load
+from armvae.data.dataset import load
+from armvae.evaluate.references import evaluate_reference
 from armvae.files import write_json
-from armvae.references import evaluate_reference
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):

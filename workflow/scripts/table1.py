@@ -2,7 +2,8 @@
 
 from pathlib import Path
 
-from armvae.results import load_runs, write_table1
+from armvae.evaluate.metrics_table import load_runs
+from armvae.report.table1 import write_table1
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):

@@ -2,10 +2,10 @@
 
 from pathlib import Path
 
-from armvae.dataset import load
+from armvae.data.dataset import load
 from armvae.layout import RunFiles
 from armvae.study import Run
-from armvae.training import train
+from armvae.train.loop import train
 from armvae.workflow import logged
 
 with logged(snakemake.log[0]):

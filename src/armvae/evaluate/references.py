@@ -12,18 +12,16 @@ noise independent of the data, it can only learn the mean trajectory.
 from dataclasses import dataclass
 
 import numpy as np
-import torch
 from sklearn.decomposition import PCA, FastICA
 from sklearn.linear_model import LinearRegression
 
-from .dataset import Dataset, Normalisation
-from .evaluation import score, subsample
-from .study import BASELINE
-from .table import REFERENCE_FAMILY
-from .training import flat_normalised
+from ..data.dataset import Dataset, Normalisation, flat_normalised
+from ..study import BASELINE
+from .metrics_table import REFERENCE_FAMILY
+from .scoring import score, subsample
 
 JOINTS = ("q1", "q2", "q3")
-# how each of armvae.table.REFERENCES is built: (method, channels read)
+# how each of armvae.evaluate.metrics_table.REFERENCES is built: (method, channels read)
 METHODS = {
     "pca": ("pca", "all"),
     "pca_joints": ("pca", "joints"),
@@ -35,7 +33,7 @@ METHODS = {
 
 @dataclass
 class LinearCoder:
-    """A fitted reference encoder and its linear decoder (an armvae.evaluation.Coder)."""
+    """A fitted reference encoder and its linear decoder (an armvae.evaluate.scoring.Coder)."""
 
     latent_dim: int
     normalisation: Normalisation  # what it reads, as the runs of its config read it
@@ -44,23 +42,24 @@ class LinearCoder:
     decoder: LinearRegression
     rng: np.random.Generator  # the random codes' draws
 
-    def encode(self, x: np.ndarray) -> tuple[np.ndarray, None]:
+    def encode_flat(self, x: np.ndarray) -> tuple[np.ndarray, None]:
         if self.encoder is None:
             return self.rng.standard_normal((len(x), self.latent_dim)), None
         return self.encoder.transform(x[:, self.columns]).astype(np.float64), None
 
-    def decode(self, z: np.ndarray) -> np.ndarray:
+    def decode_flat(self, z: np.ndarray) -> np.ndarray:
         return self.decoder.predict(z).astype(np.float32)
 
 
-def read_columns(channels, timesteps: int, read: str) -> np.ndarray:
+def read_columns(channels: list[str], timesteps: int, read: str) -> np.ndarray:
     """The columns of a flattened (T*D) trajectory that hold the channels ``read`` names."""
     picked = [i for i, c in enumerate(channels) if read == "all" or c in JOINTS]
     return np.array([t * len(channels) + i for t in range(timesteps) for i in picked])
 
 
-def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int,
-        normalisation: str) -> LinearCoder:  # fmt: skip
+def fit(
+    name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int, normalisation: str
+) -> LinearCoder:
     """Fit reference ``name`` on at most ``fit_samples`` training trajectories (seeded), read
     as ``normalisation`` (``training.normalisation``) makes them."""
     if name not in METHODS:
@@ -69,19 +68,19 @@ def fit(name: str, data: Dataset, latent_dim: int, fit_samples: int, seed: int,
     rng = np.random.default_rng(seed)
     rows = subsample(len(data.train), fit_samples, rng)
     normalised = data.normalisation(normalisation)
-    x = flat_normalised(data, "train", normalised, torch.device("cpu"), rows).numpy()
+    x = flat_normalised(data, "train", normalised, rows)
     columns = read_columns(data.meta["channels"], data.meta["timesteps"], read)
     encoder = {
         "pca": lambda: PCA(latent_dim, whiten=True, random_state=seed),
         "ica": lambda: FastICA(
             latent_dim, whiten="unit-variance", random_state=seed, max_iter=1000
-        ),  # fmt: skip
+        ),
         "random": lambda: None,
     }[method]()
     coder = LinearCoder(latent_dim, normalised, columns, encoder, LinearRegression(), rng)
     if encoder is not None:
         encoder.fit(x[:, columns])
-    codes, _ = coder.encode(x)
+    codes, _ = coder.encode_flat(x)
     coder.decoder.fit(codes, x)
     return coder
 
@@ -98,7 +97,7 @@ def evaluate_reference(
 ) -> list[dict]:
     """The metrics of reference ``name`` on the dataset, as a run's metrics.json holds them (one
     row, final, of no epoch): fitted with the evaluation seed, then scored exactly as a trained
-    run is (armvae.evaluation.score)."""
+    run is (armvae.evaluate.scoring.score)."""
     coder = fit(name, data, latent_dim, fit_samples, settings["seed"], normalisation)
     identity = {
         "config": config_name,

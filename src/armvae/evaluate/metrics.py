@@ -12,7 +12,7 @@ from scipy.stats import rankdata
 from sklearn.ensemble import ExtraTreesRegressor
 from sklearn.metrics import mutual_info_score, r2_score
 
-from .kinematics import forward_kinematics
+from ..data.kinematics import forward_kinematics
 
 
 def gaussian_kl_to_standard(mean: np.ndarray, cov: np.ndarray) -> float:

@@ -1,5 +1,5 @@
 """docs/results.md: findings written by hand around tables filled in from the study archives
-(docs/results/<study>/, armvae.archive), so that no number of a table is ever typed.
+(docs/results/<study>/, armvae.records.archive), so that no number of a table is ever typed.
 
 A block ``<!-- archive: budget/tables/budget_2d.md -->`` ... ``<!-- end -->`` holds that archive
 file's text; ``<!-- archive: budget -->`` ... ``<!-- end -->`` holds one line saying where and when

@@ -13,20 +13,14 @@ correlation extended past the grid leaves [0, 1].
 """
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from .paper import paper_table1
-from .results import (
-    LABELS,
-    by_configuration,
-    cell,
-    html_table,
-    markdown_table,
-    number,
-    write_texts,
-)
+from .render import LABELS, cell, number, write_table
+from .summary import by_configuration
 
 REACH = 1.0  # how far beta is extrapolated past the grid's ends, in segments (log beta)
 # What is compared at the matched beta: the run's metric and the paper's column it stands beside
@@ -122,7 +116,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def write_kl_matched(runs: pd.DataFrame, variant: str, stem) -> pd.DataFrame:
+def write_kl_matched(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.DataFrame:
     """The KL-matched comparison of one variant as ``stem``.csv, .md and .html; returns it."""
     table = kl_matched(runs, variant)
     config_name = runs["config"].iloc[0]
@@ -134,11 +128,5 @@ def write_kl_matched(runs: pd.DataFrame, variant: str, stem) -> pd.DataFrame:
         "further), its ratio to the paper's beta, and the run's metrics at that beta beside the "
         "paper's (interpolated only)."
     )
-    text = formatted(table)
-    outputs = {
-        ".csv": table.to_csv(index=False),
-        ".md": f"{caption}\n\n{markdown_table(text)}",
-        ".html": html_table(text, caption),
-    }
-    write_texts(stem, outputs)
+    write_table(stem, table, formatted(table), caption)
     return table

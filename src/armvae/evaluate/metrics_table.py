@@ -1,12 +1,15 @@
 """The metrics table's one schema: a row per scored model (results/metrics.json, and its scalars
 as results/metrics.csv), that is per run its final model (``final``) and the snapshots it kept
 (earlier ``epoch``s), and per reference encoder one. Evaluation writes the rows, ``aggregate``
-gathers them and results reads them through these names.
+gathers them, and the tables and figures read them through these names.
 """
+
+from collections.abc import Iterable
+from pathlib import Path
 
 import pandas as pd
 
-from .files import read_json
+from ..files import read_json
 
 # Who a row is: the run, the families it belongs to, the sensitivity setting it was trained or
 # scored in (armvae.study.Setting), how its training ended, and which of its weights were scored
@@ -19,7 +22,7 @@ CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 PER_LATENT = ("corr_matrix", "probe_corr_factors", "probe_corr_trees_factors", "traversal_scores",
               "active_latents")  # fmt: skip
 FAMILY_SEPARATOR = ";"  # a run's families in one cell: "VAE;beta-VAE;Decorr VAE"
-# The reference encoders' rows (armvae.references): their family, and each one's name and label
+# The reference encoders' rows (armvae.evaluate.references): their family, each one's name, label
 REFERENCE_FAMILY = "references"
 REFERENCES = {
     "pca": "PCA",
@@ -30,13 +33,13 @@ REFERENCES = {
 }
 
 
-def aggregate(paths) -> list[dict]:
+def aggregate(paths: Iterable[Path | str]) -> list[dict]:
     """The rows of every metrics.json in one list, in the order of ``paths`` (torch-free, so
     that the job that gathers them starts in a second)."""
     return [row for path in paths for row in read_json(path)]
 
 
-def encode_families(families) -> str:
+def encode_families(families: Iterable[str]) -> str:
     return FAMILY_SEPARATOR.join(families)
 
 
@@ -65,3 +68,21 @@ def scalar_table(rows: list[dict]) -> pd.DataFrame:
 def metric_columns(frame: pd.DataFrame) -> list[str]:
     """The scalar metrics of a frame, in its column order."""
     return [c for c in frame.columns if c not in IDENTITY and c not in PER_LATENT]
+
+
+def load_runs(path: Path | str) -> pd.DataFrame:
+    """The final model of every run, and every reference encoder, with all their metrics
+    (``results/metrics.json``) as one frame: what Table 1 and the figures read."""
+    return runs_frame([row for row in read_json(path) if row["final"]])
+
+
+def load_curves(path: Path | str) -> pd.DataFrame:
+    """Every row of ``results/metrics.json`` or of a run's own metrics.json, the snapshots of
+    earlier epochs included: the metrics along training."""
+    return runs_frame(read_json(path))
+
+
+def final_row(path: Path | str) -> dict:
+    """The final model's row of one run's metrics.json."""
+    (row,) = [row for row in read_json(path) if row["final"]]
+    return row

@@ -16,23 +16,26 @@ import functools
 import json
 import os
 import shutil
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any, Protocol, TypeVar
 
 import numpy as np
 from tqdm import tqdm
 
-from .config import split_sizes
-from .files import free_space, gib, nearest_existing, replacing
+from ..config import split_sizes
+from ..files import free_space, gib, nearest_existing, replacing
+from ..layout import DATASET_FILES
 from .kinematics import FACTOR_NAMES, FACTOR_RANGE, N_FACTORS, forward_kinematics, joint_angles
-from .layout import DATASET_FILES
 
 CHANNELS = {"2d": ("x", "y", "q1", "q2", "q3"), "3d": ("x", "y", "z", "q1", "q2", "q3")}
 UNITS = {"x": "m", "y": "m", "z": "m", "q1": "rad", "q2": "rad", "q3": "rad"}
 SPATIAL = ("x", "y", "z")  # the end-effector coordinates; the rest are joint angles
 DTYPE = np.float32
 CHUNK_SIZE = 2048  # trajectories per chunk: ~5 MB at T = 100, D = 6, so that it stays in cache
+EVAL_BATCH = 4096  # rows per forward pass outside training: bounds memory on large splits
 
 
 def spatial_channels(channels) -> list[int]:
@@ -309,6 +312,33 @@ class Normalisation:
 
     def invert(self, x: np.ndarray) -> np.ndarray:
         return x * self.scale + self.offset
+
+
+def flat_normalised(
+    data: Dataset, split: str, normalisation: Normalisation, rows: np.ndarray | None = None
+) -> np.ndarray:
+    """One split (or the given rows of it) as the (n, T*D) float32 array of normalised values that
+    a model reads, in memory."""
+    array = getattr(data, split)
+    x = np.array(array if rows is None else array[rows], dtype=np.float32)  # the one copy
+    x -= normalisation.offset
+    x /= normalisation.scale
+    return x.reshape(len(x), -1)
+
+
+class Rows(Protocol):
+    """An array of rows: a numpy array or a torch tensor."""
+
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: slice, /) -> Any: ...
+
+
+R = TypeVar("R", bound=Rows)
+
+
+def chunked(x: R, size: int = EVAL_BATCH) -> Iterator[R]:
+    """Consecutive row slices of ``x`` of at most ``size`` rows."""
+    return (x[start : start + size] for start in range(0, len(x), size))
 
 
 def load(directory: Path, mmap: bool = True) -> Dataset:

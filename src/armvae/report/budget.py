@@ -11,16 +11,17 @@ residuals).
 """
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy import stats
 
-from .archive import load_metrics, load_study
-from .paper import COMPARED, paper_table1
-from .results import LABELS, cell, html_table, markdown_table, write_texts
-from .study import BASELINE
-from .table import REFERENCE_FAMILY
+from ..evaluate.metrics_table import REFERENCE_FAMILY
+from ..records.archive import load_metrics, load_study
+from ..study import BASELINE
+from .paper import COMPARED, paper_configurations, paper_table1
+from .render import LABELS, cell, write_table
 
 PAPER_BUDGET = 700_000 * 100  # the paper: 700,000 training trajectories, 100 epochs
 CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "probe_corr", "mean_corr_active",
@@ -28,7 +29,6 @@ CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "probe_corr", "mean_corr
 POWER_LAW = ("recon_mae", "kl_latent")  # fitted in log-log; the others in log budget only
 FIT_POINTS = 5  # the trend is fitted to the points of this many largest budgets
 LEVEL = 0.95  # of the prediction interval
-LABELS_OF = {**LABELS, "active_units": "Active units"}
 
 
 def points(metrics: pd.DataFrame, study: str, n_train: int) -> pd.DataFrame:
@@ -99,7 +99,7 @@ def verdict(paper: float, measured: float, fitted: Trend | None) -> str:
     return "not resolved" if fitted.low <= measured <= fitted.high else "closes"
 
 
-def archive_points(folder) -> pd.DataFrame:
+def archive_points(folder: Path | str) -> pd.DataFrame:
     """The points of an archived study (docs/results/<study>), from its own files."""
     study = load_study(folder)
     return points(load_metrics(folder), study.name, study.n_train)
@@ -108,12 +108,11 @@ def archive_points(folder) -> pd.DataFrame:
 def paper_values() -> pd.DataFrame:
     """The paper's value of each curve metric per configuration (both mean-correlation readings
     against its one mean correlation), with the configuration's label."""
-    paper = paper_table1().drop_duplicates("run_model").set_index("run_model")
+    paper = paper_configurations()
     table = pd.DataFrame(index=paper.index)
     for metric in CURVE_METRICS:
         table[metric] = paper[COMPARED[metric]] if metric in COMPARED else np.nan
-    rows = zip(paper["model"], paper["beta"], paper["gamma"], strict=True)
-    table["label"] = [m if m == "AE" else f"{m} ({b:g}, {g:g})" for m, b, g in rows]
+    table["label"] = paper["label"]
     return table
 
 
@@ -162,7 +161,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
         return cell(value, np.nan, False, False, ".3g")
 
     out = pd.DataFrame({"Configuration": table["label"],
-                        "Metric": [LABELS_OF[m] for m in table["metric"]]})  # fmt: skip
+                        "Metric": [LABELS[m] for m in table["metric"]]})  # fmt: skip
     for budget in budgets:
         out[budget] = [text(v) for v in table[budget]]
     out[f"at {PAPER_BUDGET:.0e} (95 % interval)"] = [
@@ -174,9 +173,6 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def write_budget_table(table: pd.DataFrame, stem, caption: str) -> None:
+def write_budget_table(table: pd.DataFrame, stem: Path | str, caption: str) -> None:
     """The budget table as ``stem``.csv (every value), .md and .html (shown in the report)."""
-    text = formatted(table)
-    write_texts(stem, {".csv": table.to_csv(index=False),
-                       ".md": f"{caption}\n\n{markdown_table(text)}",
-                       ".html": html_table(text, caption)})  # fmt: skip
+    write_table(stem, table, formatted(table), caption)

@@ -4,11 +4,13 @@ Every final model of ``metrics.csv`` (the runs' and the reference encoders'), be
 lowest first for errors and divergences, the highest for every score.
 """
 
+from pathlib import Path
+
 import pandas as pd
 
-from .files import nearest_existing
-from .results import TABLE_METRICS
-from .table import IDENTITY
+from ..evaluate.metrics_table import IDENTITY
+from ..files import nearest_existing
+from .table1 import TABLE_METRICS
 
 # metrics where lower is better (the rest are scores): reconstruction and kinematic errors,
 # the KL terms, the codes' correlation with each other (any per-channel variant alike)
@@ -20,7 +22,7 @@ def lower_is_better(metric: str) -> bool:
     return metric.startswith(LOWER_IS_BETTER)
 
 
-def read_table(path) -> pd.DataFrame:
+def read_table(path: Path | str) -> pd.DataFrame:
     try:
         return pd.read_csv(path)
     except FileNotFoundError:

@@ -17,12 +17,12 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
 
+from ..data.dataset import spatial_channels
+from ..data.kinematics import joint_positions
+from ..evaluate.metrics import matched_order
+from ..files import replacing
+from ..layout import TERMS
 from .budget import CURVE_METRICS as BUDGET_METRICS
-from .dataset import spatial_channels
-from .files import replacing
-from .kinematics import joint_positions
-from .layout import TERMS
-from .metrics import matched_order
 
 START, END, PATH = "tab:green", "tab:red", "0.55"
 # What sns.set_theme(context="paper", style="whitegrid") would set globally

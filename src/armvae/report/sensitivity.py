@@ -7,12 +7,15 @@ distance to the paper, |log(ratio)|, is 0 where the run matches and the same for
 either way.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
-from .paper import paper_table1
-from .results import LABELS, TABLE_METRICS, html_table, markdown_table, write_texts
-from .study import BASELINE, model_name
+from ..study import BASELINE, model_name
+from .paper import paper_configurations
+from .render import LABELS, table_texts, write_texts
+from .table1 import TABLE_METRICS
 
 
 def choice_of(setting: str) -> str:
@@ -20,7 +23,7 @@ def choice_of(setting: str) -> str:
     return setting if setting == BASELINE else setting.rsplit("-", 1)[0]
 
 
-def configuration(beta, gamma) -> str:
+def configuration(beta: float | None, gamma: float | None) -> str:
     """The configuration's model name, whatever setting trained it."""
     missing = beta is None or (isinstance(beta, float) and np.isnan(beta))
     return model_name(None, None) if missing else model_name(float(beta), float(gamma))
@@ -28,10 +31,7 @@ def configuration(beta, gamma) -> str:
 
 def paper_values() -> pd.DataFrame:
     """The paper's Table 1 metrics and label per configuration (each once), by model name."""
-    paper = paper_table1().drop_duplicates("run_model").set_index("run_model")
-    rows = zip(paper["model"], paper["beta"], paper["gamma"], strict=True)
-    label = [m if m == "AE" else f"{m} ({b:g}, {g:g})" for m, b, g in rows]
-    return paper[list(TABLE_METRICS)].assign(label=label)
+    return paper_configurations()[[*TABLE_METRICS, "label"]]
 
 
 def sensitivity(rows: pd.DataFrame, variant: str) -> pd.DataFrame:
@@ -86,15 +86,11 @@ def summary_text(table: pd.DataFrame) -> pd.DataFrame:
     return text
 
 
-def write_sensitivity(long: pd.DataFrame, stem, caption: str) -> pd.DataFrame:
+def write_sensitivity(long: pd.DataFrame, stem: Path | str, caption: str) -> pd.DataFrame:
     """The long table as ``stem.csv`` and its summary as ``stem.md`` and ``stem.html`` (shown in
     the report); returns the summary."""
     table = summary(long)
-    text = summary_text(table)
-    outputs = {
-        ".csv": long.to_csv(index=False),
-        ".md": f"{caption}\n\n{markdown_table(text)}\n",
-        ".html": html_table(text, caption),
-    }
-    write_texts(stem, outputs)
+    texts = table_texts(long, summary_text(table), caption)
+    texts[".md"] += "\n"  # this table's Markdown has always ended with a blank line
+    write_texts(stem, texts)
     return table

@@ -1,7 +1,8 @@
 """A finished study kept as data in the repository (``docs/results/<study>/``), since the results
 folder is scratch space: its metrics table (final and snapshot rows), its tables as Markdown, its
 figures as PNG, and ``study.json`` with the config, the commit, the date and the machine. No
-weights: an archive is a few MB. The budget curves (armvae.budget) and the docs read archives.
+weights: an archive is a few MB. The budget curves (armvae.report.budget) and the docs read
+archives.
 """
 
 import json
@@ -16,11 +17,11 @@ from pathlib import Path
 import pandas as pd
 from PIL import Image
 
-from .config import split_sizes
-from .files import read_json
-from .layout import ARCHIVED_METRICS, STUDY_FILE
+from ..config import split_sizes
+from ..files import read_json
+from ..layout import ARCHIVED_METRICS, STUDY_FILE
 
-# The CPU features that decide which precision is fast (armvae.training.resolve_precision)
+# The CPU features that decide which precision is fast (armvae.train.precision.resolve_precision)
 CPU_FLAGS = ("amx_bf16", "avx512_bf16", "avx512f", "avx2")
 
 

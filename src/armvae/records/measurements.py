@@ -13,7 +13,7 @@ from pathlib import Path
 
 from .archive import Machine, commit_of
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 CSV = ROOT / "docs" / "measurements.csv"
 PAGE = ROOT / "docs" / "benchmarks.md"
 UNKNOWN = "unknown"
@@ -24,7 +24,7 @@ BEGIN = (
 )
 END = "<!-- end measurements -->"
 # The CPU flags that tell machines apart in the tables: those that decide whether bf16 is fast
-# (armvae.training.resolve_precision) and AVX-512; the CSV keeps every flag of CPU_FLAGS.
+# (armvae.train.precision.resolve_precision) and AVX-512; the CSV keeps every flag of CPU_FLAGS.
 FLAG_NAMES = {"amx_bf16": "AMX-BF16", "avx512_bf16": "AVX512-BF16", "avx512f": "AVX-512"}
 HEADER = ["| figure | value | date | commit | command | note |", "|---|---|---|---|---|---|"]
 
@@ -32,8 +32,9 @@ HEADER = ["| figure | value | date | commit | command | note |", "|---|---|---|-
 @dataclass(frozen=True)
 class Measurement:
     """One figure: ``value`` ``unit`` of ``what``, measured by ``command`` (``benchmark`` names
-    the table it belongs to). ``cpu``, ``flags`` (space-separated, among armvae.archive.CPU_FLAGS;
-    ``none``) and ``cores`` describe the machine; any field that is not known is ``unknown``."""
+    the table it belongs to). ``cpu``, ``flags`` (space-separated, among
+    armvae.records.archive.CPU_FLAGS; ``none``) and ``cores`` describe the machine; any field that
+    is not known is ``unknown``."""
 
     date: str
     commit: str

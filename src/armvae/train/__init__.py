@@ -1,0 +1,1 @@
+"""Stage 2, training: the loop, the precision it computes in, and its optimizer."""
