@@ -83,13 +83,21 @@ def main() -> None:
         )
         label = f"{size}, {workers} thread{'s' if workers > 1 else ''}"
         figures += [
-            (f"{label}: wall time, median", round(statistics.median(walls), 2), "s",
-             f"{len(walls)} runs, {min(walls):.2f} – {max(walls):.2f} s"),
-            (f"{label}: trajectories per second", round(args.n / statistics.median(walls)),
-             "trajectories/s", ""),
+            (
+                f"{label}: wall time, median",
+                round(statistics.median(walls), 2),
+                "s",
+                f"{len(walls)} runs, {min(walls):.2f} – {max(walls):.2f} s",
+            ),
+            (
+                f"{label}: trajectories per second",
+                round(args.n / statistics.median(walls)),
+                "trajectories/s",
+                "",
+            ),
             (f"{label}: peak memory", round(peak / 2**30, 2), "GiB", ""),
             (f"{label}: peak memory / output", round(peak / written, 2), "x", ""),
-        ]  # fmt: skip
+        ]
     figures.insert(0, (f"{size}: output size", round(written / 2**30, 2), "GiB", ""))
     if args.record:
         from armvae.records.measurements import command_of, record_all

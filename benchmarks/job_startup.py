@@ -70,8 +70,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as workdir:
         dry_run = ["--snakefile", str(ROOT / "Snakefile"), "--directory", workdir, "--dry-run"]
         smoke = ["--configfile", str(ROOT / "configs" / "smoke.yaml")]
-        rows.append(("snakemake --dry-run (smoke)", [sys.executable, "-m", "snakemake", *dry_run,
-                                                      *smoke]))  # fmt: skip
+        rows.append(
+            ("snakemake --dry-run (smoke)", [sys.executable, "-m", "snakemake", *dry_run, *smoke])
+        )
         print(f"{'what':<30} {'seconds':>8}  slowest imports (cumulative)", flush=True)
         figures = []
         for name, command in rows:

@@ -28,9 +28,15 @@ def final_losses(results: Path) -> pd.DataFrame:
         summary = json.loads(path.read_text())
         if summary["status"] == "completed":
             run = summary["run"]
-            rows.append({"variant": run["variant"], "model": run["model"], "seed": run["seed"],
-                         "precision": summary["precision"],
-                         "test_loss": summary["final"]["test_total"]})  # fmt: skip
+            rows.append(
+                {
+                    "variant": run["variant"],
+                    "model": run["model"],
+                    "seed": run["seed"],
+                    "precision": summary["precision"],
+                    "test_loss": summary["final"]["test_total"],
+                }
+            )
     if not rows:
         raise SystemExit(f"{results / 'runs'} holds no completed run: train the grid first")
     return pd.DataFrame(rows)
@@ -67,8 +73,19 @@ def main() -> None:
         if set(frame["precision"]) != {name}:
             raise SystemExit(f"{name} folder holds runs in {sorted(set(frame['precision']))}")
     table = compare(fp32, bf16)
-    columns = ["mean_fp32", "std_fp32", "min_fp32", "max_fp32", "mean_bf16", "std_bf16",
-               "min_bf16", "max_bf16", "shift_sd", "inside", "count_bf16"]  # fmt: skip
+    columns = [
+        "mean_fp32",
+        "std_fp32",
+        "min_fp32",
+        "max_fp32",
+        "mean_bf16",
+        "std_bf16",
+        "min_bf16",
+        "max_bf16",
+        "shift_sd",
+        "inside",
+        "count_bf16",
+    ]
     print("final test loss over seeds (sum of squares per trajectory + beta KL + gamma DeCov)")
     print(table[columns].to_string(float_format="{:,.2f}".format))
     inside, runs = int(table["inside"].sum()), int(table["count_bf16"].sum())
@@ -79,13 +96,21 @@ def main() -> None:
         from armvae.records.measurements import command_of, record_all
 
         figures = [
-            ("bf16 runs inside the fp32 range of their configuration's seeds", inside,
-             f"of {runs} runs", ""),
+            (
+                "bf16 runs inside the fp32 range of their configuration's seeds",
+                inside,
+                f"of {runs} runs",
+                "",
+            ),
             ("largest shift of a configuration's bf16 mean", round(shift.max(), 2), "fp32 sd", ""),
-            ("median shift of a configuration's bf16 mean", round(shift.median(), 2), "fp32 sd",
-             ""),
+            (
+                "median shift of a configuration's bf16 mean",
+                round(shift.median(), 2),
+                "fp32 sd",
+                "",
+            ),
             ("configurations whose bf16 mean is the lower", lower, f"of {len(table)}", ""),
-        ]  # fmt: skip
+        ]
         command = command_of("benchmarks/precision_spread.py", sys.argv[1:])
         record_all("precision spread", command, figures)
 

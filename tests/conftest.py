@@ -14,10 +14,23 @@ from armvae.study import Run
 from armvae.train.loop import train
 
 # A small run that trains in seconds: every test that trains builds its runs from this
-SMALL_RUN = Run(variant="3d", beta=1.0, gamma=1.0, seed=7, epochs=2, batch_size=64,
-                learning_rate=1e-3, hidden=(64, 32), latent_dim=15, compile=False,
-                precision="fp32", snapshots=(), normalisation="standardise",
-                reconstruction="sum", decov_on="z")  # fmt: skip
+SMALL_RUN = Run(
+    variant="3d",
+    beta=1.0,
+    gamma=1.0,
+    seed=7,
+    epochs=2,
+    batch_size=64,
+    learning_rate=1e-3,
+    hidden=(64, 32),
+    latent_dim=15,
+    compile=False,
+    precision="fp32",
+    snapshots=(),
+    normalisation="standardise",
+    reconstruction="sum",
+    decov_on="z",
+)
 
 
 # The studies that many tests read, each run once per session (below). `make test` spreads the

@@ -24,13 +24,39 @@ def planted_metrics(epochs=BUDGETS) -> pd.DataFrame:
     mae = 0.022 * (seen / budget.PAPER_BUDGET) ** -0.3 * WOBBLE[: len(epochs)]
     rows = []
     for e, m, w in zip(epochs, mae, WOBBLE, strict=False):
-        base = {"config": "planted", "variant": "2d", "seed": 0, "setting": "baseline",
-                "status": "completed", "epoch": e, "final": e == epochs[-1]}  # fmt: skip
-        rows.append(base | {"model": "ae", "families": "AE", "beta": None, "gamma": None,
-                            "recon_mae": m, "mean_corr": 0.5})  # fmt: skip
-        rows.append(base | {"model": model_name(1.0, 0.0), "families": "VAE", "beta": 1.0,
-                            "gamma": 0.0, "recon_mae": 0.2, "kl_latent": 24.0 * w,
-                            "mean_corr": 0.3 * w, "probe_corr": 0.45 * w})  # fmt: skip
+        base = {
+            "config": "planted",
+            "variant": "2d",
+            "seed": 0,
+            "setting": "baseline",
+            "status": "completed",
+            "epoch": e,
+            "final": e == epochs[-1],
+        }
+        rows.append(
+            base
+            | {
+                "model": "ae",
+                "families": "AE",
+                "beta": None,
+                "gamma": None,
+                "recon_mae": m,
+                "mean_corr": 0.5,
+            }
+        )
+        rows.append(
+            base
+            | {
+                "model": model_name(1.0, 0.0),
+                "families": "VAE",
+                "beta": 1.0,
+                "gamma": 0.0,
+                "recon_mae": 0.2,
+                "kl_latent": 24.0 * w,
+                "mean_corr": 0.3 * w,
+                "probe_corr": 0.45 * w,
+            }
+        )
     rows.append(rows[-1] | {"model": "pca", "families": "references", "mean_corr": 0.9})
     return pd.DataFrame(rows)
 

@@ -84,8 +84,9 @@ def test_each_normalisation_maps_the_training_split_as_named_and_back(data3d, ki
         np.testing.assert_allclose(flat.max(axis=0), 1, atol=1e-6)
     else:
         np.testing.assert_array_equal(flat, train.reshape(-1, 6))
-    np.testing.assert_allclose(normalisation.invert(normalisation.apply(train[:5])), train[:5],
-                               atol=1e-5)  # fmt: skip
+    np.testing.assert_allclose(
+        normalisation.invert(normalisation.apply(train[:5])), train[:5], atol=1e-5
+    )
 
 
 def test_channel_order_as_documented(data3d):

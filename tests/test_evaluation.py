@@ -114,8 +114,11 @@ def test_aggregate_has_one_row_per_run_and_snapshot(trained_2d, tmp_path):
         write_json(evaluate(paths[name], data, EVALUATION_SETTINGS, families), files[-1])
     results = aggregate(files)
     assert [(r["model"], r["epoch"]) for r in results] == [
-        ("vae_beta1_gamma0", 1), ("vae_beta1_gamma0", 2), ("ae", 2), ("vae_beta1_gamma0", 0)
-    ]  # fmt: skip
+        ("vae_beta1_gamma0", 1),
+        ("vae_beta1_gamma0", 2),
+        ("ae", 2),
+        ("vae_beta1_gamma0", 0),
+    ]
     table = scalar_table(results)
     table.to_csv(tmp_path / "metrics.csv", index=False)
     read = pd.read_csv(tmp_path / "metrics.csv")

@@ -67,11 +67,25 @@ def test_importing_armvae_does_not_load_torch():
 
 
 def row(model, mean_corr, mae, kl, final=True, status="completed", variant="2d"):
-    return {"config": "t", "variant": variant, "model": model, "families": "x", "beta": 1.0,
-            "gamma": 0.0, "seed": 0, "setting": "baseline", "status": status,
-            "epochs_completed": 2, "diverged_epoch": None, "epoch": 2, "final": final,
-            "recon_mae": mae, "kl_latent": kl, "mean_corr": mean_corr,
-            "active_units": 3}  # fmt: skip
+    return {
+        "config": "t",
+        "variant": variant,
+        "model": model,
+        "families": "x",
+        "beta": 1.0,
+        "gamma": 0.0,
+        "seed": 0,
+        "setting": "baseline",
+        "status": status,
+        "epochs_completed": 2,
+        "diverged_epoch": None,
+        "epoch": 2,
+        "final": final,
+        "recon_mae": mae,
+        "kl_latent": kl,
+        "mean_corr": mean_corr,
+        "active_units": 3,
+    }
 
 
 TABLE = pd.DataFrame(
@@ -92,7 +106,12 @@ def test_leaderboard_sorts_final_completed_models_best_first():
     assert list(leaderboard(TABLE, "kl_latent", variant="2d")["model"]) == ["c", "a", "b"]
     assert list(leaderboard(TABLE, "mean_corr", top=2)["model"]) == ["e", "b"]
     assert list(leaderboard(TABLE, "mean_corr").columns[:5]) == [
-        "variant", "model", "seed", "setting", "mean_corr"]  # fmt: skip
+        "variant",
+        "model",
+        "seed",
+        "setting",
+        "mean_corr",
+    ]
 
 
 def test_leaderboard_refuses_unknown_metrics_and_variants_by_name():

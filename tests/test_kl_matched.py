@@ -15,11 +15,22 @@ def runs(points: dict[float, float]) -> pd.DataFrame:
     (linear in log beta), so that their interpolated values are exact; an AE and a gamma-5 run
     that must not enter the curve."""
     rows = [
-        {"config": "test", "variant": "2d", "model": model_name(b, 0.0), "families": "beta-VAE",
-         "beta": b, "gamma": 0.0, "seed": 0, "status": "completed", "kl_latent": kl,
-         "recon_mae": 0.1 * (1 + np.log(b)), "mean_corr": 0.3, "probe_corr": 0.5}
+        {
+            "config": "test",
+            "variant": "2d",
+            "model": model_name(b, 0.0),
+            "families": "beta-VAE",
+            "beta": b,
+            "gamma": 0.0,
+            "seed": 0,
+            "status": "completed",
+            "kl_latent": kl,
+            "recon_mae": 0.1 * (1 + np.log(b)),
+            "mean_corr": 0.3,
+            "probe_corr": 0.5,
+        }
         for b, kl in points.items()
-    ]  # fmt: skip
+    ]
     rows += [
         rows[0] | {"model": "ae", "families": "AE", "beta": None, "gamma": None, "kl_latent": None},
         rows[0] | {"model": model_name(1.0, 5.0), "gamma": 5.0, "kl_latent": 99.0},

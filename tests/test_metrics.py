@@ -183,8 +183,9 @@ def test_probe_corr_of_noise_is_near_zero(planted):
 
 def test_probe_corr_of_a_code_carrying_half_the_factors_is_one_half(rng):
     factors = rng.uniform(-np.pi, np.pi, size=(N, 14))
-    codes = np.column_stack([factors[:, :7] @ rng.standard_normal((7, 7)),
-                             rng.standard_normal((N, 7))])  # fmt: skip
+    codes = np.column_stack(
+        [factors[:, :7] @ rng.standard_normal((7, 7)), rng.standard_normal((N, 7))]
+    )
     probes = probe_split(codes, factors)
     assert probes[:7] == pytest.approx(np.ones(7), abs=1e-9)
     assert probes.mean() == pytest.approx(0.5, abs=0.03)

@@ -18,8 +18,20 @@ WIDGET = "application/vnd.jupyter.widget-view+json"
 def execute(notebook: Path, output: Path, cwd: Path, **parameters) -> list[dict]:
     """Run a notebook headless with papermill's command, as the workflow does; its code cells,
     executed."""
-    command = [sys.executable, "-m", "papermill", str(notebook), str(output), "-k", "python3",
-               "--no-progress-bar", "--cwd", str(cwd), "-y", json.dumps(parameters)]  # fmt: skip
+    command = [
+        sys.executable,
+        "-m",
+        "papermill",
+        str(notebook),
+        str(output),
+        "-k",
+        "python3",
+        "--no-progress-bar",
+        "--cwd",
+        str(cwd),
+        "-y",
+        json.dumps(parameters),
+    ]
     result = subprocess.run(command, capture_output=True, text=True, timeout=900)
     assert result.returncode == 0, result.stderr[-3000:]
     cells = json.loads(output.read_text())["cells"]
@@ -56,8 +68,9 @@ def assert_a_hand_run_only_shows(notebook: str, links: dict, study: Path, tmp_pa
     and nothing in ``study`` or results/ changes."""
     project = checkout(tmp_path, links)
     before = digests(study)
-    code = execute(project / "notebooks" / notebook, tmp_path / f"hand_{notebook}",
-                   project / "notebooks")  # fmt: skip
+    code = execute(
+        project / "notebooks" / notebook, tmp_path / f"hand_{notebook}", project / "notebooks"
+    )
     saved = sum("plots.save_figure(" in "".join(c["source"]) for c in code)
     shown = sum("image/png" in o.get("data", {}) for c in code for o in c["outputs"])
     assert shown >= max(saved, 1), f"{notebook} showed {shown} of {saved} figures"

@@ -8,24 +8,43 @@ import pytest
 from armvae.report import claims, paper, sensitivity
 from armvae.study import model_name
 
-FAMILIES = {(1.0, 0.0): "VAE;beta-VAE;Decorr VAE", (100.0, 0.0): "beta-VAE",
-            (1.0, 5.0): "Decorr VAE", (5.0, 5.0): "beta-Decorr VAE"}  # fmt: skip
+FAMILIES = {
+    (1.0, 0.0): "VAE;beta-VAE;Decorr VAE",
+    (100.0, 0.0): "beta-VAE",
+    (1.0, 5.0): "Decorr VAE",
+    (5.0, 5.0): "beta-Decorr VAE",
+}
 
 
 def run(beta, gamma, seed, mae, kl, corr):
-    return {"config": "test", "variant": "2d", "model": model_name(beta, gamma),
-            "families": "AE" if beta is None else FAMILIES[(beta, gamma)], "beta": beta,
-            "gamma": gamma, "seed": seed, "status": "completed", "epochs_completed": 1,
-            "diverged_epoch": None, "recon_mae": mae, "kl_latent": kl,
-            "mean_corr": corr, "probe_corr": corr + 0.3}  # fmt: skip
+    return {
+        "config": "test",
+        "variant": "2d",
+        "model": model_name(beta, gamma),
+        "families": "AE" if beta is None else FAMILIES[(beta, gamma)],
+        "beta": beta,
+        "gamma": gamma,
+        "seed": seed,
+        "status": "completed",
+        "epochs_completed": 1,
+        "diverged_epoch": None,
+        "recon_mae": mae,
+        "kl_latent": kl,
+        "mean_corr": corr,
+        "probe_corr": corr + 0.3,
+    }
 
 
 def grid(ae_seeds) -> pd.DataFrame:
     """The AE (its MAE 0.10 plus a spread over ``ae_seeds``), a VAE at (1, 0) reconstructing at
     0.12, beta 100, DeCov at (1, 5) and a beta-Decorr VAE that correlates 0.01 above beta 100."""
     rows = [run(None, None, seed, mae, None, 0.30) for seed, mae in ae_seeds]
-    rows += [run(1.0, 0.0, 0, 0.12, 25.0, 0.26), run(100.0, 0.0, 0, 0.70, 0.6, 0.32),
-             run(1.0, 5.0, 0, 0.121, 25.5, 0.25), run(5.0, 5.0, 0, 0.30, 12.0, 0.33)]  # fmt: skip
+    rows += [
+        run(1.0, 0.0, 0, 0.12, 25.0, 0.26),
+        run(100.0, 0.0, 0, 0.70, 0.6, 0.32),
+        run(1.0, 5.0, 0, 0.121, 25.5, 0.25),
+        run(5.0, 5.0, 0, 0.30, 12.0, 0.33),
+    ]
     return pd.DataFrame(rows)
 
 

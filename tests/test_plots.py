@@ -54,8 +54,9 @@ def test_only_the_notebook_that_decodes_models_imports_torch(notebook):
 
 def test_a_figure_is_drawn_in_the_style_and_the_settings_are_restored(tmp_path):
     before = dict(mpl.rcParams)
-    history = pd.DataFrame({"epoch": [1, 2], **{f"{s}_{t}": [2.0, 1.0] for s in ("train", "test")
-                                                for t in TERMS}})  # fmt: skip
+    history = pd.DataFrame(
+        {"epoch": [1, 2], **{f"{s}_{t}": [2.0, 1.0] for s in ("train", "test") for t in TERMS}}
+    )
     fig = plots.training_curves({"VAE": history}, title="3d")
     plots.save_figure(fig, tmp_path / "curves")
     assert {k for k, v in mpl.rcParams.items() if before[k] != v} == set()

@@ -132,23 +132,44 @@ def test_snakefile_rejects_bad_config_before_any_job(tmp_path):
 @pytest.mark.parametrize(
     "change, key, says",
     [
-        (lambda c: c["families"]["beta-VAE"].update(beta=[1, float("nan")]),
-         "families.beta-VAE.beta[1]", "not a finite number"),
-        (lambda c: c["training"].update(learning_rate=float("inf")),
-         "training.learning_rate", "not a finite number"),
-        (lambda c: c["evaluation"].update(traversal_range=float("nan")),
-         "evaluation.traversal_range", "not a finite number"),
-        (lambda c: c["figures"].update(selected=[[1, float("-inf")]]),
-         "figures.selected[0][1]", "not a finite number"),
-        (lambda c: c["training"].update(seeds=[0, 1.0]),
-         "training.seeds[1]", "whole number"),
+        (
+            lambda c: c["families"]["beta-VAE"].update(beta=[1, float("nan")]),
+            "families.beta-VAE.beta[1]",
+            "not a finite number",
+        ),
+        (
+            lambda c: c["training"].update(learning_rate=float("inf")),
+            "training.learning_rate",
+            "not a finite number",
+        ),
+        (
+            lambda c: c["evaluation"].update(traversal_range=float("nan")),
+            "evaluation.traversal_range",
+            "not a finite number",
+        ),
+        (
+            lambda c: c["figures"].update(selected=[[1, float("-inf")]]),
+            "figures.selected[0][1]",
+            "not a finite number",
+        ),
+        (lambda c: c["training"].update(seeds=[0, 1.0]), "training.seeds[1]", "whole number"),
         (lambda c: c["training"].update(epochs=2.0), "training.epochs", "whole number"),
-        (lambda c: c["training"].update(learning_rate="1e-3"),
-         "training.learning_rate", "write it as e.g. 1.0e-3"),
+        (
+            lambda c: c["training"].update(learning_rate="1e-3"),
+            "training.learning_rate",
+            "write it as e.g. 1.0e-3",
+        ),
     ],
-    ids=["nan-beta", "inf-learning-rate", "nan-traversal-range", "inf-selected", "float-seed",
-         "float-epochs", "exponent-read-as-text"],
-)  # fmt: skip
+    ids=[
+        "nan-beta",
+        "inf-learning-rate",
+        "nan-traversal-range",
+        "inf-selected",
+        "float-seed",
+        "float-epochs",
+        "exponent-read-as-text",
+    ],
+)
 def test_values_the_schema_lets_through_are_refused_by_key(smoke, change, key, says):
     change(smoke)
     problems = value_problems(smoke, SCHEMA_DATA)
@@ -266,8 +287,11 @@ def two_datasets(tmp_path_factory):
     """Two 3d datasets that differ only in their seed (as after a change of dataset.seed)."""
     root = tmp_path_factory.mktemp("data")
     for seed in (0, 1):
-        generate(root / f"seed{seed}", DatasetSpec("3d", 1000, 0.7, 100, (0.5, 0.5), seed),
-                 config_name="test")  # fmt: skip
+        generate(
+            root / f"seed{seed}",
+            DatasetSpec("3d", 1000, 0.7, 100, (0.5, 0.5), seed),
+            config_name="test",
+        )
     return load(root / "seed0"), load(root / "seed1")
 
 
@@ -496,8 +520,9 @@ with exclusive(Path(sys.argv[1]), "3d/ae/seed0"):
 def test_a_second_training_process_for_the_same_run_is_refused(two_datasets, make_run, tmp_path):
     files = RunFiles.in_folder(tmp_path / "run")
     files.lock.parent.mkdir()
-    holder = subprocess.Popen([sys.executable, "-c", HOLD_THE_LOCK, str(files.lock)],
-                              stdout=subprocess.PIPE, text=True)  # fmt: skip
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLD_THE_LOCK, str(files.lock)], stdout=subprocess.PIPE, text=True
+    )
     try:
         assert holder.stdout.readline().strip() == "holding"
         with pytest.raises(RuntimeError, match=f"trained by process {holder.pid}, which holds"):
@@ -578,8 +603,12 @@ def test_a_damaged_model_names_the_command_with_its_scale(tmp_path):
         load_trained(broken)
 
 
-FAMILIES = {"ae": ["AE"], "vae_beta1_gamma0": ["VAE", "beta-VAE", "Decorr VAE"],
-            "vae_beta5_gamma0": ["beta-VAE"], "vae_beta5_gamma1": ["beta-Decorr VAE"]}  # fmt: skip
+FAMILIES = {
+    "ae": ["AE"],
+    "vae_beta1_gamma0": ["VAE", "beta-VAE", "Decorr VAE"],
+    "vae_beta5_gamma0": ["beta-VAE"],
+    "vae_beta5_gamma1": ["beta-Decorr VAE"],
+}
 
 
 def metrics_row(model: str, completed: bool = True) -> dict:
@@ -644,14 +673,27 @@ def test_table1_is_written_whatever_completed(tmp_path, case):
 @pytest.mark.parametrize("case", PLANTED)
 def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
     (tmp_path / "metrics.json").write_text(json.dumps(PLANTED[case][0]))
-    parameters = {"metrics_json": str(tmp_path / "metrics.json"), "variant": "3d",
-                  "figures_dir": str(tmp_path)}  # fmt: skip
+    parameters = {
+        "metrics_json": str(tmp_path / "metrics.json"),
+        "variant": "3d",
+        "figures_dir": str(tmp_path),
+    }
     result = subprocess.run(
-        [sys.executable, "-m", "papermill", str(ROOT / "notebooks" / "results.ipynb"),
-         str(tmp_path / "out.ipynb"), "-k", "python3", "--no-progress-bar",
-         "-y", json.dumps(parameters)],
-        capture_output=True, text=True,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "papermill",
+            str(ROOT / "notebooks" / "results.ipynb"),
+            str(tmp_path / "out.ipynb"),
+            "-k",
+            "python3",
+            "--no-progress-bar",
+            "-y",
+            json.dumps(parameters),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     for name in ("correlations", "sweeps"):  # each a figure that says why it is empty
         stem = output_stem(tmp_path, name, variant="3d")
@@ -676,8 +718,14 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
     continues that run from its resume checkpoint."""
     longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
     folder = tmp_path / "results/smoke/runs/3d/vae_beta1_gamma0/seed0"
-    args = [str(folder.relative_to(tmp_path) / "model.pt"), "--cores", "1",
-            "--configfile", str(SMOKE), longer]  # fmt: skip
+    args = [
+        str(folder.relative_to(tmp_path) / "model.pt"),
+        "--cores",
+        "1",
+        "--configfile",
+        str(SMOKE),
+        longer,
+    ]
     cmd, env = snakemake_command(tmp_path, *args)
     # its own process group, with Ctrl-C's default effect even where this test runs with SIGINT
     # ignored (a background job inherits that, and a process that starts so ignores Ctrl-C)
@@ -712,8 +760,9 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
 def test_a_second_snakemake_on_the_same_folder_is_refused_naming_the_unlock(tmp_path):
     longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
     cmd, env = snakemake_command(tmp_path, "--cores", "1", "--configfile", str(SMOKE), longer)
-    first = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                             start_new_session=True)  # fmt: skip
+    first = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     try:
         deadline = time.monotonic() + 120
         while not list((tmp_path / ".snakemake" / "locks").glob("*")):

@@ -125,8 +125,11 @@ def test_the_configs_decov_on_changes_only_the_runs_where_decov_has_weight(confi
 def test_a_training_setting_trains_every_run_again_and_an_evaluation_setting_none(config):
     config["sensitivity"] = {"normalisation": ["minmax", "none"], "matching": ["best"]}
     assert [s.name for s in settings(config)] == [
-        "baseline", "normalisation-minmax", "normalisation-none", "matching-best"
-    ]  # fmt: skip
+        "baseline",
+        "normalisation-minmax",
+        "normalisation-none",
+        "matching-best",
+    ]
     assert [s.trains for s in settings(config)] == [False, True, True, False]
     runs = expand_runs(config)
     baseline = [r for r in runs if r.setting == BASELINE]

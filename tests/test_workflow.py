@@ -271,9 +271,10 @@ def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run
     assert (rows.groupby(level="setting").size() == 4).all()  # the AE's two seeds, two VAEs
     rows = rows.sort_index()  # (for .loc on part of the index)
     assert set(rows.loc["reconstruction-mean", "model"]) == {
-        "ae_reconstruction-mean", "vae_beta1_gamma0_reconstruction-mean",
-        "vae_beta5_gamma0_reconstruction-mean"
-    }  # fmt: skip
+        "ae_reconstruction-mean",
+        "vae_beta1_gamma0_reconstruction-mean",
+        "vae_beta5_gamma0_reconstruction-mean",
+    }
     baseline, best = rows.loc["baseline"], rows.loc["matching-best"]
     assert (best["model"] == baseline["model"]).all()  # re-scored, not re-trained
     assert (best["kl_aggregate"] == baseline["kl_aggregate"]).all()
@@ -290,8 +291,9 @@ def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run
     png = (sensitivity_run / "figures" / "sensitivity_2d.png").read_bytes()
     assert png.startswith(PNG_MAGIC) and len(png) > 10_000
     notebook = json.loads((sensitivity_run / "notebooks" / "sensitivity_2d.ipynb").read_text())
-    assert not any(o.get("output_type") == "error" for c in notebook["cells"]
-                   for o in c.get("outputs", []))  # fmt: skip
+    assert not any(
+        o.get("output_type") == "error" for c in notebook["cells"] for o in c.get("outputs", [])
+    )
 
 
 @pytest.mark.workflow

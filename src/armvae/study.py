@@ -122,14 +122,18 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     extra_models = extra_seed_models(training)
     baseline = {
         Run(
-            variant, beta, gamma, seed, **shared,
+            variant,
+            beta,
+            gamma,
+            seed,
+            **shared,
             **{c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES},
             snapshots=snapshots_of((beta, gamma), config),
         ): families
         for variant in config["variants"]
         for (beta, gamma), families in model_families(config["families"]).items()
         for seed in seeds_of((beta, gamma), training, extra_models)
-    }  # fmt: skip
+    }
     return baseline | {
         with_setting(run, s): f
         for s in settings(config)
@@ -198,8 +202,10 @@ def snapshots_of(pair: tuple, config: dict) -> tuple[int, ...]:
 
 def extra_seed_models(training: dict) -> set[tuple]:
     """The (beta, gamma) pairs that ``training.extra_seeds`` names, the AE as (None, None)."""
-    return {(None, None) if m == "ae" else (float(m[0]), float(m[1]))
-            for m in training["extra_seeds"]["models"]}  # fmt: skip
+    return {
+        (None, None) if m == "ae" else (float(m[0]), float(m[1]))
+        for m in training["extra_seeds"]["models"]
+    }
 
 
 def seeds_of(pair: tuple, training: dict, extra_models: set[tuple]) -> list[int]:

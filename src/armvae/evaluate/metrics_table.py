@@ -14,13 +14,31 @@ from ..files import read_json
 # Who a row is: the run, the families it belongs to, the sensitivity setting it was trained or
 # scored in (armvae.study.Setting), how its training ended, and which of its weights were scored
 # (the final model, or the snapshot of an earlier epoch)
-IDENTITY = ("config", "variant", "model", "families", "beta", "gamma", "seed", "setting",
-            "status", "epochs_completed", "diverged_epoch", "epoch", "final")  # fmt: skip
+IDENTITY = (
+    "config",
+    "variant",
+    "model",
+    "families",
+    "beta",
+    "gamma",
+    "seed",
+    "setting",
+    "status",
+    "epochs_completed",
+    "diverged_epoch",
+    "epoch",
+    "final",
+)
 # A configuration: the rows that differ only in their seed, summarised together
 CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV
-PER_LATENT = ("corr_matrix", "probe_corr_factors", "probe_corr_trees_factors", "traversal_scores",
-              "active_latents")  # fmt: skip
+PER_LATENT = (
+    "corr_matrix",
+    "probe_corr_factors",
+    "probe_corr_trees_factors",
+    "traversal_scores",
+    "active_latents",
+)
 FAMILY_SEPARATOR = ";"  # a run's families in one cell: "VAE;beta-VAE;Decorr VAE"
 # The reference encoders' rows (armvae.evaluate.references): their family, each one's name, label
 REFERENCE_FAMILY = "references"

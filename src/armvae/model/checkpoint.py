@@ -36,8 +36,18 @@ class Optimizer(Protocol):
 
 
 # What model.pt keeps of the dataset's metadata: enough to map decodings back to physical units
-DATASET_KEYS = ("config", "variant", "channels", "units", "timesteps", "link_lengths", "seed",
-                "n_trajectories", "mean", "std")  # fmt: skip
+DATASET_KEYS = (
+    "config",
+    "variant",
+    "channels",
+    "units",
+    "timesteps",
+    "link_lengths",
+    "seed",
+    "n_trajectories",
+    "mean",
+    "std",
+)
 
 
 def cpu_copy(state_dict: Weights) -> Weights:

@@ -24,8 +24,14 @@ from .paper import COMPARED, paper_configurations, paper_table1
 from .render import LABELS, cell, write_table
 
 PAPER_BUDGET = 700_000 * 100  # the paper: 700,000 training trajectories, 100 epochs
-CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "probe_corr", "mean_corr_active",
-                 "active_units")  # fmt: skip
+CURVE_METRICS = (
+    "recon_mae",
+    "kl_latent",
+    "mean_corr",
+    "probe_corr",
+    "mean_corr_active",
+    "active_units",
+)
 POWER_LAW = ("recon_mae", "kl_latent")  # fitted in log-log; the others in log budget only
 FIT_POINTS = 5  # the trend is fitted to the points of this many largest budgets
 LEVEL = 0.95  # of the prediction interval
@@ -80,8 +86,13 @@ def trend(seen: np.ndarray, values: np.ndarray, power_law: bool) -> Trend | None
     half = stats.t.ppf(0.5 + LEVEL / 2, len(x) - 2) * spread
     centre = intercept + slope * x0
     back = np.exp if power_law else (lambda v: v)
-    return Trend(float(slope), float(back(centre)), float(back(centre - half)),
-                 float(back(centre + half)), len(x))  # fmt: skip
+    return Trend(
+        float(slope),
+        float(back(centre)),
+        float(back(centre - half)),
+        float(back(centre + half)),
+        len(x),
+    )
 
 
 def verdict(paper: float, measured: float, fitted: Trend | None) -> str:
@@ -148,7 +159,7 @@ def budget_table(curve: pd.DataFrame, variant: str) -> pd.DataFrame:
                     "high": np.nan if fitted is None else fitted.high,
                     "paper": published,
                     "verdict": verdict(published, measured, fitted),
-                }  # fmt: skip
+                }
             )
     return pd.DataFrame(rows)
 
@@ -160,8 +171,9 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     def text(value) -> str:
         return cell(value, np.nan, False, False, ".3g")
 
-    out = pd.DataFrame({"Configuration": table["label"],
-                        "Metric": [LABELS[m] for m in table["metric"]]})  # fmt: skip
+    out = pd.DataFrame(
+        {"Configuration": table["label"], "Metric": [LABELS[m] for m in table["metric"]]}
+    )
     for budget in budgets:
         out[budget] = [text(v) for v in table[budget]]
     out[f"at {PAPER_BUDGET:.0e} (95 % interval)"] = [

@@ -109,18 +109,36 @@ def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
     for (title, rows, dims), block_height in zip(blocks, heights, strict=True):
         fig.text(0.5, (top - TITLE / 2) / height, title, ha="center", va="center", fontsize=9)
         grid = fig.add_gridspec(
-            rows, cols, left=LEFT / width, right=1 - RIGHT / width, top=(top - TITLE) / height,
-            bottom=(top - block_height + BOTTOM) / height, wspace=COL_GAP / CELL,
+            rows,
+            cols,
+            left=LEFT / width,
+            right=1 - RIGHT / width,
+            top=(top - TITLE) / height,
+            bottom=(top - block_height + BOTTOM) / height,
+            wspace=COL_GAP / CELL,
             hspace=ROW_GAP / CELL,
-        )  # fmt: skip
+        )
         projection = "3d" if dims == 3 else None
-        grids.append(np.array([[fig.add_subplot(grid[r, c], projection=projection)
-                                for c in range(cols)] for r in range(rows)]))  # fmt: skip
+        grids.append(
+            np.array(
+                [
+                    [fig.add_subplot(grid[r, c], projection=projection) for c in range(cols)]
+                    for r in range(rows)
+                ]
+            )
+        )
         top -= block_height
-    handles = [Line2D([], [], marker="o", linestyle="", color=c, label=n)
-               for n, c in (("start", START), ("end", END))]  # fmt: skip
-    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(0, 1 - TITLE / height),
-               fontsize=7, frameon=False)  # fmt: skip
+    handles = [
+        Line2D([], [], marker="o", linestyle="", color=c, label=n)
+        for n, c in (("start", START), ("end", END))
+    ]
+    fig.legend(
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(0, 1 - TITLE / height),
+        fontsize=7,
+        frameon=False,
+    )
     return fig, grids
 
 
@@ -159,8 +177,9 @@ def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_
         ax.set_xlabel("x [m]", fontsize=6, labelpad=1)
 
 
-def path_panel(ax, path: np.ndarray, limits: tuple[float, float], first_column: bool,
-               last_row: bool) -> None:  # fmt: skip
+def path_panel(
+    ax, path: np.ndarray, limits: tuple[float, float], first_column: bool, last_row: bool
+) -> None:
     """One panel of a grid: ``path`` on equal axes ``limits``, tick labels and axis names on the
     grid's outer panels only."""
     draw_path(ax, path)
@@ -169,8 +188,16 @@ def path_panel(ax, path: np.ndarray, limits: tuple[float, float], first_column: 
 
 def row_label(ax, text: str) -> None:
     """A row's label, left of its first panel."""
-    ax.annotate(text, xy=(0, 0.5), xycoords="axes fraction", xytext=(-32, 0),
-                textcoords="offset points", ha="right", va="center", fontsize=7)  # fmt: skip
+    ax.annotate(
+        text,
+        xy=(0, 0.5),
+        xycoords="axes fraction",
+        xytext=(-32, 0),
+        textcoords="offset points",
+        ha="right",
+        va="center",
+        fontsize=7,
+    )
 
 
 EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a page's width
@@ -187,10 +214,14 @@ def trajectory_examples(splits: dict, channels, examples: int, seed: int):
     columns = min(examples, EXAMPLES_PER_ROW)
     per_split = -(-examples // columns)  # rows of panels per split
     fig, (axes,) = panel_grids([(title, len(splits) * per_split, len(spatial))], columns)
-    chosen = {split: np.sort(rng.choice(len(data), examples, replace=False))
-              for split, data in splits.items()}  # fmt: skip
-    paths = {split: [np.asarray(data[i])[:, spatial] for i in chosen[split]]
-             for split, data in splits.items()}  # fmt: skip
+    chosen = {
+        split: np.sort(rng.choice(len(data), examples, replace=False))
+        for split, data in splits.items()
+    }
+    paths = {
+        split: [np.asarray(data[i])[:, spatial] for i in chosen[split]]
+        for split, data in splits.items()
+    }
     limits = common_limits(p for split_paths in paths.values() for p in split_paths)
     for ax in axes.flat:
         ax.set_visible(False)  # until a trajectory is drawn in it
@@ -210,12 +241,21 @@ def angle_arc(ax, centre, start: float, stop: float, radius: float, label: str) 
     """A joint angle as an arc from direction ``start`` to ``stop`` (radians) about ``centre``,
     labelled at its middle."""
     t = np.linspace(start, stop, 40)
-    ax.plot(centre[0] + radius * np.cos(t), centre[1] + radius * np.sin(t), color="tab:orange",
-            linewidth=1.2)  # fmt: skip
+    ax.plot(
+        centre[0] + radius * np.cos(t),
+        centre[1] + radius * np.sin(t),
+        color="tab:orange",
+        linewidth=1.2,
+    )
     mid = (start + stop) / 2
-    ax.annotate(label, (centre[0] + 1.35 * radius * np.cos(mid),
-                        centre[1] + 1.35 * radius * np.sin(mid)),
-                ha="center", va="center", fontsize=8, color="tab:orange")  # fmt: skip
+    ax.annotate(
+        label,
+        (centre[0] + 1.35 * radius * np.cos(mid), centre[1] + 1.35 * radius * np.sin(mid)),
+        ha="center",
+        va="center",
+        fontsize=8,
+        color="tab:orange",
+    )
 
 
 def draw_links(ax, points, names, offsets) -> None:
@@ -223,8 +263,15 @@ def draw_links(ax, points, names, offsets) -> None:
     ax.plot(*points.T, color="0.2", linewidth=3, solid_capstyle="round")
     ax.scatter(*points.T, s=45, c=["0.2", "tab:blue", END], zorder=3)
     for point, name, offset in zip(points, names, offsets, strict=True):
-        ax.annotate(name, point, textcoords="offset points", xytext=offset, fontsize=7,
-                    ha="center", va="center")  # fmt: skip
+        ax.annotate(
+            name,
+            point,
+            textcoords="offset points",
+            xytext=offset,
+            fontsize=7,
+            ha="center",
+            va="center",
+        )
 
 
 @styled
@@ -249,13 +296,20 @@ def arm_pose(q, link_lengths, channels, title: str = ""):
         ax.plot(*floor.T, color="0.6", linewidth=1, linestyle="--")
         t = np.linspace(0, q1, 40)
         ax.plot(0.25 * reach * np.cos(t), 0.25 * reach * np.sin(t), 0 * t, color="tab:orange")
-        ax.text(0.32 * reach * np.cos(q1 / 2), 0.32 * reach * np.sin(q1 / 2), 0, "q1",
-                color="tab:orange", fontsize=8)  # fmt: skip
+        ax.text(
+            0.32 * reach * np.cos(q1 / 2),
+            0.32 * reach * np.sin(q1 / 2),
+            0,
+            "q1",
+            color="tab:orange",
+            fontsize=8,
+        )
         for point, name in zip(points, names, strict=True):
             ax.text(*(point + [0, 0, 0.06]), name, fontsize=7, ha="center")
         box = [(-0.2 * reach, reach), (-0.2 * reach, reach), (-0.45 * reach, 0.8 * reach)]
-        ax.set(xlim=box[0], ylim=box[1], zlim=box[2], xlabel="x [m]", ylabel="y [m]",
-               zlabel="z [m]")  # fmt: skip
+        ax.set(
+            xlim=box[0], ylim=box[1], zlim=box[2], xlabel="x [m]", ylabel="y [m]", zlabel="z [m]"
+        )
         ax.set_box_aspect([hi - lo for lo, hi in box])
         ax.tick_params(labelsize=6)
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
@@ -265,8 +319,13 @@ def arm_pose(q, link_lengths, channels, title: str = ""):
         draw_links(ax, points[:, :2], names, [(0, -10), (0, 10), (0, 10)])
         ax.axhline(0, color="0.6", linewidth=0.8, linestyle=":")
         angle_arc(ax, (0, 0), 0.0, q1, 0.25 * reach, "q1")
-        ax.set(xlim=(-0.2 * reach, 1.05 * reach), ylim=(-0.2 * reach, 1.05 * reach),
-               aspect="equal", xlabel="x [m]", ylabel="y [m]")  # fmt: skip
+        ax.set(
+            xlim=(-0.2 * reach, 1.05 * reach),
+            ylim=(-0.2 * reach, 1.05 * reach),
+            aspect="equal",
+            xlabel="x [m]",
+            ylabel="y [m]",
+        )
     view = "in 3D" if "z" in channels else "from above"
     ax.set_title(f"{view}: the end effector's {observed} are observed", fontsize=8)
 
@@ -274,14 +333,23 @@ def arm_pose(q, link_lengths, channels, title: str = ""):
     rho = np.array([0.0, l1 * np.cos(q2), l1 * np.cos(q2) + l2 * np.cos(q2 + q3)])
     plane = np.column_stack([rho, points[:, 2]])
     ax = fig.add_subplot(1, 2, 2)
-    ax.plot(*np.array([plane[1], plane[1] + 0.6 * l2 * np.array([np.cos(q2), np.sin(q2)])]).T,
-            color="0.6", linewidth=0.8, linestyle=":")  # link 1 prolonged: q3's zero  # fmt: skip
+    ax.plot(
+        *np.array([plane[1], plane[1] + 0.6 * l2 * np.array([np.cos(q2), np.sin(q2)])]).T,
+        color="0.6",
+        linewidth=0.8,
+        linestyle=":",
+    )  # link 1 prolonged: q3's zero
     ax.axhline(0, color="0.6", linewidth=0.8, linestyle=":")
     draw_links(ax, plane, names, [(0, -10), (0, 10), (0, -10)])
     angle_arc(ax, plane[0], 0.0, q2, 0.25 * l1, "q2")
     angle_arc(ax, plane[1], q2, q2 + q3, 0.3 * l2, "q3")
-    ax.set(xlim=(-0.2 * reach, 1.05 * reach), ylim=(-0.45 * reach, 0.8 * reach), aspect="equal",
-           xlabel="distance from the z axis [m]", ylabel="z [m]")  # fmt: skip
+    ax.set(
+        xlim=(-0.2 * reach, 1.05 * reach),
+        ylim=(-0.45 * reach, 0.8 * reach),
+        aspect="equal",
+        xlabel="distance from the z axis [m]",
+        ylabel="z [m]",
+    )
     ax.set_title("the arm's vertical plane: tilt q2, elbow q3", fontsize=8)
     pose = f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad, l1 = {l1} m, l2 = {l2} m"
     fig.suptitle(f"{pose}\n{title}" if title else pose, fontsize=9)
@@ -300,15 +368,21 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
         return message([title, "no completed run: no correlation matrix to draw"])
     columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
     rows = -(-len(panels) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(2.6 * columns + 1.0, 3.6 * rows + 0.3),
-                             squeeze=False, layout="constrained")  # fmt: skip
+    fig, axes = plt.subplots(
+        rows,
+        columns,
+        figsize=(2.6 * columns + 1.0, 3.6 * rows + 0.3),
+        squeeze=False,
+        layout="constrained",
+    )
     for i, (label, (matrix, active)) in enumerate(panels.items()):
         ax = axes.flat[i]
         matrix = np.asarray(matrix)
         order = matched_order(matrix)
         # an image, not sns.heatmap: that draws the whole figure once per panel (9 s for five)
-        image = ax.imshow(matrix[:, order], vmin=0, vmax=1, cmap="viridis", aspect="auto",
-                          interpolation="nearest")  # fmt: skip
+        image = ax.imshow(
+            matrix[:, order], vmin=0, vmax=1, cmap="viridis", aspect="auto", interpolation="nearest"
+        )
         ax.grid(False)
         ax.set_xticks(range(len(order)), [f"z{j + 1}" for j in order])
         ax.set_yticks(range(len(factor_names)), factor_names if i % columns == 0 else [])
@@ -324,16 +398,22 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
         for column, (tick, j) in enumerate(zip(ax.get_xticklabels(), order, strict=True)):
             tick.set_color("0.6" if j in inactive else "black")
             if j in inactive:
-                ax.add_patch(Rectangle((column - 0.5, -0.5), 1, len(matrix), color="white",
-                                       alpha=0.7, linewidth=0))  # fmt: skip
+                ax.add_patch(
+                    Rectangle(
+                        (column - 0.5, -0.5), 1, len(matrix), color="white", alpha=0.7, linewidth=0
+                    )
+                )
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
     bar.set_label("|r| (evaluation.correlation)", fontsize=7)
     bar.ax.tick_params(labelsize=6)
     if any(active is not None and len(active) < len(m[0]) for m, active in panels.values()):
-        fig.supxlabel("faded columns, grey labels: inactive latents (Var(mu) at most "
-                      "evaluation.active_threshold)", fontsize=6)  # fmt: skip
+        fig.supxlabel(
+            "faded columns, grey labels: inactive latents (Var(mu) at most "
+            "evaluation.active_threshold)",
+            fontsize=6,
+        )
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -355,11 +435,17 @@ def _hyper_axis(ax, axis: str, values) -> None:
 SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_corr", "kl_latent"))
 HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
 # Every metric's axis label, with its unit, in every figure
-AXIS_LABELS = {"recon_mae": "recon. MAE (normalised)", "kl_latent": "latent KL (nats)",
-               "mean_corr": "mean corr. (|r|)", "probe_corr": "mean corr., probe (|r|)",
-               "mean_corr_active": "mean corr., active (|r|)", "active_units": "active units",
-               "decorrelation": "decorrelation (DeCov of the codes)", "beta": "beta",
-               "gamma": "gamma"}  # fmt: skip
+AXIS_LABELS = {
+    "recon_mae": "recon. MAE (normalised)",
+    "kl_latent": "latent KL (nats)",
+    "mean_corr": "mean corr. (|r|)",
+    "probe_corr": "mean corr., probe (|r|)",
+    "mean_corr_active": "mean corr., active (|r|)",
+    "active_units": "active units",
+    "decorrelation": "decorrelation (DeCov of the codes)",
+    "beta": "beta",
+    "gamma": "gamma",
+}
 REFERENCE_STYLES = {"AE": ("0.2", ":"), "VAE": ("tab:red", "--")}  # figure 4's baselines
 HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
 BETA_MARKERS = "osD^vPX*"  # figure 4: beta's marker where a family varies gamma too
@@ -382,9 +468,12 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
         varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
         rows += [(family, x, varying, data) for x in (None, *varying)]
     fig, axes = plt.subplots(
-        len(rows), len(SWEEP_PAIRS), figsize=(7.0, 1.95 * len(rows) + 0.4), squeeze=False,
+        len(rows),
+        len(SWEEP_PAIRS),
+        figsize=(7.0, 1.95 * len(rows) + 0.4),
+        squeeze=False,
         layout="constrained",
-    )  # fmt: skip
+    )
     first = {}  # the first row of each kind: the others share its axes
     for ax_row, (family, h, varying, data) in zip(axes, rows, strict=True):
         if h is None:
@@ -428,12 +517,19 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
             values = sorted(data[hue].unique())
             palette = sns.color_palette(HUE_PALETTES[hue], len(values))
             shapes = BETA_MARKERS if hue == "beta" and len(varying) == 2 else "o" * len(values)
-            handles += [Line2D([], [], linestyle="", marker=shapes[i], color=palette[i],
-                               label=f"{hue} {v:g}") for i, v in enumerate(values)]  # fmt: skip
-        handles += [Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1],
-                           label=n) for n in baselines]  # fmt: skip
-        ax_row[-1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1),
-                          fontsize=6, frameon=False)  # fmt: skip
+            handles += [
+                Line2D(
+                    [], [], linestyle="", marker=shapes[i], color=palette[i], label=f"{hue} {v:g}"
+                )
+                for i, v in enumerate(values)
+            ]
+        handles += [
+            Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
+            for n in baselines
+        ]
+        ax_row[-1].legend(
+            handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=6, frameon=False
+        )
     if title:
         fig.suptitle(title, fontsize=9)
     return fig
@@ -477,8 +573,15 @@ def traversals(blocks: dict, values):
         top = 1 - b * row_height / height
         bottom = top - row_height / height
         fig.text(0.5, top - 0.1 / height, title, ha="center", va="top", fontsize=8)
-        grid = fig.add_gridspec(1, columns, left=0.08, right=0.88, top=top - 0.55 / height,
-                                bottom=bottom + 0.45 / height, wspace=0.3)  # fmt: skip
+        grid = fig.add_gridspec(
+            1,
+            columns,
+            left=0.08,
+            right=0.88,
+            top=top - 0.55 / height,
+            bottom=bottom + 0.45 / height,
+            wspace=0.3,
+        )
         projection = "3d" if dims == 3 else None
         axes = [fig.add_subplot(grid[0, i], projection=projection) for i in range(len(paths))]
         limits = common_limits([origin, *(p for ps in paths.values() for p in ps)])
@@ -488,26 +591,49 @@ def traversals(blocks: dict, values):
                 colour = colours(norm(value))
                 ax.plot(*path.T, color=colour, linewidth=0.9)
                 for end, marker in ((path[:1], "o"), (path[-1:], "s")):  # edged: seen on a line
-                    ax.plot(*end.T, marker, color=colour, markersize=3.5, markeredgecolor="0.2",
-                            markeredgewidth=0.4, zorder=3)  # fmt: skip
+                    ax.plot(
+                        *end.T,
+                        marker,
+                        color=colour,
+                        markersize=3.5,
+                        markeredgecolor="0.2",
+                        markeredgewidth=0.4,
+                        zorder=3,
+                    )
             metre_axes(ax, limits, dims, label_x=True, label_y=i == 0 or dims == 3)
             ax.set_title(f"latent {latent + 1}: s = {scores[latent]:.3f}", fontsize=7, pad=2)
         bar_ax = fig.add_axes((0.91, bottom + 0.6 / height, 0.012, (row_height - 1.2) / height))
-        bar = fig.colorbar(mpl.cm.ScalarMappable(norm, colours), cax=bar_ax, ticks=values,
-                           format="{x:.1f}")  # fmt: skip
+        bar = fig.colorbar(
+            mpl.cm.ScalarMappable(norm, colours), cax=bar_ax, ticks=values, format="{x:.1f}"
+        )
         bar.set_label("value v of the latent", fontsize=6)
         bar.ax.tick_params(labelsize=6)
-    handles = [Line2D([], [], color="0.6", marker=m, linestyle="", markersize=3.5,
-                      markeredgecolor="0.2", markeredgewidth=0.4, label=name)
-               for m, name in (("o", "start"), ("s", "end"))]  # fmt: skip
+    handles = [
+        Line2D(
+            [],
+            [],
+            color="0.6",
+            marker=m,
+            linestyle="",
+            markersize=3.5,
+            markeredgecolor="0.2",
+            markeredgewidth=0.4,
+            label=name,
+        )
+        for m, name in (("o", "start"), ("s", "end"))
+    ]
     handles.append(Line2D([], [], color=ORIGIN, linestyle="--", linewidth=0.8, label="z = 0"))
     fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=6, frameon=False)
     return fig
 
 
 # per trajectory, as the loss is (docs/method.md §4): sums over its T x D normalised values
-TERM_LABELS = {"total": "total loss per trajectory", "recon": "recon. (sum of sq. errors)",
-               "kl": "KL to the prior (nats)", "decov": "DeCov of the batch's codes"}  # fmt: skip
+TERM_LABELS = {
+    "total": "total loss per trajectory",
+    "recon": "recon. (sum of sq. errors)",
+    "kl": "KL to the prior (nats)",
+    "decov": "DeCov of the batch's codes",
+}
 
 
 class PlainLogFormatter(LogFormatter):
@@ -546,8 +672,12 @@ def training_curves(histories: dict, title: str = ""):
     markers = "osD^vP*Xh<>"
     for i, (label, history) in enumerate(histories.items()):
         for ax, term in zip(axes, TERMS, strict=True):
-            style = {"color": palette[i], "marker": markers[i % 11], "markersize": 2.5,
-                     "linewidth": 1}  # fmt: skip
+            style = {
+                "color": palette[i],
+                "marker": markers[i % 11],
+                "markersize": 2.5,
+                "linewidth": 1,
+            }
             ax.plot(history["epoch"], history[f"train_{term}"], label=label, **style)
             ax.plot(history["epoch"], history[f"test_{term}"], linestyle="--", **style)
     for ax, term in zip(axes, TERMS, strict=True):
@@ -559,10 +689,19 @@ def training_curves(histories: dict, title: str = ""):
         ax.tick_params(labelsize=6, which="both")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     handles = axes[0].get_legend_handles_labels()[0]
-    handles += [Line2D([], [], color="0.3", label="train (solid)"),
-                Line2D([], [], color="0.3", linestyle="--", label="test (dashed)")]  # fmt: skip
-    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4),
-               fontsize=6, title=CURVE_LEGEND, title_fontsize=6, frameon=False)  # fmt: skip
+    handles += [
+        Line2D([], [], color="0.3", label="train (solid)"),
+        Line2D([], [], color="0.3", linestyle="--", label="test (dashed)"),
+    ]
+    fig.legend(
+        handles=handles,
+        loc="outside lower center",
+        ncols=min(len(handles), 4),
+        fontsize=6,
+        title=CURVE_LEGEND,
+        title_fontsize=6,
+        frameon=False,
+    )
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -585,8 +724,15 @@ def metric_curves(curves: dict, title: str = ""):
     for i, (label, rows) in enumerate(curves.items()):
         rows = rows.sort_values("epoch")
         for ax, metric in zip(axes, CURVE_METRICS, strict=True):
-            ax.plot(rows["epoch"], rows[metric], color=palette[i], marker=markers[i % 11],
-                    markersize=3, linewidth=1, label=label)  # fmt: skip
+            ax.plot(
+                rows["epoch"],
+                rows[metric],
+                color=palette[i],
+                marker=markers[i % 11],
+                markersize=3,
+                linewidth=1,
+                label=label,
+            )
     for ax, metric in zip(axes, CURVE_METRICS, strict=True):
         ax.set_xscale("log", base=2)
         ax.set_xticks(epochs, [str(e) for e in epochs])
@@ -596,9 +742,15 @@ def metric_curves(curves: dict, title: str = ""):
         ax.xaxis.label.set_size(7)
         ax.yaxis.label.set_size(7)
     axes[-1].yaxis.set_major_locator(MaxNLocator(integer=True))
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
-               ncols=min(len(curves), 3), fontsize=6, title=CURVE_LEGEND, title_fontsize=6,
-               frameon=False)  # fmt: skip
+    fig.legend(
+        *axes[0].get_legend_handles_labels(),
+        loc="outside lower center",
+        ncols=min(len(curves), 3),
+        fontsize=6,
+        title=CURVE_LEGEND,
+        title_fontsize=6,
+        frameon=False,
+    )
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -626,11 +778,25 @@ def sensitivity_ratios(long, title: str = ""):
             mine = rows[rows["label"] == label]
             x = np.array([settings.index(s) + offsets[i] for s in mine["setting"]])
             ratio = mine["ratio"].to_numpy(dtype=float)
-            ax.scatter(x, np.maximum(ratio, RATIO_FLOOR), color=palette[i],
-                       marker=markers[i % 11], s=14, label=label, zorder=3)  # fmt: skip
+            ax.scatter(
+                x,
+                np.maximum(ratio, RATIO_FLOOR),
+                color=palette[i],
+                marker=markers[i % 11],
+                s=14,
+                label=label,
+                zorder=3,
+            )
             low = ratio < RATIO_FLOOR  # a collapsed KL: drawn on the floor, marked
-            ax.scatter(x[low], np.full(low.sum(), RATIO_FLOOR), marker="v", s=30,
-                       facecolors="none", edgecolors=palette[i], zorder=4)  # fmt: skip
+            ax.scatter(
+                x[low],
+                np.full(low.sum(), RATIO_FLOOR),
+                marker="v",
+                s=30,
+                facecolors="none",
+                edgecolors=palette[i],
+                zorder=4,
+            )
         ax.axhline(1.0, color="0.3", linewidth=0.8, zorder=2)
         ax.set_yscale("log")
         ax.set_ylim(RATIO_FLOOR / 1.5, None)
@@ -641,11 +807,18 @@ def sensitivity_ratios(long, title: str = ""):
     axes[0].set_ylabel("run / paper (log scale; 1: the paper's value)", fontsize=7)
     handles, names = axes[0].get_legend_handles_labels()
     if (long["ratio"] < RATIO_FLOOR).any():
-        handles.append(Line2D([], [], linestyle="", marker="v", markerfacecolor="none",
-                              markeredgecolor="0.3"))  # fmt: skip
+        handles.append(
+            Line2D([], [], linestyle="", marker="v", markerfacecolor="none", markeredgecolor="0.3")
+        )
         names.append(f"below {RATIO_FLOOR:g} (collapsed KL), drawn at it")
-    fig.legend(handles, names, loc="outside lower center", ncols=min(len(names), 4), fontsize=6,
-               frameon=False)  # fmt: skip
+    fig.legend(
+        handles,
+        names,
+        loc="outside lower center",
+        ncols=min(len(names), 4),
+        fontsize=6,
+        frameon=False,
+    )
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -679,8 +852,10 @@ def trajectory_panels(trajectories: dict, channels, title: str = ""):
         path_ax.set_aspect("equal", adjustable="datalim")
     path_ax.legend(loc="best", fontsize=7)
     angle_ax.set(xlabel="time step t", ylabel="joint angle [rad]", title="joint angles")
-    joint_handles = [Line2D([], [], color=c, label=channels[j])
-                     for c, j in zip(sns.color_palette("deep"), joints, strict=False)]  # fmt: skip
+    joint_handles = [
+        Line2D([], [], color=c, label=channels[j])
+        for c, j in zip(sns.color_palette("deep"), joints, strict=False)
+    ]
     angle_ax.legend(handles=joint_handles, loc="best", fontsize=7)
     if title:
         fig.suptitle(title, fontsize=9)
@@ -701,8 +876,14 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
     palette = dict(zip(labels, sns.color_palette("colorblind", len(labels)), strict=True))
     cols = 3
     rows = -(-len(metrics) // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.2 * rows + 0.8), layout="constrained",
-                             sharex=True, squeeze=False)  # fmt: skip
+    fig, axes = plt.subplots(
+        rows,
+        cols,
+        figsize=(7.0, 2.2 * rows + 0.8),
+        layout="constrained",
+        sharex=True,
+        squeeze=False,
+    )
     label_of = dict(zip(table["model"], table["label"], strict=False))
     offsets = dict(zip(labels, np.geomspace(0.8, 1.25, len(labels)), strict=True))
     for ax, metric in zip(axes.flat, metrics, strict=False):
@@ -719,10 +900,20 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
             row = table[(table["model"] == model) & (table["metric"] == metric)].iloc[0]
             if pd.notna(row["at_paper_budget"]):
                 x = paper_budget * offsets[label]
-                ax.errorbar(x, row["at_paper_budget"], color=colour, fmt="_", markersize=6,
-                            yerr=[[row["at_paper_budget"] - row["low"]],
-                                  [row["high"] - row["at_paper_budget"]]],
-                            elinewidth=0.8, capsize=1.5, zorder=3)  # fmt: skip
+                ax.errorbar(
+                    x,
+                    row["at_paper_budget"],
+                    color=colour,
+                    fmt="_",
+                    markersize=6,
+                    yerr=[
+                        [row["at_paper_budget"] - row["low"]],
+                        [row["high"] - row["at_paper_budget"]],
+                    ],
+                    elinewidth=0.8,
+                    capsize=1.5,
+                    zorder=3,
+                )
             if pd.notna(row["paper"]):
                 ax.axhline(row["paper"], color=colour, linestyle="--", linewidth=0.7, zorder=1)
         ax.axvline(paper_budget, color="0.4", linewidth=0.6, linestyle=":", zorder=1)
@@ -745,11 +936,18 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
     handles += [
         Line2D([], [], color="0.3", marker=m, linestyle="") for m in STUDY_MARKERS[: len(studies)]
     ]
-    handles += [Line2D([], [], color="0.3", linestyle="--", linewidth=0.7),
-                Line2D([], [], color="0.3", marker="_", linestyle="", markersize=6),
-                Line2D([], [], color="0.4", linestyle=":", linewidth=0.6)]  # fmt: skip
-    names = [*labels, *(f"study {s}" for s in studies), "the paper's value",
-             "trend at the paper's budget (95 % interval)", "the paper's budget"]  # fmt: skip
+    handles += [
+        Line2D([], [], color="0.3", linestyle="--", linewidth=0.7),
+        Line2D([], [], color="0.3", marker="_", linestyle="", markersize=6),
+        Line2D([], [], color="0.4", linestyle=":", linewidth=0.6),
+    ]
+    names = [
+        *labels,
+        *(f"study {s}" for s in studies),
+        "the paper's value",
+        "trend at the paper's budget (95 % interval)",
+        "the paper's budget",
+    ]
     fig.legend(handles, names, loc="outside lower center", ncols=3, fontsize=6, frameon=False)
     if title:
         fig.suptitle(title, fontsize=8)

@@ -52,10 +52,19 @@ def sensitivity(rows: pd.DataFrame, variant: str) -> pd.DataFrame:
         for metric in TABLE_METRICS:
             published, value = paper.loc[name, metric], values[metric]
             ratio = value / published if pd.notna(published) and pd.notna(value) else np.nan
-            out.append({"setting": setting, "choice": choice_of(setting), "model": name,
-                        "label": paper.loc[name, "label"], "metric": metric, "run": value,
-                        "paper": published, "ratio": ratio,
-                        "distance": abs(np.log(ratio)) if ratio > 0 else np.nan})  # fmt: skip
+            out.append(
+                {
+                    "setting": setting,
+                    "choice": choice_of(setting),
+                    "model": name,
+                    "label": paper.loc[name, "label"],
+                    "metric": metric,
+                    "run": value,
+                    "paper": published,
+                    "ratio": ratio,
+                    "distance": abs(np.log(ratio)) if ratio > 0 else np.nan,
+                }
+            )
     return pd.DataFrame(out)
 
 
@@ -63,11 +72,13 @@ def summary(long: pd.DataFrame) -> pd.DataFrame:
     """Per setting and metric over the paper's configurations: the geometric mean of the ratio
     run / paper, and the mean distance |log ratio| (lower is closer to the paper)."""
     grouped = long.groupby(["setting", "metric"], sort=False)
-    table = pd.DataFrame({
-        "ratio": grouped["ratio"].apply(lambda r: float(np.exp(np.log(r.dropna()).mean()))),
-        "distance": grouped["distance"].mean(),
-        "configurations": grouped["ratio"].count(),
-    }).reset_index()  # fmt: skip
+    table = pd.DataFrame(
+        {
+            "ratio": grouped["ratio"].apply(lambda r: float(np.exp(np.log(r.dropna()).mean()))),
+            "distance": grouped["distance"].mean(),
+            "configurations": grouped["ratio"].count(),
+        }
+    ).reset_index()
     return table
 
 
@@ -80,9 +91,11 @@ def summary_text(table: pd.DataFrame) -> pd.DataFrame:
     for metric in TABLE_METRICS:
         for part, what in (("ratio", "× paper"), ("distance", "distance")):
             text[f"{LABELS[metric]}, {what}"] = [
-                f"{wide.loc[s, (part, metric)]:.2f}" if pd.notna(wide.loc[s, (part, metric)])
-                else "–" for s in settings
-            ]  # fmt: skip
+                f"{wide.loc[s, (part, metric)]:.2f}"
+                if pd.notna(wide.loc[s, (part, metric)])
+                else "–"
+                for s in settings
+            ]
     return text
 
 
