@@ -5,7 +5,9 @@ these functions only: importing the module changes nobody's matplotlib settings.
 """
 
 import functools
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, ParamSpec, TypeVar, cast
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -13,9 +15,12 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 from cycler import cycler
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
+from matplotlib.typing import LineStyleType
 
 from ..data.dataset import spatial_channels
 from ..data.kinematics import joint_positions
@@ -24,7 +29,11 @@ from ..files import replacing
 from ..layout import TERMS
 from .budget import CURVE_METRICS as BUDGET_METRICS
 
+if TYPE_CHECKING:  # the 3D panels' axes, which matplotlib makes for projection="3d"
+    from mpl_toolkits.mplot3d import Axes3D
+
 START, END, PATH = "tab:green", "tab:red", "0.55"
+MARKERS = "osD^vP*Xh<>"  # one per labelled run or configuration, in turn
 # What sns.set_theme(context="paper", style="whitegrid") would set globally
 STYLE = {
     **sns.axes_style("whitegrid"),
@@ -35,11 +44,15 @@ STYLE = {
 }
 
 
-def styled(draw):
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+def styled(draw: Callable[P, R]) -> Callable[P, R]:
     """Run a figure function in the study's style, restoring the caller's settings after."""
 
     @functools.wraps(draw)
-    def in_style(*args, **kwargs):
+    def in_style(*args: P.args, **kwargs: P.kwargs) -> R:
         with plt.rc_context(STYLE):
             result = draw(*args, **kwargs)
             interactive = mpl.is_interactive()
@@ -52,7 +65,9 @@ def styled(draw):
 
 
 @styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
-def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
+def save_figure(
+    fig: Figure, stem: Path | str | None, formats: Sequence[str] = ("png", "pdf")
+) -> list[Path]:
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed;
     cropped to what is drawn, except a panel grid, which has its margins (and would take long).
     Nothing is saved where ``stem`` is None (a notebook run by hand: armvae.layout.output_stem).
@@ -69,13 +84,13 @@ def save_figure(fig, stem, formats=("png", "pdf")) -> list[Path]:
 
 
 @styled
-def footnote(fig, text: str) -> None:
+def footnote(fig: Figure, text: str) -> None:
     """A small note in the figure's bottom-right corner (which config made it)."""
     fig.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=6)
 
 
 @styled
-def message(lines):
+def message(lines: Iterable[str]) -> Figure:
     """A figure that only says why there is nothing to draw."""
     fig, ax = plt.subplots(figsize=(6, 1.5))
     ax.axis("off")
@@ -83,7 +98,7 @@ def message(lines):
     return fig
 
 
-def draw_path(ax, path: np.ndarray, size: float = 2.0) -> None:
+def draw_path(ax: Axes, path: np.ndarray, size: float = 2.0) -> None:
     """An end-effector path (T, 2 or 3) as points: start green, end red (markers, not a scatter
     collection: as clear, and far cheaper to draw in many panels)."""
     ax.plot(*path[1:-1].T, ".", markersize=size, color=PATH, markeredgewidth=0)
@@ -97,7 +112,7 @@ CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.2, 0.2, 0.38, 0.95, 0.15,
 PANEL_GRID = "armvae-panel-grid"  # the gid of a figure laid out by hand: saved uncropped
 
 
-def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
+def panel_grids(blocks: list[tuple[str, int, int]], cols: int) -> tuple[Figure, list[np.ndarray]]:
     """A figure of blocks, each (title, rows, dims): a title line over a rows x cols grid of
     square panels, 3D where dims is 3, under a legend of the start and end markers. Returns the
     figure and one (rows, cols) axes array per block."""
@@ -142,7 +157,7 @@ def panel_grids(blocks: list[tuple[str, int, int]], cols: int):
     return fig, grids
 
 
-def common_limits(paths) -> tuple[float, float]:
+def common_limits(paths: Iterable[np.ndarray]) -> tuple[float, float]:
     """One (low, high) range that holds every path on every axis, with a small margin."""
     paths = list(paths)
     lo, hi = min(p.min() for p in paths), max(p.max() for p in paths)
@@ -150,7 +165,9 @@ def common_limits(paths) -> tuple[float, float]:
     return lo - margin, hi + margin
 
 
-def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_y: bool) -> None:
+def metre_axes(
+    ax: Axes, limits: tuple[float, float], dims: int, label_x: bool, label_y: bool
+) -> None:
     """Equal axes ``limits`` in metres, three ticks each; tick labels and axis names where asked
     (a 3D panel labels all of its axes or none; z by its name alone, its ticks' labels being those
     of x and y, which would reach into the next panel)."""
@@ -159,15 +176,16 @@ def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_
         getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
     ax.tick_params(labelsize=6, pad=0)
     if dims == 3:
-        ax.set_box_aspect((1, 1, 1))
+        ax3 = cast("Axes3D", ax)
+        ax3.set_box_aspect((1, 1, 1))
         if label_x and label_y:
-            ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", zticklabels=[])
-            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-                axis.label.set_size(6)
+            ax3.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", zticklabels=[])
+            for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
+                axis.label.set_fontsize(6)
                 axis.labelpad = -6
-            ax.zaxis.labelpad = -14  # beside the axis, where no tick label stands
+            ax3.zaxis.labelpad = -14  # beside the axis, where no tick label stands
         else:
-            ax.set(xticklabels=[], yticklabels=[], zticklabels=[])
+            ax3.set(xticklabels=[], yticklabels=[], zticklabels=[])
         return
     ax.set_aspect("equal")
     ax.tick_params(labelleft=label_y, labelbottom=label_x)
@@ -178,7 +196,7 @@ def metre_axes(ax, limits: tuple[float, float], dims: int, label_x: bool, label_
 
 
 def path_panel(
-    ax, path: np.ndarray, limits: tuple[float, float], first_column: bool, last_row: bool
+    ax: Axes, path: np.ndarray, limits: tuple[float, float], first_column: bool, last_row: bool
 ) -> None:
     """One panel of a grid: ``path`` on equal axes ``limits``, tick labels and axis names on the
     grid's outer panels only."""
@@ -186,7 +204,7 @@ def path_panel(
     metre_axes(ax, limits, path.shape[-1], label_x=last_row, label_y=first_column)
 
 
-def row_label(ax, text: str) -> None:
+def row_label(ax: Axes, text: str) -> None:
     """A row's label, left of its first panel."""
     ax.annotate(
         text,
@@ -204,7 +222,9 @@ EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a page's 
 
 
 @styled
-def trajectory_examples(splits: dict, channels, examples: int, seed: int):
+def trajectory_examples(
+    splits: dict[str, np.ndarray], channels: Sequence[str], examples: int, seed: int
+) -> Figure:
     """Figure 1: ``examples`` random trajectories of each split (rows of five each), one panel
     each, on one scale."""
     rng = np.random.default_rng(seed)
@@ -237,7 +257,9 @@ def trajectory_examples(splits: dict, channels, examples: int, seed: int):
     return fig
 
 
-def angle_arc(ax, centre, start: float, stop: float, radius: float, label: str) -> None:
+def angle_arc(
+    ax: Axes, centre: Sequence[float], start: float, stop: float, radius: float, label: str
+) -> None:
     """A joint angle as an arc from direction ``start`` to ``stop`` (radians) about ``centre``,
     labelled at its middle."""
     t = np.linspace(start, stop, 40)
@@ -258,10 +280,12 @@ def angle_arc(ax, centre, start: float, stop: float, radius: float, label: str) 
     )
 
 
-def draw_links(ax, points, names, offsets) -> None:
+def draw_links(
+    ax: Axes, points: np.ndarray, names: list[str], offsets: list[tuple[int, int]]
+) -> None:
     """The arm's links through its joints (2-D ``points``), each joint named beside it."""
     ax.plot(*points.T, color="0.2", linewidth=3, solid_capstyle="round")
-    ax.scatter(*points.T, s=45, c=["0.2", "tab:blue", END], zorder=3)
+    ax.scatter(points[:, 0], points[:, 1], s=45, c=["0.2", "tab:blue", END], zorder=3)
     for point, name, offset in zip(points, names, offsets, strict=True):
         ax.annotate(
             name,
@@ -275,7 +299,12 @@ def draw_links(ax, points, names, offsets) -> None:
 
 
 @styled
-def arm_pose(q, link_lengths, channels, title: str = ""):
+def arm_pose(
+    q: Sequence[float],
+    link_lengths: Sequence[float],
+    channels: Sequence[str],
+    title: str = "",
+) -> Figure:
     """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3) as the variant with ``channels``
     observes its end effector (from above, x and y, for 2d; in 3D for 3d), and in the arm's
     vertical plane, where q2 (tilt of link 1) and q3 (elbow, relative to link 1) are drawn; q1
@@ -357,7 +386,11 @@ def arm_pose(q, link_lengths, channels, title: str = ""):
 
 
 @styled
-def correlation_matrices(panels: dict, factor_names, title: str = ""):
+def correlation_matrices(
+    panels: dict[str, tuple[np.ndarray | list, list[int] | None]],
+    factor_names: Sequence[str],
+    title: str = "",
+) -> Figure:
     """Figure 3: |correlation| matrices (factors x latents), one panel per model, one colour
     scale. ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model
     uses (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
@@ -419,7 +452,7 @@ def correlation_matrices(panels: dict, factor_names, title: str = ""):
     return fig
 
 
-def _hyper_axis(ax, axis: str, values) -> None:
+def _hyper_axis(ax: Axes, axis: str, values: Iterable[float]) -> None:
     """Log scale for a hyper-parameter; symmetric-log when it includes 0 (e.g. gamma = 0)."""
     values = np.asarray(values, dtype=float)
     positive = values[values > 0]
@@ -446,13 +479,109 @@ AXIS_LABELS = {
     "beta": "beta",
     "gamma": "gamma",
 }
-REFERENCE_STYLES = {"AE": ("0.2", ":"), "VAE": ("tab:red", "--")}  # figure 4's baselines
+# figure 4's baselines: colour and line style
+REFERENCE_STYLES: dict[str, tuple[str, LineStyleType]] = {
+    "AE": ("0.2", ":"),
+    "VAE": ("tab:red", "--"),
+}
 HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
 BETA_MARKERS = "osD^vPX*"  # figure 4: beta's marker where a family varies gamma too
 
 
+# A row of figure 4: its family, the hyper-parameter on its x axis (None: the row of metric
+# pairs), the hyper-parameters the family varies, and its configurations
+SweepRow = tuple[str, str | None, list[str], pd.DataFrame]
+
+
+def sweep_rows(sweeps: dict[str, pd.DataFrame]) -> list[SweepRow]:
+    """Figure 4's rows: per family its metric pairs, then each hyper-parameter it varies."""
+    rows = []
+    for family, data in sweeps.items():
+        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
+        rows += [(family, x, varying, data) for x in (None, *varying)]
+    return rows
+
+
+def sweep_panels(h: str | None, varying: list[str]) -> list[tuple[str, str, str | None]]:
+    """(x, y, hue) of each panel of a row: the metric pairs coloured by the family's last varying
+    hyper-parameter, or ``h`` against each target coloured by the other one."""
+    if h is None:
+        return [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
+    return [(h, y, next((o for o in varying if o != h), None)) for y in HYPER_TARGETS]
+
+
+def sweep_style(
+    data: pd.DataFrame, hue: str | None, varying: list[str]
+) -> tuple[pd.DataFrame, dict]:
+    """The configurations with the columns their points are styled by, and scatterplot's style
+    arguments: a categorical colour per value of ``hue`` (log-spaced values), and where both
+    hyper-parameters vary beta's marker, which tells the points of one gamma apart."""
+    style: dict = {}
+    if hue:
+        order = [f"{v:g}" for v in sorted(data[hue].unique())]
+        data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
+        style = {"hue": hue + " ", "hue_order": order, "palette": HUE_PALETTES[hue]}
+    if len(varying) == 2:
+        betas = sorted(data["beta"].unique())
+        data = data.assign(beta_marker=data["beta"].map(betas.index))
+        style |= {"style": "beta_marker", "markers": dict(enumerate(BETA_MARKERS))}
+    return data, style
+
+
+def sweep_panel(
+    ax: Axes,
+    data: pd.DataFrame,
+    x: str,
+    y: str,
+    hue: str | None,
+    varying: list[str],
+    baselines: dict[str, pd.Series],
+) -> None:
+    """One panel of figure 4: a point per configuration, above the baselines' lines (which would
+    hide the points on them)."""
+    data, style = sweep_style(data, hue, varying)
+    sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, zorder=3, **style)
+    for name, row in baselines.items():
+        tint, dash = REFERENCE_STYLES[name]
+        if y != "decorrelation" and pd.notna(row.get(y)):  # the AE's codes are free
+            ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
+        if x not in ("beta", "gamma") and pd.notna(row.get(x)):
+            ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
+    if x in ("beta", "gamma"):
+        _hyper_axis(ax, "x", data[x])
+    ax.margins(0.1)
+    ax.set_xlabel(AXIS_LABELS[x], fontsize=7)
+    ax.set_ylabel(AXIS_LABELS[y], fontsize=7)
+    ax.tick_params(labelsize=6, labelleft=True, labelbottom=True)
+
+
+def sweep_legend(
+    ax: Axes, data: pd.DataFrame, varying: list[str], baselines: dict[str, pd.Series]
+) -> None:
+    """A family's legend beside its first row: the colours of its rows, beta's markers, the
+    baselines' lines."""
+    handles = []
+    for hue in reversed(varying):
+        values = sorted(data[hue].unique())
+        palette = sns.color_palette(HUE_PALETTES[hue], len(values))
+        shapes = BETA_MARKERS if hue == "beta" and len(varying) == 2 else "o" * len(values)
+        handles += [
+            Line2D([], [], linestyle="", marker=shapes[i], color=palette[i], label=f"{hue} {v:g}")
+            for i, v in enumerate(values)
+        ]
+    handles += [
+        Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
+        for n in baselines
+    ]
+    ax.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=6, frameon=False
+    )
+
+
 @styled
-def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
+def sweep_scatter(
+    sweeps: dict[str, pd.DataFrame], title: str = "", baselines: dict[str, pd.Series] | None = None
+) -> Figure:
     """Figure 4: per family (``sweeps[family]`` its configurations) a row of its metrics against
     each other (MAE vs mean corr, MAE vs KL, mean corr vs KL), then a row per hyper-parameter that
     varies in the family (log axis) against KL, MAE and decorrelation: three panels abreast, so
@@ -463,10 +592,7 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
     if not sweeps:
         return message([title, "no family with two or more completed configurations to draw"])
     baselines = baselines or {}
-    rows = []  # (family, x of the row or None for metric pairs, the family's varying ones, data)
-    for family, data in sweeps.items():
-        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
-        rows += [(family, x, varying, data) for x in (None, *varying)]
+    rows = sweep_rows(sweeps)
     fig, axes = plt.subplots(
         len(rows),
         len(SWEEP_PAIRS),
@@ -474,62 +600,18 @@ def sweep_scatter(sweeps: dict, title: str = "", baselines: dict | None = None):
         squeeze=False,
         layout="constrained",
     )
-    first = {}  # the first row of each kind: the others share its axes
+    first: dict = {}  # the first row of each kind: the others share its axes
     for ax_row, (family, h, varying, data) in zip(axes, rows, strict=True):
-        if h is None:
-            panels = [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
-        else:
-            panels = [(h, y, next((o for o in varying if o != h), None)) for y in HYPER_TARGETS]
         lead = first.setdefault(h, ax_row)
-        for ax, other, (x, y, hue) in zip(ax_row, lead, panels, strict=True):
+        for ax, other, (x, y, hue) in zip(ax_row, lead, sweep_panels(h, varying), strict=True):
             if ax is not other:
                 ax.sharey(other)
                 if h is None:  # a hyper-parameter's axis is its own: symlog where it has 0
                     ax.sharex(other)
-            colour = {}
-            if hue:  # a categorical colour per value: the values are log-spaced
-                order = [f"{v:g}" for v in sorted(data[hue].unique())]
-                data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
-                colour = {"hue": hue + " ", "hue_order": order, "palette": HUE_PALETTES[hue]}
-            if len(varying) == 2:  # both vary: beta's marker tells the points of one gamma apart
-                betas = sorted(data["beta"].unique())
-                data = data.assign(beta_marker=data["beta"].map(betas.index))
-                colour |= {"style": "beta_marker", "markers": dict(enumerate(BETA_MARKERS))}
-            # above the baselines' lines, which would hide the points on them
-            sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, zorder=3, **colour)
-            for name, row in baselines.items():
-                tint, dash = REFERENCE_STYLES[name]
-                if y != "decorrelation" and pd.notna(row.get(y)):  # the AE's codes are free
-                    ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
-                if x not in ("beta", "gamma") and pd.notna(row.get(x)):
-                    ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
-            if x in ("beta", "gamma"):
-                _hyper_axis(ax, "x", data[x])
-            ax.margins(0.1)
-            ax.set_xlabel(AXIS_LABELS[x], fontsize=7)
-            ax.set_ylabel(AXIS_LABELS[y], fontsize=7)
-            ax.tick_params(labelsize=6, labelleft=True, labelbottom=True)
-        if h is not None:
-            continue
-        ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
-        handles = []
-        for hue in reversed(varying):  # the colours of this family's rows, beta's markers
-            values = sorted(data[hue].unique())
-            palette = sns.color_palette(HUE_PALETTES[hue], len(values))
-            shapes = BETA_MARKERS if hue == "beta" and len(varying) == 2 else "o" * len(values)
-            handles += [
-                Line2D(
-                    [], [], linestyle="", marker=shapes[i], color=palette[i], label=f"{hue} {v:g}"
-                )
-                for i, v in enumerate(values)
-            ]
-        handles += [
-            Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
-            for n in baselines
-        ]
-        ax_row[-1].legend(
-            handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=6, frameon=False
-        )
+            sweep_panel(ax, data, x, y, hue, varying, baselines)
+        if h is None:
+            ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
+            sweep_legend(ax_row[-1], data, varying, baselines)
     if title:
         fig.suptitle(title, fontsize=9)
     return fig
@@ -539,7 +621,7 @@ TRAVERSAL_COLOURS = "coolwarm"  # figure 5: the traversed latent's value, negati
 ORIGIN = "0.15"  # figure 5: the path of the code z = 0, dashed
 
 
-def value_colours(values: np.ndarray):
+def value_colours(values: np.ndarray) -> tuple[mpl.colors.ListedColormap, mpl.colors.BoundaryNorm]:
     """One colour per traversed value, as a discrete colour map and the norm that picks them:
     ``TRAVERSAL_COLOURS`` without its pale middle, so that no path fades into the page (a value
     of exactly 0, whose path is the dashed one of z = 0, keeps the middle)."""
@@ -552,7 +634,10 @@ def value_colours(values: np.ndarray):
 
 
 @styled
-def traversals(blocks: dict, values):
+def traversals(
+    blocks: dict[str, tuple[dict[int, np.ndarray], dict[int, float], np.ndarray]],
+    values: Iterable[float],
+) -> Figure:
     """Figure 5: a row per variant, a panel per latent with its decoded end-effector paths at
     every value v overlaid (coloured by v, start a circle, end a square) over the path of the
     code z = 0 (dashed), on equal axes and one scale per row, so that the panels compare.
@@ -640,17 +725,17 @@ class PlainLogFormatter(LogFormatter):
     """LogFormatter's choice of which ticks to label, each written plainly (0.6, 20, 300)
     rather than as 6e-01 or a power of ten, so that one axis reads in one notation."""
 
-    def _num_to_string(self, x, vmin, vmax):
+    def _num_to_string(self, x: float, vmin: float, vmax: float) -> str:
         return f"{x:g}"
 
 
-def loss_axis(ax, values) -> None:
+def loss_axis(ax: Axes, values: Iterable[float]) -> None:
     """A loss term's axis: log where every value is positive, else symmetric-log; labelled
     ticks inside a decade too."""
-    values = np.asarray(values, dtype=float)
-    values = values[np.isfinite(values)]
-    positive = values[values > 0]
-    if positive.size and positive.size == values.size:
+    finite = np.asarray(values, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    positive = finite[finite > 0]
+    if positive.size and positive.size == finite.size:
         ax.set_yscale("log")
         ax.yaxis.set_major_formatter(PlainLogFormatter())
         ax.yaxis.set_minor_formatter(
@@ -664,17 +749,16 @@ CURVE_LEGEND = "family (beta, gamma)"  # what the workflow's labels of selected 
 
 
 @styled
-def training_curves(histories: dict, title: str = ""):
+def training_curves(histories: dict[str, pd.DataFrame], title: str = "") -> Figure:
     """Loss terms per epoch of several runs: train solid, test dashed; one panel per term, the
     runs' legend below the panels."""
     fig, axes = plt.subplots(1, len(TERMS), figsize=(7.0, 2.6), layout="constrained", sharex=True)
     palette = sns.color_palette("colorblind", len(histories))
-    markers = "osD^vP*Xh<>"
     for i, (label, history) in enumerate(histories.items()):
         for ax, term in zip(axes, TERMS, strict=True):
             style = {
                 "color": palette[i],
-                "marker": markers[i % 11],
+                "marker": MARKERS[i % len(MARKERS)],
                 "markersize": 2.5,
                 "linewidth": 1,
             }
@@ -711,7 +795,7 @@ CURVE_METRICS = ("recon_mae", "kl_latent", "mean_corr", "active_units")
 
 
 @styled
-def metric_curves(curves: dict, title: str = ""):
+def metric_curves(curves: dict[str, pd.DataFrame], title: str = "") -> Figure:
     """Metrics against epoch for several runs, one panel per metric: whether a number has
     converged at this scale. ``curves`` maps a label to the run's rows (epoch, metrics); a label
     of a model without any completed epoch is left out by the caller."""
@@ -719,7 +803,6 @@ def metric_curves(curves: dict, title: str = ""):
         1, len(CURVE_METRICS), figsize=(7.0, 2.4), layout="constrained", sharex=True
     )
     palette = sns.color_palette("colorblind", len(curves))
-    markers = "osD^vP*Xh<>"
     epochs = sorted({int(e) for rows in curves.values() for e in rows["epoch"]})
     for i, (label, rows) in enumerate(curves.items()):
         rows = rows.sort_values("epoch")
@@ -728,7 +811,7 @@ def metric_curves(curves: dict, title: str = ""):
                 rows["epoch"],
                 rows[metric],
                 color=palette[i],
-                marker=markers[i % 11],
+                marker=MARKERS[i % len(MARKERS)],
                 markersize=3,
                 linewidth=1,
                 label=label,
@@ -760,14 +843,13 @@ RATIO_FLOOR = 0.01  # the sensitivity figure's lowest ratio: a collapsed KL woul
 
 
 @styled
-def sensitivity_ratios(long, title: str = ""):
+def sensitivity_ratios(long: pd.DataFrame, title: str = "") -> Figure:
     """The sensitivity study: per Table 1 metric (a panel), the ratio run / paper of each of the
     paper's configurations (a marker each) in every setting (the x axis, the baseline first); the
     paper is the line at 1."""
     settings = list(dict.fromkeys(long["setting"]))
     labels = list(dict.fromkeys(long["label"]))
     palette = sns.color_palette("colorblind", len(labels))
-    markers = "osD^vP*Xh<>"
     metrics = list(dict.fromkeys(long["metric"]))
     fig, axes = plt.subplots(1, len(metrics), figsize=(7.0, 3.2), layout="constrained", sharey=True)
     axes = np.atleast_1d(axes)
@@ -782,7 +864,7 @@ def sensitivity_ratios(long, title: str = ""):
                 x,
                 np.maximum(ratio, RATIO_FLOOR),
                 color=palette[i],
-                marker=markers[i % 11],
+                marker=MARKERS[i % len(MARKERS)],
                 s=14,
                 label=label,
                 zorder=3,
@@ -825,7 +907,9 @@ def sensitivity_ratios(long, title: str = ""):
 
 
 @styled
-def trajectory_panels(trajectories: dict, channels, title: str = ""):
+def trajectory_panels(
+    trajectories: dict[str, np.ndarray], channels: Sequence[str], title: str = ""
+) -> Figure:
     """Whole trajectories (label -> (T, D) in metres and radians) as an arm would do them: the
     end-effector path (equal axes; 3D for the 3d variant) and every joint angle against time,
     one line style per trajectory, one colour per joint."""
@@ -846,8 +930,9 @@ def trajectory_panels(trajectories: dict, channels, title: str = ""):
     names = [f"{channels[i]} [m]" for i in spatial]
     path_ax.set(xlabel=names[0], ylabel=names[1], title="end-effector path (start green, end red)")
     if len(spatial) == 3:
-        path_ax.set_zlabel(names[2])
-        path_ax.set_box_aspect((1, 1, 1))
+        path_3d = cast("Axes3D", path_ax)
+        path_3d.set_zlabel(names[2])
+        path_3d.set_box_aspect((1, 1, 1))
     else:
         path_ax.set_aspect("equal", adjustable="datalim")
     path_ax.legend(loc="best", fontsize=7)
@@ -862,11 +947,10 @@ def trajectory_panels(trajectories: dict, channels, title: str = ""):
     return fig
 
 
-STUDY_MARKERS = "osD^vP"  # the budget curves: one marker per study
-
-
 @styled
-def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float, title: str = ""):
+def budget_curves(
+    curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float, title: str = ""
+) -> Figure:
     """The budget curves: per metric (a panel), each configuration's value (a colour) against
     the trajectories seen (log axis), a marker per study; the trend's value at the paper's budget
     with its 95 % interval, and the paper's value as a dashed line in the configuration's colour."""
@@ -894,7 +978,7 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
             group = group.sort_values("seen")
             colour = palette[label]
             ax.plot(group["seen"], group[metric], color=colour, linewidth=0.8, zorder=2)
-            for study, marker in zip(studies, STUDY_MARKERS, strict=False):
+            for study, marker in zip(studies, MARKERS, strict=False):
                 mine = group[group["study"] == study]
                 ax.scatter(mine["seen"], mine[metric], color=colour, marker=marker, s=10, zorder=3)
             row = table[(table["model"] == model) & (table["metric"] == metric)].iloc[0]
@@ -934,7 +1018,7 @@ def budget_curves(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float,
         lowest.set_xlabel("trajectories seen in training", fontsize=7)
     handles = [Line2D([], [], color=palette[label], linewidth=1.2) for label in labels]
     handles += [
-        Line2D([], [], color="0.3", marker=m, linestyle="") for m in STUDY_MARKERS[: len(studies)]
+        Line2D([], [], color="0.3", marker=m, linestyle="") for m in MARKERS[: len(studies)]
     ]
     handles += [
         Line2D([], [], color="0.3", linestyle="--", linewidth=0.7),
