@@ -25,3 +25,9 @@ repos:
         language: system
         pass_filenames: false
         files: ^(Snakefile|config\.yaml|workflow/.*)$
+      - id: mypy
+        name: mypy (src/armvae, pyproject.toml's [tool.mypy])
+        entry: mypy
+        language: system
+        pass_filenames: false
+        files: ^(src/armvae/.*\.py|pyproject\.toml)$

@@ -18,12 +18,14 @@ run: $(STAMP)
 test: $(DEV_STAMP)
 	pytest --numprocesses $(CORES) --dist loadgroup
 
-# The same four checks as .pre-commit-config.yaml; `make format` applies the two formatters.
+# The same five checks as .pre-commit-config.yaml; `make format` applies the two formatters.
+# mypy checks src/armvae (pyproject.toml's [tool.mypy]: every function annotated).
 lint: $(DEV_STAMP)
 	ruff check .
 	ruff format --check .
 	snakefmt --check Snakefile workflow/rules/
 	snakemake --lint
+	mypy
 
 format: $(DEV_STAMP)
 	ruff check --fix .

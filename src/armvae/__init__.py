@@ -7,7 +7,7 @@ so that importing a light module (armvae.layout, read by the Snakefile) does not
 __all__ = ["load_run"]
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> object:
     if name == "load_run":
         from .explore import load_run
 

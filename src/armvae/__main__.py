@@ -28,7 +28,7 @@ def rewrite_page(page: Path, new: str, source: Path, command: str, check: bool) 
     return 0
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m armvae")
     commands = parser.add_subparsers(dest="command", required=True)
     board = commands.add_parser("leaderboard", help="the sweep's final models sorted by a metric")

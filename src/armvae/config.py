@@ -7,6 +7,7 @@ split empty or smaller than a batch. Standard library only, like everything the 
 
 import copy
 import math
+from collections.abc import Iterator
 
 
 class ConfigError(ValueError):
@@ -28,7 +29,7 @@ def split_sizes(n_trajectories: int, train_fraction: float) -> tuple[int, int]:
     return n_train, n_trajectories - n_train
 
 
-def _leaves(value, schema: dict, key: str):
+def _leaves(value: object, schema: dict, key: str) -> Iterator[tuple[str, object, dict]]:
     """(key, value, schema) of every scalar of the config, with the schema that describes it;
     parts whose shape the schema does not expect are left to the schema's own validation."""
     if isinstance(value, dict):
@@ -44,7 +45,7 @@ def _leaves(value, schema: dict, key: str):
         yield key, value, schema
 
 
-def _number_text(value) -> bool:
+def _number_text(value: str) -> bool:
     try:
         float(value)
     except ValueError:

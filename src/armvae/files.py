@@ -4,14 +4,16 @@ import contextlib
 import json
 import os
 import shutil
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 
 def gib(n_bytes: float) -> str:
     return f"{n_bytes / 2**30:.1f} GiB"
 
 
-def nearest_existing(path) -> Path:
+def nearest_existing(path: Path | str) -> Path:
     """``path``, or its nearest parent that exists (where a new file's disk can be asked)."""
     path = Path(path).absolute()
     while not path.exists():
@@ -19,13 +21,13 @@ def nearest_existing(path) -> Path:
     return path
 
 
-def free_space(path) -> str:
+def free_space(path: Path | str) -> str:
     """The free space of the disk that holds ``path``."""
     return gib(shutil.disk_usage(nearest_existing(path)).free)
 
 
 @contextlib.contextmanager
-def replacing(path):
+def replacing(path: Path | str) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it to ``path`` if the block succeeds, delete
     it if the block fails. Nested blocks rename in reverse order of entry."""
     path = Path(path)
@@ -38,7 +40,7 @@ def replacing(path):
         tmp.unlink(missing_ok=True)
 
 
-def read_json(path):
+def read_json(path: Path | str) -> Any:
     """A JSON file's content; a file that is not JSON (cut short, overwritten) is named."""
     try:
         return json.loads(Path(path).read_text())
@@ -49,7 +51,7 @@ def read_json(path):
         ) from err
 
 
-def write_json(obj, path) -> None:
+def write_json(obj: object, path: Path | str) -> None:
     """``obj`` as JSON; a NaN or infinity, which JSON cannot hold, is refused naming the file."""
     try:
         text = json.dumps(obj, indent=2, allow_nan=False)

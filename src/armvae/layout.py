@@ -32,7 +32,7 @@ class RunFiles(NamedTuple):
         return self.metrics.with_name(f"metrics_{setting}.json")
 
     @classmethod
-    def in_folder(cls, folder) -> "RunFiles":
+    def in_folder(cls, folder: Path | str) -> "RunFiles":
         folder = Path(folder)
         names = ("model.pt", "history.csv", "run.json", "metrics.json", "resume.pt", "train.lock")
         return cls(*(folder / name for name in names))
@@ -55,7 +55,7 @@ FIGURES = {
 TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
 
 
-def output_stem(folder: str | None, name: str, **fields) -> str | None:
+def output_stem(folder: Path | str | None, name: str, **fields: object) -> str | None:
     """Where a notebook writes ``name`` (a key of FIGURES or TABLES) for ``fields``: in
     ``folder``, or nowhere (None) where none is given, so that a notebook run by hand shows what
     it draws and never overwrites what the workflow made."""

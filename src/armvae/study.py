@@ -8,6 +8,7 @@ what it trains, so it is not part of the run).
 
 import dataclasses
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from .layout import RUN_FOLDER
 
@@ -29,7 +30,10 @@ def number_name(x: float) -> str:
 
 def model_name(beta: float | None, gamma: float | None) -> str:
     """Folder name of a model: ``ae``, or ``vae_beta5_gamma0.1``."""
-    return "ae" if beta is None else f"vae_beta{number_name(beta)}_gamma{number_name(gamma)}"
+    if beta is None:
+        return "ae"
+    assert gamma is not None, "a VAE has a gamma"
+    return f"vae_beta{number_name(beta)}_gamma{number_name(gamma)}"
 
 
 @dataclass(frozen=True)
@@ -97,7 +101,7 @@ class Run:
 
 def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
     """(beta, gamma) -> the families it belongs to, the AE first as (None, None) -> ("AE",)."""
-    members = {(None, None): ["AE"]}
+    members: dict[tuple, list[str]] = {(None, None): ["AE"]}
     for family, grid in families.items():
         for beta in grid["beta"]:
             for gamma in grid["gamma"]:
@@ -110,7 +114,7 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     (variant, model, seed); then, for each training setting of the sensitivity study, the same
     runs trained as it says."""
     training, model = config["training"], config["model"]
-    shared = {
+    shared: dict[str, Any] = {
         "epochs": training["epochs"],
         "batch_size": training["batch_size"],
         "learning_rate": training["learning_rate"],
@@ -127,7 +131,7 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
             gamma,
             seed,
             **shared,
-            **{c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES},
+            **choices_of(training, gamma),
             snapshots=snapshots_of((beta, gamma), config),
         ): families
         for variant in config["variants"]
@@ -140,6 +144,11 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
         for run, f in baseline.items()
         if s.retrains(run)
     }
+
+
+def choices_of(training: dict, gamma: float | None) -> dict[str, Any]:
+    """The training choices a run with DeCov weight ``gamma`` trains by (``effective_choice``)."""
+    return {c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES}
 
 
 def effective_choice(choice: str, value: str, gamma: float | None) -> str:
@@ -171,9 +180,9 @@ class Setting:
         """Whether ``run`` is trained anew in this setting: where its choice changes what the run
         trains by (``effective_choice``: not ``decov_on`` for the AE and gamma 0, whose weights
         it cannot change); such a run is re-scored under the setting's name instead."""
-        return self.trains and (
-            effective_choice(self.choice, self.value, run.gamma) != getattr(run, self.choice)
-        )
+        if self.choice is None or self.value is None or not self.trains:
+            return False
+        return effective_choice(self.choice, self.value, run.gamma) != getattr(run, self.choice)
 
 
 def settings(config: dict) -> list[Setting]:
@@ -187,7 +196,9 @@ def with_setting(run: Run, setting: Setting) -> Run:
     its training: the baseline, an evaluation choice, ``Setting.retrains``)."""
     if not setting.retrains(run):
         return run
-    return dataclasses.replace(run, **{setting.choice: setting.value}, setting=setting.name)
+    assert setting.choice is not None  # a setting that re-trains varies a choice
+    changes: dict[str, Any] = {setting.choice: setting.value, "setting": setting.name}
+    return dataclasses.replace(run, **changes)
 
 
 def snapshots_of(pair: tuple, config: dict) -> tuple[int, ...]:

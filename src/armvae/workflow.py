@@ -4,10 +4,12 @@ import contextlib
 import os
 import sys
 import traceback
+from collections.abc import Iterator
+from pathlib import Path
 
 
 @contextlib.contextmanager
-def logged(path):
+def logged(path: Path | str) -> Iterator[None]:
     """Send stdout, stderr (progress bars, and what child processes such as a notebook's kernel
     write to the same file descriptors) and any traceback to the job's ``log:`` file."""
     sys.stdout.flush()

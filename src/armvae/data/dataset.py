@@ -16,7 +16,7 @@ import functools
 import json
 import os
 import shutil
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -38,7 +38,7 @@ CHUNK_SIZE = 2048  # trajectories per chunk: ~5 MB at T = 100, D = 6, so that it
 EVAL_BATCH = 4096  # rows per forward pass outside training: bounds memory on large splits
 
 
-def spatial_channels(channels) -> list[int]:
+def spatial_channels(channels: Sequence[str]) -> list[int]:
     """Indices of the end-effector coordinates among a variant's channels."""
     return [list(channels).index(c) for c in SPATIAL if c in channels]
 

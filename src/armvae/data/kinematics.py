@@ -4,6 +4,9 @@ Everything here is a pure array function, vectorised over leading axes, so the s
 one pose in a notebook, generates a million trajectories, and checks decoded trajectories.
 """
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 N_JOINTS = 3
@@ -38,7 +41,9 @@ def joint_angles(factors: np.ndarray, timesteps: int) -> np.ndarray:
     return factors.reshape(*factors.shape[:-1], N_JOINTS, N_COEFFS) @ basis
 
 
-def forward_kinematics(q1, q2, q3, link_lengths=(0.5, 0.5)):
+def forward_kinematics(
+    q1: Any, q2: Any, q3: Any, link_lengths: Sequence[float] = (0.5, 0.5)
+) -> tuple[Any, Any, Any]:
     """End-effector position (x, y, z) of joint angles; any array shape, elementwise."""
     l1, l2 = link_lengths
     q23 = q2 + q3
@@ -46,7 +51,9 @@ def forward_kinematics(q1, q2, q3, link_lengths=(0.5, 0.5)):
     return rho * np.cos(q1), rho * np.sin(q1), l1 * np.sin(q2) + l2 * np.sin(q23)
 
 
-def joint_positions(q1, q2, q3, link_lengths=(0.5, 0.5)) -> np.ndarray:
+def joint_positions(
+    q1: float, q2: float, q3: float, link_lengths: Sequence[float] = (0.5, 0.5)
+) -> np.ndarray:
     """Base, elbow and end-effector positions of a pose, shape (3 points, 3 coords).
 
     For drawing the arm (figure 2): the elbow is the end of link 1.

@@ -4,6 +4,7 @@ Conventions: ``factors`` is (n, K) ground truth, ``codes`` is (n, D) latent mean
 indexed [factor, latent]. Scores follow their papers' direction (docs/method.md §6's metric table).
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,7 +101,9 @@ def prediction_corr(predictions: np.ndarray, factors: np.ndarray) -> np.ndarray:
     return np.diag(abs_correlation(factors, predictions))
 
 
-def linear_probe(train_codes, train_factors, test_codes) -> np.ndarray:
+def linear_probe(
+    train_codes: np.ndarray, train_factors: np.ndarray, test_codes: np.ndarray
+) -> np.ndarray:
     """Each factor predicted from the test codes by a least-squares linear regression (with an
     intercept) fitted on the training codes: (n_test, K)."""
     design = np.column_stack([np.asarray(train_codes, dtype=np.float64), np.ones(len(train_codes))])
@@ -109,7 +112,12 @@ def linear_probe(train_codes, train_factors, test_codes) -> np.ndarray:
     return test @ weights[:-1] + weights[-1]
 
 
-def probe_corr(train_codes, train_factors, test_codes, test_factors) -> np.ndarray:
+def probe_corr(
+    train_codes: np.ndarray,
+    train_factors: np.ndarray,
+    test_codes: np.ndarray,
+    test_factors: np.ndarray,
+) -> np.ndarray:
     """The "predicted against ground truth" reading of a mean correlation: per factor, |Pearson
     r| on the test codes between the factor and its linear probe's prediction (``linear_probe``).
     Invariant to any invertible linear map of the codes; its mean over factors is ``probe_corr``
@@ -169,7 +177,13 @@ class TreeProbe:
     predictions: np.ndarray  # (n_test, K): each factor predicted from the test codes
 
 
-def tree_probe(train_factors, train_codes, test_codes, trees: int = 50, seed: int = 0) -> TreeProbe:
+def tree_probe(
+    train_factors: np.ndarray,
+    train_codes: np.ndarray,
+    test_codes: np.ndarray,
+    trees: int = 50,
+    seed: int = 0,
+) -> TreeProbe:
     """Fit one extra-trees regressor (depth 8) per factor and predict the test codes' factors."""
     importance = np.zeros((train_codes.shape[1], train_factors.shape[1]))
     predictions = np.zeros((len(test_codes), train_factors.shape[1]))
@@ -182,13 +196,18 @@ def tree_probe(train_factors, train_codes, test_codes, trees: int = 50, seed: in
 
 
 def dci(
-    train_factors, train_codes, test_factors, test_codes, trees: int = 50, seed: int = 0
+    train_factors: np.ndarray,
+    train_codes: np.ndarray,
+    test_factors: np.ndarray,
+    test_codes: np.ndarray,
+    trees: int = 50,
+    seed: int = 0,
 ) -> dict:
     """DCI (Eastwood & Williams 2018) with an extra-trees regressor per factor."""
     return dci_scores(tree_probe(train_factors, train_codes, test_codes, trees, seed), test_factors)
 
 
-def dci_scores(probe: TreeProbe, test_factors) -> dict:
+def dci_scores(probe: TreeProbe, test_factors: np.ndarray) -> dict:
     """DCI of fitted regressors. Disentanglement: 1 - entropy of each latent's importance over
     factors, weighted by the latent's share of the total importance. Completeness: 1 - entropy of
     each factor's importance over latents, averaged. Informativeness: mean R^2 of the regressors
@@ -206,7 +225,9 @@ def dci_scores(probe: TreeProbe, test_factors) -> dict:
     }
 
 
-def kinematic_error(trajectories: np.ndarray, channels, link_lengths) -> float:
+def kinematic_error(
+    trajectories: np.ndarray, channels: Sequence[str], link_lengths: Sequence[float]
+) -> float:
     """Mean distance (metres) between the decoded end-effector position and forward kinematics of
     the decoded joint angles, over trajectories and timesteps; 0 for real data.
 

@@ -6,6 +6,7 @@ VAE, beta-VAE, Decorr VAE or beta-Decorr VAE.
 """
 
 import itertools
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -16,7 +17,7 @@ from torch.nn import functional as F
 ENCODER_HIDDEN = (512, 256, 128, 128)
 
 
-def mlp(sizes) -> nn.Sequential:
+def mlp(sizes: Sequence[int]) -> nn.Sequential:
     """Hidden layers Linear -> BatchNorm1d -> ReLU between consecutive ``sizes``.
 
     The Linear has no bias: BatchNorm subtracts the batch mean, so a bias there would get zero
@@ -43,8 +44,12 @@ class TrajectoryAutoencoder(nn.Module):
     """Encoder FC(512)-FC(256)-FC(128)-FC(128) -> latent; decoder the mirror -> FC(T*D)."""
 
     def __init__(
-        self, input_dim: int, latent_dim: int = 15, hidden=ENCODER_HIDDEN, variational: bool = True
-    ):
+        self,
+        input_dim: int,
+        latent_dim: int = 15,
+        hidden: Sequence[int] = ENCODER_HIDDEN,
+        variational: bool = True,
+    ) -> None:
         super().__init__()
         hidden = tuple(hidden)
         self.variational = variational
@@ -65,10 +70,11 @@ class TrajectoryAutoencoder(nn.Module):
 
     def forward(self, x: torch.Tensor) -> Output:
         mu, logvar = self.encode(x)
-        # the noise is drawn in fp32 whatever the compute precision, so that bf16 and fp32 runs of
-        # one seed draw the same numbers
-        noise = None if logvar is None else torch.randn_like(mu, dtype=torch.float32)
-        z = mu if logvar is None else mu + noise * torch.exp(0.5 * logvar)
+        z = mu
+        if logvar is not None:
+            # the noise is drawn in fp32 whatever the compute precision, so that bf16 and fp32
+            # runs of one seed draw the same numbers
+            z = mu + torch.randn_like(mu, dtype=torch.float32) * torch.exp(0.5 * logvar)
         return Output(self.decode(z), mu, logvar, z)
 
 
@@ -99,7 +105,7 @@ class Objective:
     reconstruction: str = "sum"
     decov_on: str = "z"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.reconstruction not in RECONSTRUCTIONS:
             raise ValueError(f"reconstruction {self.reconstruction!r}: expected {RECONSTRUCTIONS}")
         if self.decov_on not in DECOV_CODES:

@@ -136,9 +136,9 @@ class Trained:
         """Float64 codes ``mu`` and, for a VAE, the log-variances of flattened normalised
         trajectories, in batches."""
         parts = [self.network.encode(torch.as_tensor(batch)) for batch in chunked(x)]
-        mu = torch.cat([p[0] for p in parts]).double().numpy()
-        logvar = None if parts[0][1] is None else torch.cat([p[1] for p in parts]).double().numpy()
-        return mu, logvar
+        mu = torch.cat([mu for mu, _ in parts]).double().numpy()
+        logvars = [logvar for _, logvar in parts if logvar is not None]  # a VAE's, not an AE's
+        return mu, torch.cat(logvars).double().numpy() if logvars else None
 
     @torch.no_grad()
     def decode_flat(self, z: np.ndarray) -> np.ndarray:

@@ -10,6 +10,7 @@ import os
 import platform
 import shutil
 import subprocess
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -47,7 +48,7 @@ class Machine:
         return cls(cpu, tuple(f for f in CPU_FLAGS if f in flags), os.cpu_count() or 1)
 
 
-def commit_of(folder) -> str:
+def commit_of(folder: Path | str) -> str:
     """The git commit of the checkout that holds ``folder``, with ``-dirty`` where it has
     uncommitted changes to tracked files; ``unknown`` outside a git checkout."""
 
@@ -81,7 +82,13 @@ class Study:
         return split_sizes(data["n_trajectories"], data["train_fraction"])[0]
 
 
-def write_archive(folder, study: Study, tables, figures, metrics_tables) -> None:
+def write_archive(
+    folder: Path | str,
+    study: Study,
+    tables: Iterable[Path | str],
+    figures: Iterable[Path | str],
+    metrics_tables: Iterable[Path | str],
+) -> None:
     """``folder`` anew: ``study.json``, each metrics table under its own name, the tables under
     ``tables/`` and the figures under ``figures/``; built beside it and swapped in whole."""
     folder = Path(folder)
@@ -101,7 +108,7 @@ def write_archive(folder, study: Study, tables, figures, metrics_tables) -> None
     shutil.rmtree(old, ignore_errors=True)
 
 
-def compact_png(source, target) -> None:
+def compact_png(source: Path | str, target: Path | str) -> None:
     """A figure in 256 colours: a third of the bytes, the same to a reader (flat colours and
     anti-aliased text), so that the archives stay a few MB."""
     with Image.open(source) as image:
@@ -110,7 +117,7 @@ def compact_png(source, target) -> None:
         )
 
 
-def load_study(folder) -> Study:
+def load_study(folder: Path | str) -> Study:
     """The ``study.json`` of an archive; a folder without one is named."""
     path = Path(folder) / STUDY_FILE
     if not path.exists():
@@ -122,7 +129,7 @@ def load_study(folder) -> Study:
     )
 
 
-def load_metrics(folder) -> pd.DataFrame:
+def load_metrics(folder: Path | str) -> pd.DataFrame:
     """An archive's metrics table (every run's final and snapshot rows)."""
     return pd.read_csv(Path(folder) / ARCHIVED_METRICS)
 

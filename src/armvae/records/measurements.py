@@ -10,6 +10,7 @@ import re
 from dataclasses import asdict, dataclass, fields
 from datetime import date
 from pathlib import Path
+from typing import Any
 
 from .archive import Machine, commit_of
 
@@ -90,7 +91,7 @@ def number(value: float) -> str:
     return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
-def append(record: Measurement, path=CSV) -> None:
+def append(record: Measurement, path: Path | str = CSV) -> None:
     """Add ``record`` as the last row of the CSV at ``path`` (with the header, if it is new)."""
     path = Path(path)
     new = not path.exists() or path.stat().st_size == 0
@@ -101,12 +102,11 @@ def append(record: Measurement, path=CSV) -> None:
         writer.writerow(asdict(record) | {"value": number(record.value)})
 
 
-def read(path=CSV) -> list[Measurement]:
+def read(path: Path | str = CSV) -> list[Measurement]:
     """Every record of the CSV at ``path``, in its order."""
     with Path(path).open(newline="") as file:
-        return [
-            Measurement(**(row | {"value": float(row["value"])})) for row in csv.DictReader(file)
-        ]
+        rows: list[dict[str, Any]] = list(csv.DictReader(file))
+    return [Measurement(**(row | {"value": float(row["value"])})) for row in rows]
 
 
 def shown(value: float, unit: str) -> str:
@@ -150,7 +150,7 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|") if text else ""
 
 
-def render(path=CSV) -> str:
+def render(path: Path | str = CSV) -> str:
     """The generated part of docs/benchmarks.md: per benchmark a section, per machine a table of
     its figures (the latest record of each), with the date, commit and command of each."""
     lines = [BEGIN, ""]
@@ -182,7 +182,12 @@ def command_of(script: str, argv: list[str]) -> str:
     return " ".join(["python", script, *(arg for arg in argv if arg != "--record")])
 
 
-def record_all(benchmark: str, command: str, figures, path=CSV) -> None:
+def record_all(
+    benchmark: str,
+    command: str,
+    figures: list[tuple[str, float, str, str]],
+    path: Path | str = CSV,
+) -> None:
     """Append each ``(what, value, unit, note)`` of ``figures`` as measured now, here."""
     for what, value, unit, note in figures:
         append(Measurement.here(benchmark, command, what, value, unit, note), path)

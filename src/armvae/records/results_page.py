@@ -15,7 +15,7 @@ from .archive import load_study
 BLOCK = re.compile(r"(<!-- archive: (?P<source>\S+) -->\n)(?P<body>.*?)(<!-- end -->)", re.DOTALL)
 
 
-def provenance(folder) -> str:
+def provenance(folder: Path) -> str:
     """One line on an archived study: its scale, commit, date and machine."""
     study = load_study(folder)
     config, machine = study.config, study.machine
@@ -39,7 +39,7 @@ def block_text(source: str, archives: Path) -> str:
     return text if text.endswith("\n") else text + "\n"
 
 
-def fill(page: str, archives) -> str:
+def fill(page: str, archives: Path | str) -> str:
     """The page with every archive block rewritten from ``archives``."""
     archives = Path(archives)
     return BLOCK.sub(

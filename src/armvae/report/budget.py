@@ -168,7 +168,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     """The table as strings: three significant digits, "–" where a value is missing."""
     budgets = [c for c in table.columns if c[0].isdigit()]
 
-    def text(value) -> str:
+    def text(value: float) -> str:
         return cell(value, np.nan, False, False, ".3g")
 
     out = pd.DataFrame(

@@ -84,10 +84,10 @@ def kl_matched(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
         row["beta_run"] = np.nan if where is None else float(np.exp(where.of(log_beta)))
         row["beta_ratio"] = row["beta_run"] / point.beta
         row["extrapolated"] = where is not None and where.extrapolated
-        inside = where is not None and not where.extrapolated
+        inside = where if where is not None and not where.extrapolated else None
         for metric, column in MATCHED.items():
             values = curve[metric].to_numpy(dtype=float) if metric in curve else None
-            row[f"{metric}_run"] = where.of(values) if inside and values is not None else np.nan
+            row[f"{metric}_run"] = np.nan if inside is None or values is None else inside.of(values)
             row[f"{metric}_paper"] = getattr(point, column)
         rows.append(row)
     return pd.DataFrame(rows)

@@ -25,8 +25,9 @@ def choice_of(setting: str) -> str:
 
 def configuration(beta: float | None, gamma: float | None) -> str:
     """The configuration's model name, whatever setting trained it."""
-    missing = beta is None or (isinstance(beta, float) and np.isnan(beta))
-    return model_name(None, None) if missing else model_name(float(beta), float(gamma))
+    if beta is None or (isinstance(beta, float) and np.isnan(beta)):
+        return model_name(None, None)
+    return model_name(float(beta), gamma)
 
 
 def paper_values() -> pd.DataFrame:

@@ -50,7 +50,7 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
     picks += reference_picks(summary)
     rows = []
     for selection, family, row in picks:
-        entry = {"selection": selection, "model": family}
+        entry: dict[str, object] = {"selection": selection, "model": family}
         if row is None:
             rows.append({**entry, "note": "no completed run"})
             continue

@@ -55,8 +55,9 @@ def model_kwargs(run: Run, input_dim: int) -> dict:
 
 def objective(run: Run) -> Objective:
     """The run's loss; the AE trains on reconstruction alone (beta = gamma = 0)."""
-    weights = {"beta": run.beta, "gamma": run.gamma} if run.variational else {}
-    return Objective(**weights, reconstruction=run.reconstruction, decov_on=run.decov_on)
+    if run.beta is None or run.gamma is None:
+        return Objective(reconstruction=run.reconstruction, decov_on=run.decov_on)
+    return Objective(run.beta, run.gamma, run.reconstruction, run.decov_on)
 
 
 def make_step(

@@ -6,13 +6,21 @@ calls the kernel that ``torch.optim.Adam(fused=True)`` calls, with its defaults,
 are bit-identical (tests/test_training.py checks it step by step).
 """
 
+from collections.abc import Iterable
+
 import torch
 
 
 class FusedAdam:
     """Adam (Kingma & Ba 2015) over ``params``: betas (0.9, 0.999), eps 1e-8, no weight decay."""
 
-    def __init__(self, params, lr: float, betas=(0.9, 0.999), eps: float = 1e-8):
+    def __init__(
+        self,
+        params: Iterable[torch.Tensor],
+        lr: float,
+        betas: tuple[float, float] = (0.9, 0.999),
+        eps: float = 1e-8,
+    ) -> None:
         self.params = list(params)
         self.lr, self.betas, self.eps = lr, betas, eps
         self.exp_avg = [torch.zeros_like(p) for p in self.params]
@@ -32,7 +40,7 @@ class FusedAdam:
         torch._foreach_add_(self.steps, 1)
         torch._fused_adam_(
             self.params,
-            [p.grad for p in self.params],
+            [p.grad for p in self.params if p.grad is not None],
             self.exp_avg,
             self.exp_avg_sq,
             [],

@@ -35,6 +35,7 @@ def autocast(device: torch.device, precision: str) -> torch.autocast:
 def fp32_terms(batch: torch.Tensor, out: Output, objective: Objective) -> torch.Tensor:
     """The loss terms (``TERMS`` order) reduced in fp32, whatever precision the forward pass ran
     in: squared errors, KL and the DeCov covariance all accumulate in fp32."""
-    out = Output(*(None if t is None else t.float() for t in out))
+    logvar = None if out.logvar is None else out.logvar.float()
+    out = Output(out.reconstruction.float(), out.mu.float(), logvar, out.z.float())
     terms = loss_terms(batch, out, objective)
     return torch.stack([terms[t] for t in TERMS])
