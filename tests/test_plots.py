@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 from helpers import ROOT
 
+from armvae.data.kinematics import joint_positions
 from armvae.layout import TERMS
 from armvae.report import plots
 
@@ -107,3 +108,220 @@ def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale_per
         colours = [line.get_color() for line in ax.get_lines()[1::3]]
         assert len(set(map(tuple, colours))) == len(values)  # one colour per value
     assert panels[0].get_xlim() == panels[1].get_xlim() != panels[2].get_xlim()
+
+
+CHANNELS_2D, CHANNELS_3D = ["x", "y", "q1", "q2", "q3"], ["x", "y", "z", "q1", "q2", "q3"]
+
+
+def planted_trajectories(n: int, channels: list[str], seed: int = 0) -> np.ndarray:
+    return np.random.default_rng(seed).normal(size=(n, 20, len(channels))).cumsum(axis=1) * 0.05
+
+
+def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_scale():
+    splits = {
+        "train": planted_trajectories(12, CHANNELS_2D),
+        "test": planted_trajectories(9, CHANNELS_2D, 1),
+    }
+    fig = plots.trajectory_examples(splits, CHANNELS_2D, examples=7, seed=3)
+    rng = np.random.default_rng(3)
+    chosen = {s: np.sort(rng.choice(len(d), 7, replace=False)) for s, d in splits.items()}
+    grid = np.array(fig.axes).reshape(4, 5)  # two rows of five per split
+    shown = [ax for ax in grid.flat if ax.get_visible()]
+    assert [ax.get_title() for ax in shown] == [f"#{i}" for s in splits for i in chosen[s]]
+    assert [ax.get_visible() for ax in grid[1]] == [True] * 2 + [False] * 3
+    for ax, (split, index) in zip(shown, [(s, i) for s in splits for i in chosen[s]], strict=True):
+        path = splits[split][index][:, :2]
+        inner, start, end = ax.get_lines()  # the path, its start and its end
+        np.testing.assert_allclose(np.column_stack(inner.get_data()), path[1:-1])
+        np.testing.assert_allclose(np.column_stack(start.get_data()), path[:1])
+        np.testing.assert_allclose(np.column_stack(end.get_data()), path[-1:])
+        assert ax.get_xlim() == ax.get_ylim() == shown[0].get_xlim()  # one scale
+    assert [ax.get_xlabel() for ax in grid[3] if ax.get_visible()] == ["x [m]"] * 2
+    assert {ax.get_ylabel() for ax in grid[:, 0]} == {"y [m]"}
+    labels = [t.get_text() for ax in grid[:, 0] for t in ax.texts]
+    assert labels == ["train", "train", "test", "test"]
+    three_d = plots.trajectory_examples(
+        {"train": planted_trajectories(3, CHANNELS_3D)}, CHANNELS_3D, examples=2, seed=0
+    )
+    assert [ax.name for ax in three_d.axes if ax.get_visible()] == ["3d", "3d"]
+
+
+def test_figure_2_draws_the_arm_from_above_and_in_its_vertical_plane():
+    q, lengths = (0.6, 0.7, -1.2), (0.5, 0.5)
+    fig = plots.arm_pose(q, lengths, CHANNELS_2D, title="2d, config test")
+    above, plane = fig.axes
+    joints = joint_positions(*q, lengths)
+    links = above.get_lines()[0]  # base, elbow, end effector from above
+    np.testing.assert_allclose(np.column_stack(links.get_data()), joints[:, :2])
+    np.testing.assert_allclose(above.collections[0].get_offsets(), joints[:, :2])
+    assert [t.get_text() for t in above.texts] == ["base", "elbow", "end effector", "q1"]
+    vertical = plane.get_lines()[2]  # the links in the plane: distance from the z axis, z
+    rho = np.hypot(joints[:, 0], joints[:, 1])
+    np.testing.assert_allclose(
+        np.column_stack(vertical.get_data()), np.column_stack([rho, joints[:, 2]])
+    )
+    assert {"q2", "q3"} <= {t.get_text() for t in plane.texts}
+    assert (above.get_xlabel(), plane.get_ylabel()) == ("x [m]", "z [m]")
+    assert fig.get_suptitle().splitlines() == [
+        "3-DoF arm at q = (0.60, 0.70, -1.20) rad, l1 = 0.5 m, l2 = 0.5 m",
+        "2d, config test",
+    ]
+    three_d = plots.arm_pose(q, lengths, CHANNELS_3D)
+    assert three_d.axes[0].name == "3d" and "x, y, z are observed" in three_d.axes[0].get_title()
+
+
+def sweep(betas, gammas, family) -> pd.DataFrame:
+    rows = [(b, g) for b in betas for g in gammas]
+    return pd.DataFrame(
+        {
+            "model": [f"{family} {b} {g}" for b, g in rows],
+            "beta": [b for b, _ in rows],
+            "gamma": [g for _, g in rows],
+            "recon_mae": [0.1 * (1 + i) for i in range(len(rows))],
+            "kl_latent": [10.0 - i for i in range(len(rows))],
+            "mean_corr": [0.3 + 0.05 * i for i in range(len(rows))],
+            "decorrelation": [0.01 * (i + 1) for i in range(len(rows))],
+        }
+    )
+
+
+def test_figure_4_draws_a_point_per_configuration_in_a_row_per_family_and_hyper_parameter():
+    sweeps = {
+        "beta-VAE": sweep([1.0, 5.0, 100.0], [0.0], "b"),
+        "both": sweep([1.0, 5.0], [0.1, 1.0], "d"),
+    }
+    baselines = {
+        "AE": pd.Series({"recon_mae": 0.05, "mean_corr": 0.2, "kl_latent": np.nan}),
+        "VAE": pd.Series({"recon_mae": 0.1, "mean_corr": 0.3, "kl_latent": 20.0}),
+    }
+    fig = plots.sweep_scatter(sweeps, title="3d", baselines=baselines)
+    grid = np.array(fig.axes).reshape(5, 3)  # beta-VAE: metrics, beta; both: metrics, beta, gamma
+    rows = [
+        ("beta-VAE", None),
+        ("beta-VAE", "beta"),
+        ("both", None),
+        ("both", "beta"),
+        ("both", "gamma"),
+    ]
+    for panels, (family, h) in zip(grid, rows, strict=True):
+        data = sweeps[family]
+        pairs = plots.SWEEP_PAIRS if h is None else [(h, y) for y in plots.HYPER_TARGETS]
+        for ax, (x, y) in zip(panels, pairs, strict=True):
+            (points,) = ax.collections  # one point per configuration, at its (x, y)
+            np.testing.assert_allclose(points.get_offsets(), data[[x, y]].to_numpy())
+            assert (ax.get_xlabel(), ax.get_ylabel()) == (
+                plots.AXIS_LABELS[x],
+                plots.AXIS_LABELS[y],
+            )
+    assert [grid[r, 0].get_title(loc="left") for r in range(5)] == ["beta-VAE", "", "both", "", ""]
+    # the baselines' lines where they have a value: the AE has no KL (mean corr vs KL: three)
+    assert len(grid[0, 0].get_lines()) == 4 and len(grid[0, 2].get_lines()) == 3
+    assert grid[1, 0].get_xscale() == "log" and grid[4, 0].get_xscale() == "log"
+    assert grid[2, 0].get_shared_y_axes().joined(grid[0, 0], grid[2, 0])  # across families
+    legend = [t.get_text() for t in grid[2, 2].get_legend().get_texts()]
+    assert legend == ["gamma 0.1", "gamma 1", "beta 1", "beta 5", "AE", "VAE"]
+    markers = {line.get_marker() for line in grid[2, 2].get_legend().get_lines()[2:4]}
+    assert markers == set(plots.BETA_MARKERS[:2])  # beta's marker where gamma varies too
+    assert fig.get_suptitle() == "3d"
+    empty = plots.sweep_scatter({}, title="3d")
+    assert "no family" in empty.axes[0].texts[0].get_text()
+
+
+def test_the_sensitivity_figure_draws_every_ratio_per_metric_and_marks_a_collapsed_kl():
+    settings, labels = ["baseline", "reconstruction-mean"], ["AE", "VAE (1, 0)"]
+    long = pd.DataFrame(
+        [
+            {"setting": s, "label": label, "metric": m, "ratio": r}
+            for m, ratios in (
+                ("recon_mae", (1.0, 2.0, 0.5, 1.5)),
+                ("kl_latent", (0.001, 1.2, 3.0, 0.8)),
+            )
+            for (s, label), r in zip(
+                [(s, label) for s in settings for label in labels], ratios, strict=True
+            )
+        ]
+    )
+    fig = plots.sensitivity_ratios(long, title="2d")
+    mae, kl = fig.axes
+    assert [t.get_text() for t in mae.get_xticklabels()] == settings
+    assert (mae.get_title(), mae.get_yscale()) == (plots.AXIS_LABELS["recon_mae"], "log")
+    drawn = [c.get_offsets()[:, 1] for c in kl.collections[::2]]  # per label, its ratios
+    np.testing.assert_allclose(np.concatenate(drawn), [plots.RATIO_FLOOR, 3.0, 1.2, 0.8])
+    assert len(kl.collections[1].get_offsets()) == 1  # the collapsed KL, marked on the floor
+    assert [line.get_ydata()[0] for line in mae.get_lines()] == [1.0]  # the paper
+    names = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert names[:2] == labels and "collapsed KL" in names[-1]
+
+
+def test_trajectory_panels_draw_each_trajectory_s_path_and_joint_angles():
+    a, b = planted_trajectories(2, CHANNELS_2D)
+    fig = plots.trajectory_panels({"a": a, "b": b}, CHANNELS_2D, title="run")
+    path_ax, angle_ax = fig.axes
+    paths = path_ax.get_lines()[::3]  # each trajectory's path, then its start and its end
+    for line, trajectory in zip(paths, (a, b), strict=True):
+        np.testing.assert_allclose(np.column_stack(line.get_data()), trajectory[:, :2])
+    assert [line.get_linestyle() for line in paths] == ["-", "--"]
+    angles = angle_ax.get_lines()
+    assert len(angles) == 2 * 3  # three joints each
+    np.testing.assert_allclose(angles[4].get_ydata(), b[:, 3])  # b's q2
+    assert [t.get_text() for t in path_ax.get_legend().get_texts()] == ["a", "b"]
+    assert [t.get_text() for t in angle_ax.get_legend().get_texts()] == ["q1", "q2", "q3"]
+    assert (angle_ax.get_ylabel(), fig.get_suptitle()) == ("joint angle [rad]", "run")
+    three_d = plots.trajectory_panels({"a": planted_trajectories(1, CHANNELS_3D)[0]}, CHANNELS_3D)
+    assert three_d.axes[0].name == "3d" and three_d.axes[0].get_zlabel() == "z [m]"
+
+
+def test_training_curves_draw_train_and_test_per_term_for_each_run():
+    histories = {
+        label: pd.DataFrame(
+            {
+                "epoch": [1, 2, 3],
+                **{
+                    f"{s}_{t}": [3.0 * k, 2.0 * k, 1.0 * k]
+                    for s in ("train", "test")
+                    for k, t in enumerate(TERMS, start=1)
+                },
+            }
+        )
+        for label in ("VAE", "AE")
+    }
+    fig = plots.training_curves(histories)
+    assert [ax.get_ylabel() for ax in fig.axes] == [plots.TERM_LABELS[t] for t in TERMS]
+    for ax, term in zip(fig.axes, TERMS, strict=True):
+        lines = ax.get_lines()  # per run its train (solid) and test (dashed) curve
+        assert [line.get_linestyle() for line in lines] == ["-", "--"] * 2
+        np.testing.assert_allclose(lines[1].get_ydata(), histories["VAE"][f"test_{term}"])
+        assert ax.get_yscale() == "log"
+    names = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert names == ["VAE", "AE", "train (solid)", "test (dashed)"]
+
+
+def test_metric_curves_draw_each_run_s_metrics_against_epoch_in_order():
+    curves = {
+        "VAE": pd.DataFrame(
+            {
+                "epoch": [4, 1, 2],
+                "recon_mae": [0.1, 0.3, 0.2],
+                "kl_latent": [5.0, 9.0, 7.0],
+                "mean_corr": [0.5, 0.3, 0.4],
+                "active_units": [3, 15, 8],
+            }
+        ),
+    }
+    fig = plots.metric_curves(curves, title="3d")
+    assert [ax.get_ylabel() for ax in fig.axes] == [
+        plots.AXIS_LABELS[m] for m in plots.CURVE_METRICS
+    ]
+    (line,) = fig.axes[0].get_lines()
+    np.testing.assert_array_equal(line.get_xdata(), [1, 2, 4])
+    np.testing.assert_array_equal(line.get_ydata(), [0.3, 0.2, 0.1])
+    assert fig.axes[0].get_xscale() == "log"
+    assert [t.get_text() for t in fig.axes[0].get_xticklabels()] == ["1", "2", "4"]
+
+
+def test_a_message_figure_says_why_there_is_nothing_to_draw():
+    fig = plots.message(["3d", "no completed run"])
+    plots.footnote(fig, "config test")
+    (ax,) = fig.axes
+    assert not ax.axison and ax.texts[0].get_text() == "3d\nno completed run"
+    assert fig.texts[0].get_text() == "config test"
