@@ -1,5 +1,5 @@
-# Stage 5: the finished study kept as data in the repository (armvae.archive), on request only:
-#   snakemake --cores 2 --configfile configs/budget.yaml archive
+# Stage 5: the finished study kept as data in the repository (armvae.records.archive), on request only:
+#   snakemake --cores 2 archive --configfile configs/budget.yaml
 
 
 rule archive:
