@@ -37,6 +37,7 @@ training:
   normalisation: standardise # per channel: standardise (mean 0, sd 1) | minmax (to [0, 1]) | none
   reconstruction: sum        # squared error over a trajectory's T*D values: sum | mean
   decov_on: z                # the code DeCov decorrelates: z (the sample) | mu
+  reconstruction_weight: 1   # w in w recon + beta KL + gamma DeCov (the AE's loss is recon alone)
 
 # docs/method.md §5: each family is the product of its beta and gamma lists; a (beta, gamma) pair
 # that several families share is trained once. The AE baseline is always trained besides.

@@ -28,6 +28,7 @@ sensitivity:
   normalisation: [minmax, none]
   reconstruction: [mean]
   decov_on: [mu]
+  reconstruction_weight: [2]  # the paper's KL sits at about half this project's beta (kl_matched)
   code: [z]
   reconstruct_from: [z]
   correlation: [spearman]

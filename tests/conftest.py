@@ -30,6 +30,7 @@ SMALL_RUN = Run(
     normalisation="standardise",
     reconstruction="sum",
     decov_on="z",
+    reconstruction_weight=1.0,
 )
 
 

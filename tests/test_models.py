@@ -129,8 +129,19 @@ def test_decov_on_mu_is_the_covariance_penalty_of_the_means_not_of_the_samples()
     assert on_mu["recon"] == on_z["recon"] and on_mu["kl"] == on_z["kl"]
 
 
+def test_the_reconstruction_weight_scales_the_reconstruction_term_alone():
+    torch.manual_seed(0)
+    x = torch.randn(32, 10)
+    out = TrajectoryAutoencoder(10, latent_dim=4, hidden=(8,))(x)
+    one, two = (loss_terms(x, out, Objective(5.0, 3.0, reconstruction_weight=w)) for w in (1, 2))
+    assert one["recon"] == two["recon"] and one["kl"] == two["kl"]  # reported unweighted
+    torch.testing.assert_close(two["total"] - one["total"], one["recon"])
+
+
 def test_an_objective_refuses_a_choice_it_does_not_know():
     with pytest.raises(ValueError, match="reconstruction 'max'"):
         Objective(reconstruction="max")
     with pytest.raises(ValueError, match="decov_on 'sigma'"):
         Objective(decov_on="sigma")
+    with pytest.raises(ValueError, match="reconstruction_weight 0"):
+        Objective(reconstruction_weight=0)

@@ -112,6 +112,19 @@ def test_decov_on_trains_again_only_the_runs_where_decov_has_weight(config):
     assert baseline[0].beta is None and with_setting(baseline[0], setting) == baseline[0]
 
 
+def test_a_reconstruction_weight_trains_again_every_vae_and_not_the_ae(config):
+    """The AE's loss is its reconstruction alone: a weight on it changes nothing but its scale."""
+    config["sensitivity"] = {"reconstruction_weight": [2]}
+    runs = expand_runs(config)
+    again = [r for r in runs if r.setting == "reconstruction_weight-2"]
+    baseline = [r for r in runs if r.setting == BASELINE]
+    assert len(again) == sum(1 for r in baseline if r.variational)
+    assert all(r.reconstruction_weight == 2.0 for r in again)
+    assert all(r.reconstruction_weight == 1.0 for r in baseline)
+    assert "vae_beta1_gamma0_reconstruction_weight-2" in {r.model for r in again}
+    assert all(re.fullmatch(MODEL_PATTERN, r.model) for r in again)
+
+
 def test_the_configs_decov_on_changes_only_the_runs_where_decov_has_weight(config):
     """The AE and gamma 0 runs train the same either way (test_training): they stay the same
     runs, so that changing decov_on re-trains only the others."""

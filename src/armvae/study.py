@@ -14,11 +14,13 @@ from .layout import RUN_FOLDER
 
 # The training choices the paper leaves open (docs/method.md §9): part of every run (the other
 # choices, under `evaluation`, only of its metrics)
-TRAINING_CHOICES = ("normalisation", "reconstruction", "decov_on")
+TRAINING_CHOICES = ("normalisation", "reconstruction", "decov_on", "reconstruction_weight")
 BASELINE = "baseline"  # the setting of the config's own choices
 
 # The model folder names that ``Run.model`` writes: the workflow's wildcard constraint
-MODEL_PATTERN = rf"(?:ae|vae_beta[^/_]+_gamma[^/_]+)(?:_(?:{'|'.join(TRAINING_CHOICES)})-[a-z]+)?"
+MODEL_PATTERN = (
+    rf"(?:ae|vae_beta[^/_]+_gamma[^/_]+)(?:_(?:{'|'.join(TRAINING_CHOICES)})-[a-z0-9.+-]+)?"
+)
 
 
 def number_name(x: float) -> str:
@@ -55,6 +57,7 @@ class Run:
     normalisation: str  # what the model reads (armvae.data.dataset.NORMALISATIONS)
     reconstruction: str  # the reconstruction term over T*D values: "sum" or "mean"
     decov_on: str  # the code DeCov decorrelates: "z" or "mu" (model.autoencoder.Objective)
+    reconstruction_weight: float  # the reconstruction term's weight against beta KL + gamma DeCov
     snapshots: tuple[int, ...]  # epochs before the last whose weights are kept (to be scored)
     setting: str = BASELINE  # the sensitivity study's training setting it belongs to (Setting)
 
@@ -151,12 +154,17 @@ def choices_of(training: dict, gamma: float | None) -> dict[str, Any]:
     return {c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES}
 
 
-def effective_choice(choice: str, value: str, gamma: float | None) -> str:
+def effective_choice(choice: str, value: Any, gamma: float | None) -> Any:
     """The value of a training choice that a run with DeCov weight ``gamma`` trains by. Where
     DeCov has no weight (the AE, gamma 0) ``decov_on`` cannot change the weights, so those runs
     keep the method's ``z`` whatever the config says (their history's DeCov column, only a
-    diagnostic there, is that of z): changing ``decov_on`` re-trains only the runs it changes."""
-    return "z" if choice == "decov_on" and not gamma else value
+    diagnostic there, is that of z); the AE's loss is its reconstruction alone, so it keeps
+    ``reconstruction_weight`` 1. A change of either re-trains only the runs it changes."""
+    if choice == "decov_on" and not gamma:
+        return "z"
+    if choice == "reconstruction_weight":
+        return 1.0 if gamma is None else float(value)
+    return value
 
 
 @dataclass(frozen=True)
@@ -165,11 +173,14 @@ class Setting:
     one of its alternative values, everything else as the config says; or the baseline."""
 
     choice: str | None = None
-    value: str | None = None
+    value: str | float | None = None
 
     @property
     def name(self) -> str:
-        return BASELINE if self.choice is None else f"{self.choice}-{self.value}"
+        if self.choice is None or self.value is None:
+            return BASELINE
+        value = self.value if isinstance(self.value, str) else number_name(self.value)
+        return f"{self.choice}-{value}"
 
     @property
     def trains(self) -> bool:
@@ -197,7 +208,8 @@ def with_setting(run: Run, setting: Setting) -> Run:
     if not setting.retrains(run):
         return run
     assert setting.choice is not None  # a setting that re-trains varies a choice
-    changes: dict[str, Any] = {setting.choice: setting.value, "setting": setting.name}
+    value = effective_choice(setting.choice, setting.value, run.gamma)
+    changes: dict[str, Any] = {setting.choice: value, "setting": setting.name}
     return dataclasses.replace(run, **changes)
 
 

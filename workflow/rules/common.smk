@@ -1,4 +1,5 @@
 # One definition of every output path and of each job's own parameters.
+import re
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -132,7 +133,7 @@ SETTINGS = {setting.name: setting for setting in settings(config)}
 
 
 wildcard_constraints:
-    setting="|".join(n for n, s in SETTINGS.items() if s.choice) or "(?!)",
+    setting="|".join(re.escape(n) for n, s in SETTINGS.items() if s.choice) or "(?!)",
 
 
 def setting_metrics_file(variant="{variant}", model="{model}", seed="{seed}", setting="{setting}"):

@@ -61,7 +61,7 @@ properties:
     type: object
     additionalProperties: false
     required: [epochs, batch_size, learning_rate, seeds, extra_seeds, snapshots, threads, compile,
-      precision, normalisation, reconstruction, decov_on]
+      precision, normalisation, reconstruction, decov_on, reconstruction_weight]
     properties:
       threads: {type: integer, minimum: 1, description: Threads per training job.}
       epochs: {type: integer, minimum: 1}
@@ -96,6 +96,13 @@ properties:
           The code whose batch covariance DeCov penalises: the posterior sample z, or its mean mu
           (no sampling noise in the covariance). Runs without DeCov weight (the AE, gamma 0)
           train with z either way.
+      reconstruction_weight:
+        type: number
+        exclusiveMinimum: 0
+        description: >
+          The reconstruction term's weight w in w recon + beta KL + gamma DeCov: 2 weighs the
+          KL and DeCov half as much (the paper's runs reach their KL at about half this
+          project's beta, tables/kl_matched). The AE, whose loss is recon alone, keeps 1.
       seeds:
         type: array
         minItems: 1
@@ -194,6 +201,8 @@ properties:
       normalisation: {type: array, uniqueItems: true, items: {enum: [standardise, minmax, none]}}
       reconstruction: {type: array, uniqueItems: true, items: {enum: [sum, mean]}}
       decov_on: {type: array, uniqueItems: true, items: {enum: [z, mu]}}
+      reconstruction_weight:
+        {type: array, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
       code: {type: array, uniqueItems: true, items: {enum: [mu, z]}}
       reconstruct_from: {type: array, uniqueItems: true, items: {enum: [mu, z]}}
       correlation: {type: array, uniqueItems: true, items: {enum: [pearson, spearman]}}

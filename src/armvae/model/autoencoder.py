@@ -96,25 +96,29 @@ DECOV_CODES = ("z", "mu")  # the code that DeCov decorrelates
 
 @dataclass(frozen=True)
 class Objective:
-    """The loss recon + beta KL + gamma DeCov, with the two choices the paper leaves open
+    """The loss w recon + beta KL + gamma DeCov, with the choices the paper leaves open
     (docs/method.md §9): the reconstruction error summed over a trajectory's T*D values or their
-    mean (which weighs the KL T*D times more), and DeCov on the sample ``z`` or on ``mu``."""
+    mean (which weighs the KL T*D times more), its weight ``w`` against the other terms, and DeCov
+    on the sample ``z`` or on ``mu``."""
 
     beta: float = 0.0
     gamma: float = 0.0
     reconstruction: str = "sum"
     decov_on: str = "z"
+    reconstruction_weight: float = 1.0
 
     def __post_init__(self) -> None:
         if self.reconstruction not in RECONSTRUCTIONS:
             raise ValueError(f"reconstruction {self.reconstruction!r}: expected {RECONSTRUCTIONS}")
         if self.decov_on not in DECOV_CODES:
             raise ValueError(f"decov_on {self.decov_on!r}: expected {DECOV_CODES}")
+        if not self.reconstruction_weight > 0:
+            raise ValueError(f"reconstruction_weight {self.reconstruction_weight!r}: expected > 0")
 
 
 def loss_terms(x: torch.Tensor, out: Output, objective: Objective) -> dict[str, torch.Tensor]:
-    """recon (squared error summed or averaged over T*D, mean over the batch) + beta KL + gamma
-    DeCov, keyed by ``layout.TERMS``."""
+    """w recon (squared error summed or averaged over T*D, mean over the batch) + beta KL + gamma
+    DeCov, keyed by ``layout.TERMS``; ``recon`` itself is reported without its weight."""
     reduction = objective.reconstruction
     recon = F.mse_loss(out.reconstruction, x, reduction=reduction)
     if reduction == "sum":
@@ -125,5 +129,5 @@ def loss_terms(x: torch.Tensor, out: Output, objective: Objective) -> dict[str, 
         else recon.new_zeros(())
     )
     dc = decov(out.z if objective.decov_on == "z" else out.mu)
-    total = recon + objective.beta * kl + objective.gamma * dc
+    total = objective.reconstruction_weight * recon + objective.beta * kl + objective.gamma * dc
     return {"total": total, "recon": recon, "kl": kl, "decov": dc}

@@ -20,7 +20,7 @@ from .table1 import TABLE_METRICS
 
 def choice_of(setting: str) -> str:
     """The choice a setting varies (``normalisation`` of ``normalisation-minmax``)."""
-    return setting if setting == BASELINE else setting.rsplit("-", 1)[0]
+    return setting if setting == BASELINE else setting.split("-", 1)[0]
 
 
 def configuration(beta: float | None, gamma: float | None) -> str:

@@ -57,7 +57,9 @@ def objective(run: Run) -> Objective:
     """The run's loss; the AE trains on reconstruction alone (beta = gamma = 0)."""
     if run.beta is None or run.gamma is None:
         return Objective(reconstruction=run.reconstruction, decov_on=run.decov_on)
-    return Objective(run.beta, run.gamma, run.reconstruction, run.decov_on)
+    return Objective(
+        run.beta, run.gamma, run.reconstruction, run.decov_on, run.reconstruction_weight
+    )
 
 
 def make_step(
