@@ -103,6 +103,31 @@ def test_the_verdict_rule():
     assert budget.verdict(2.0, 3.0, fitted) == "does not close"
     assert budget.verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
     assert budget.verdict(np.nan, 1.4, fitted) == "no paper value"
+    # the measured values already span the paper's: a smaller budget reaches it
+    assert budget.verdict(2.0, 1.0, fitted, first=3.0) == "reached"
+    assert budget.verdict(2.0, 1.0, None, first=3.0) == "reached"
+
+
+def test_points_far_below_the_papers_budget_give_no_trend():
+    """Two decades at most (``REACH``): the largest budget here is 1e-3 of the paper's."""
+    curve = budget.points(planted_metrics(), "planted", N_TRAIN // 1000)
+    table = budget.budget_table(curve, "2d")
+    assert table["at_paper_budget"].isna().all() and (table["fit_points"] == 0).all()
+    assert set(table["verdict"]) == {"not resolved"}
+
+
+def test_the_budget_figure_leaves_out_the_configurations_without_a_trend():
+    near = budget.points(planted_metrics(), "planted", N_TRAIN)
+    far = budget.points(planted_metrics(), "small", N_TRAIN // 1000)
+    far = far[far["model"] == "ae"].assign(model=model_name(5.0, 0.0))
+    curve = pd.concat([near, far], ignore_index=True)
+    table = budget.budget_table(curve, "2d")
+    assert "beta-VAE (5, 0)" in set(table["label"])  # in the table
+    fig = plots.budget_curves(curve, table, budget.PAPER_BUDGET)
+    names = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "AE" in names and "VAE (1, 0)" in names and "beta-VAE (5, 0)" not in names
+    styles = [line.get_linestyle() for line in fig.axes[0].get_lines()]
+    assert styles.count("-") == 2  # not in the figure
 
 
 def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):

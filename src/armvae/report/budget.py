@@ -34,6 +34,7 @@ CURVE_METRICS = (
 )
 POWER_LAW = ("recon_mae", "kl_latent")  # fitted in log-log; the others in log budget only
 FIT_POINTS = 5  # the trend is fitted to the points of this many largest budgets
+REACH = 100  # a trend extrapolates at most this factor beyond its largest budget
 LEVEL = 0.95  # of the prediction interval
 
 
@@ -68,10 +69,13 @@ class Trend:
 
 def trend(seen: np.ndarray, values: np.ndarray, power_law: bool) -> Trend | None:
     """The trend of the ``FIT_POINTS`` largest budgets' points, extrapolated to PAPER_BUDGET; None
-    with fewer than three finite points (no residual to size an interval), or a power law over a
-    value that is not positive."""
+    with fewer than three finite points (no residual to size an interval), a power law over a
+    value that is not positive, or points that stop more than ``REACH`` times below the paper's
+    budget (an interval so far out says nothing)."""
     keep = np.isfinite(values) & (values > 0 if power_law else np.isfinite(values))
     seen, values = seen[keep], values[keep]
+    if not len(seen) or seen.max() * REACH < PAPER_BUDGET:
+        return None
     largest = np.sort(np.unique(seen))[-FIT_POINTS:]
     chosen = np.isin(seen, largest)
     x, y = np.log10(seen[chosen]), values[chosen]
@@ -95,13 +99,17 @@ def trend(seen: np.ndarray, values: np.ndarray, power_law: bool) -> Trend | None
     )
 
 
-def verdict(paper: float, measured: float, fitted: Trend | None) -> str:
-    """Whether the budget closes the gap to the paper: "closes" where the paper's value lies in
-    the interval at its budget and the largest budget's measured value does not (the trend
-    carries it there), "does not close" where the interval excludes the paper's value, "not
-    resolved" where the interval holds both (or there is no trend)."""
+def verdict(paper: float, measured: float, fitted: Trend | None, first: float = np.nan) -> str:
+    """Whether the budget closes the gap to the paper: "reached" where the measured values
+    already span the paper's (from the smallest budget's ``first`` to the largest's
+    ``measured``: a smaller budget than the paper's gets there), "closes" where the paper's value
+    lies in the interval at its budget and the largest budget's measured value does not (the
+    trend carries it there), "does not close" where the interval excludes the paper's value,
+    "not resolved" where the interval holds both (or there is no trend)."""
     if pd.isna(paper):
         return "no paper value"
+    if min(first, measured) <= paper <= max(first, measured):
+        return "reached"
     if fitted is None:
         return "not resolved"
     inside = fitted.low <= paper <= fitted.high
@@ -142,8 +150,8 @@ def budget_table(curve: pd.DataFrame, variant: str) -> pd.DataFrame:
                 continue
             seen, values = group["seen"].to_numpy(float), group[metric].to_numpy(float)
             fitted = trend(seen, values, metric in POWER_LAW)
-            at = group.groupby("seen")[metric].mean()
-            measured = at.dropna().iloc[-1]
+            at = group.groupby("seen")[metric].mean().dropna()
+            first, measured = at.iloc[0], at.iloc[-1]
             published = paper.loc[model, metric]
             rows.append(
                 {
@@ -158,7 +166,7 @@ def budget_table(curve: pd.DataFrame, variant: str) -> pd.DataFrame:
                     "low": np.nan if fitted is None else fitted.low,
                     "high": np.nan if fitted is None else fitted.high,
                     "paper": published,
-                    "verdict": verdict(published, measured, fitted),
+                    "verdict": verdict(published, measured, fitted, first),
                 }
             )
     return pd.DataFrame(rows)

@@ -953,8 +953,11 @@ def budget_curves(
 ) -> Figure:
     """The budget curves: per metric (a panel), each configuration's value (a colour) against
     the trajectories seen (log axis), a marker per study; the trend's value at the paper's budget
-    with its 95 % interval, and the paper's value as a dashed line in the configuration's colour."""
+    with its 95 % interval, and the paper's value as a dashed line in the configuration's colour.
+    Only the configurations with a trend are drawn (armvae.report.budget.trend: those trained
+    near enough to the paper's budget); the table holds the others."""
     metrics = [m for m in BUDGET_METRICS if m in set(table["metric"])]
+    table = table[table.groupby("model")["at_paper_budget"].transform("count") > 0]
     labels = list(dict.fromkeys(table["label"]))
     studies = list(dict.fromkeys(curve["study"]))
     palette = dict(zip(labels, sns.color_palette("colorblind", len(labels)), strict=True))
