@@ -4,10 +4,18 @@ Prints per stage the number of jobs and their wall seconds (Snakemake's `benchma
 ``<results>/benchmarks/``); for the training jobs, the seconds of the training loop itself
 (``train_seconds`` in each run.json: the epochs and their test-split losses) against the rest of
 the job (start-up and imports, loading the data, checkpoints, writing); and, given the
-Snakemake log of the run, its wall-clock time.
+Snakemake log of the run, its wall-clock time. With ``--run``, it runs the study first (the
+command given, from the repository root) and samples the ``snakemake`` process's own CPU while it
+runs (armvae.records.process), which no benchmark file records: the scheduler's share of one core,
+kept beside the results in ``benchmarks/snakemake.json``.
 
-    python benchmarks/study_breakdown.py [results] [--log .snakemake/log/<the run>.snakemake.log]
+    python benchmarks/study_breakdown.py [results] [--run "snakemake --cores 2"]
+        [--log .snakemake/log/<the run>.snakemake.log]
         [--record [--study NAME] [--command "snakemake --cores 2 ..."]]
+
+The last line is ``study_overhead=<x> scheduler_cpu=<share>``: the cores' seconds over the run's
+wall clock (wall x cores) per second of training loop, and the scheduler's share of one core
+(``unmeasured`` without a ``--run`` of this results folder).
 
 ``--record`` appends the figures to docs/measurements.csv (armvae.records.measurements), named
 after the study (``--study``; by default ``default`` for ``results``, else the results folder's
@@ -18,10 +26,16 @@ name) and with the command that ran it (``--command``; by default ``snakemake --
 import argparse
 import json
 import re
+import shlex
+from dataclasses import asdict
 from datetime import datetime
 from pathlib import Path
 
 import pandas as pd
+
+from armvae.records.process import Usage, watch
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def stage(path: Path) -> str:
@@ -55,14 +69,37 @@ def wall_clock(log: Path) -> float:
     return (last - first).total_seconds()
 
 
+def cores_of(command: list[str]) -> int:
+    """The cores a ``snakemake`` command was given (``--cores N``, ``-c N``)."""
+    for flag in ("--cores", "-c"):
+        if flag in command and command.index(flag) + 1 < len(command):
+            return int(command[command.index(flag) + 1])
+    raise SystemExit(f"{shlex.join(command)}: give the study's cores as --cores N")
+
+
+def run_study(command: list[str], results: Path) -> Usage:
+    """Run the study; keep the scheduler's own CPU in ``<results>/benchmarks/snakemake.json``."""
+    usage = watch(command, cwd=ROOT)
+    if usage.returncode:
+        raise SystemExit(f"{shlex.join(command)} failed with exit code {usage.returncode}")
+    record = {"command": shlex.join(command), "cores": cores_of(command), **asdict(usage)}
+    (results / "benchmarks" / "snakemake.json").write_text(json.dumps(record, indent=1) + "\n")
+    return usage
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", nargs="?", default="results", type=Path)
+    parser.add_argument("--run", type=shlex.split, help="run the study first, this command")
     parser.add_argument("--log", type=Path, help="the run's Snakemake log, for its wall clock")
+    parser.add_argument("--cores", type=int, default=2, help="the cores it ran on (with --log)")
     parser.add_argument("--record", action="store_true", help="append to docs/measurements.csv")
     parser.add_argument("--study", help="the study's name in the records")
     parser.add_argument("--command", help="the command that ran the study, for the records")
     args = parser.parse_args()
+    if args.run:
+        cores_of(args.run)  # before the study, not after it
+        run_study(args.run, args.results)
     jobs = job_seconds(args.results)
     if jobs.empty:
         raise SystemExit(f"{args.results / 'benchmarks'} holds no benchmark files: run the study")
@@ -73,8 +110,8 @@ def main() -> None:
     study = args.study or ("default" if args.results.name == "results" else args.results.name)
     figures = []
 
-    def figure(what: str, value: float, note: str = "") -> None:
-        figures.append((f"{study} study: {what}", value, "s", note))
+    def figure(what: str, value: float, note: str = "", unit: str = "s") -> None:
+        figures.append((f"{study} study: {what}", value, unit, note))
 
     figure("all jobs, job-seconds", round(jobs["seconds"].sum()), f"{len(jobs)} jobs")
     for name, row in table.iterrows():
@@ -97,14 +134,48 @@ def main() -> None:
         runs = int(table.loc["train", "jobs"])
         figure("training loops, seconds", round(loop))
         figure("training loops, seconds per run", round(loop / runs, 1), f"{runs} runs")
-    if args.log:
+    scheduler = args.results / "benchmarks" / "snakemake.json"
+    watched = json.loads(scheduler.read_text()) if scheduler.exists() else None
+    if args.log and not watched:
         print(f"wall clock of the run ({args.log.name}): {wall_clock(args.log) / 60:.1f} min")
         figure("wall clock", round(wall_clock(args.log)))
+    if watched:
+        share = watched["cpu"] / watched["wall"]
+        print(
+            f"the snakemake process itself: {watched['cpu']:,.0f} CPU-s over "
+            f"{watched['wall']:,.0f} s of wall clock ({share:.1%} of one core), "
+            f"{watched['peak_threads']} threads at most"
+        )
+        figure("snakemake process, own CPU seconds", round(watched["cpu"]))
+        figure("snakemake process, share of one core", round(share, 3), unit="x")
+        figure("snakemake process, threads at most", watched["peak_threads"], unit="threads")
+        figure("wall clock", round(watched["wall"]), watched["command"])
+    overhead = study_overhead(args.results, watched, args.log, args.cores)
+    if overhead is not None:
+        figure(
+            "study overhead, (wall x cores) / training-loop seconds", round(overhead, 2), unit="x"
+        )
     if args.record:
         from armvae.records.measurements import record_all
 
         configfile = "" if study == "default" else f" --configfile configs/{study}.yaml"
         record_all("study breakdown", args.command or f"snakemake --cores 2{configfile}", figures)
+    shown = "unmeasured" if overhead is None else f"{overhead:.2f}"
+    share = f"{watched['cpu'] / watched['wall']:.3f}" if watched else "unmeasured"
+    print(f"study_overhead={shown} scheduler_cpu={share}")
+
+
+def study_overhead(
+    results: Path, watched: dict | None, log: Path | None, cores: int
+) -> float | None:
+    """The cores' seconds over the run (wall x cores) per second of training loop; None where
+    the run's wall clock is not known (neither watched nor given its log)."""
+    loop = training_loop_seconds(results)
+    if watched:
+        wall, cores = watched["wall"], watched["cores"]
+    else:
+        wall = wall_clock(log) if log else None
+    return wall * cores / loop if wall and loop else None
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ jobs: 100                  # SLURM jobs queued at once
 latency-wait: 60           # seconds to wait for a job's outputs on a shared file system
 rerun-incomplete: true     # a job SLURM killed part-way is run again (training resumes)
 keep-going: true           # one failed job does not stop the independent ones
+max-jobs-per-timespan: 1000/10s  # as profiles/default: the scheduler's timers fire 10 x less
 default-resources:
   runtime: 30              # minutes
   mem_mb: 4000

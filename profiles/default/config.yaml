@@ -1,0 +1,10 @@
+# The workflow profile that Snakemake reads by itself for every `snakemake` run of this workflow
+# (one named by --workflow-profile replaces it; profiles/slurm carries the same setting).
+#
+# Snakemake 9's scheduler starts a one-timespan timer at the end of every scheduling pass that
+# waits, whose firing makes another pass; every finished job adds one more such chain, so with
+# the default limit of 100 jobs per 1 s its own CPU grows with the square of the jobs done
+# (docs/snakemake-scheduler.md; benchmarks/scheduler_cpu.py measures it). The
+# same rate over a 10 s window fires those timers ten times less often. The price: a run ends up
+# to 10 s after its last job, while the last timers run out.
+max-jobs-per-timespan: 1000/10s
