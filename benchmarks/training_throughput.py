@@ -9,7 +9,9 @@ that all see the same machine (its speed drifts by 10 % or more from minute to m
      AVX512-BF16) and compiled bf16 (``training.compile``), each against both ceilings;
   3. two 1-thread training processes of the default loop (``precision: auto``) at once against
      one alone;
-and last one line: ``bf16_vs_fp32_eager=<x> step_vs_bf16_ceiling=<y> two_jobs=<z>``.
+and last one line: ``step_vs_ceiling=<y> precision=<fp32|bf16> two_jobs=<z>``, the default
+loop (eager, the precision that ``auto`` picks here) against the ceiling of that precision, and
+two jobs against one.
 
     python benchmarks/training_throughput.py [--variant 3d] [--seconds 20] [--record]
 
@@ -177,13 +179,11 @@ def main() -> None:
             figures.append((f"{loop} / eager fp32", eager, "x", rounds))
     print(f"one 1-thread job alone ({DEFAULT})      {one:9,.0f} samples/s")
     print(f"two 1-thread jobs side by side       {two:9,.0f} samples/s  = {two / one:.2f} x one")
-    default = f"eager {DEFAULT}"
-    print(
-        f"bf16_vs_fp32_eager={ratio(rates, 'eager bf16', 'eager fp32')[0]:.2f} "
-        f"step_vs_bf16_ceiling={ratio(rates, default, 'bf16')[0]:.2f} two_jobs={two / one:.2f}"
-    )
+    step_vs_ceiling = ratio(rates, f"eager {DEFAULT}", DEFAULT)[0]
+    print(f"step_vs_ceiling={step_vs_ceiling:.2f} precision={DEFAULT} two_jobs={two / one:.2f}")
     auto = f"precision auto: {DEFAULT}"
     figures += [
+        ("training step / ceiling of auto's precision", round(step_vs_ceiling, 2), "x", auto),
         ("one 1-thread job alone", round(one), "samples/s", auto),
         ("two 1-thread jobs side by side", round(two), "samples/s", auto),
         ("two jobs / one", round(two / one, 2), "x", ""),
