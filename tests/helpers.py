@@ -8,11 +8,10 @@ from pathlib import Path
 
 import torch
 import yaml
-from snakemake.utils import update_config
 
-from armvae.config import replace_families
 from armvae.data.dataset import load
 from armvae.layout import RunFiles
+from armvae.status import study_config
 from armvae.train.loop import train
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -58,12 +57,7 @@ def planned_jobs(result: subprocess.CompletedProcess) -> dict:
 
 def merged_config(*overlays: Path) -> dict:
     """config.yaml with the ``--configfile`` overlays, as the Snakefile sees it."""
-    config = yaml.safe_load((ROOT / "config.yaml").read_text())
-    loaded = [yaml.safe_load(Path(overlay).read_text()) for overlay in overlays]
-    for overlay in loaded:
-        update_config(config, overlay)
-    replace_families(config, loaded)
-    return config
+    return study_config(*overlays)
 
 
 def run_in_process(data_dir, folder, run) -> dict:

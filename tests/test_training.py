@@ -13,10 +13,10 @@ import torch
 from helpers import assert_same_weights, run_in_process
 
 from armvae.data.dataset import flat_normalised, load
-from armvae.layout import TERMS
+from armvae.layout import TERMS, RunFiles
 from armvae.model.autoencoder import Objective, TrajectoryAutoencoder
 from armvae.model.checkpoint import load_trained
-from armvae.train.loop import make_optimizer, make_step, train_epoch
+from armvae.train.loop import make_optimizer, make_step, train, train_epoch
 from armvae.train.optim import FusedAdam
 from armvae.train.precision import autocast, fast_bf16, fp32_terms
 
@@ -182,3 +182,15 @@ def test_compiled_training_is_deterministic_and_learns_as_eager_does(data_dir, t
     losses = {n: pd.read_csv(tmp_path / n / "history.csv")["test_recon"] for n in ("a", "eager")}
     assert losses["a"].iloc[-1] < losses["a"].iloc[0]
     assert losses["a"].iloc[-1] == pytest.approx(losses["eager"].iloc[-1], rel=0.1)
+
+
+def test_a_log_gets_one_line_per_epoch_and_no_progress_bar(data_dir, tmp_path, run, capfd):
+    """In a job's log (not a terminal) a bar's carriage returns would make one long line."""
+    folder = tmp_path / "run"
+    folder.mkdir()
+    train(run, load(data_dir), RunFiles.in_folder(folder), config_name="test", progress=True)
+    out, err = capfd.readouterr()
+    lines = [line for line in out.splitlines() if " epoch " in line]
+    assert [line.split(" epoch ")[1].split(":")[0] for line in lines] == ["1/2", "2/2"]
+    assert lines[0].startswith(run.folder) and "loss train" in lines[0]
+    assert "\r" not in out + err

@@ -1,6 +1,7 @@
 """Command line: ``python -m armvae leaderboard results/metrics.csv --by mean_corr``;
 ``python -m armvae measurements render`` (docs/benchmarks.md's tables from docs/measurements.csv);
-``python -m armvae results-page`` (docs/results.md's tables from the study archives).
+``python -m armvae results-page`` (docs/results.md's tables from the study archives);
+``python -m armvae status [--configfile configs/budget.yaml]`` (how far a study is).
 """
 
 import argparse
@@ -8,7 +9,9 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+import yaml
 
+from . import status
 from .records import measurements, results_page
 from .report.leaderboard import leaderboard, read_table
 
@@ -45,7 +48,21 @@ def main(argv: list[str] | None = None) -> int:
     page.add_argument("--page", type=Path, default=Path("docs/results.md"), help="the page")
     page.add_argument("--archives", type=Path, default=Path("docs/results"), help="the archives")
     page.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
+    state = commands.add_parser("status", help="how far a study is: runs done, running, left")
+    state.add_argument("--configfile", nargs="*", default=[], help="the study's scale file(s)")
+    state.add_argument("--cores", type=int, default=2, help="the cores it runs on (for the time)")
     args = parser.parse_args(argv)
+    if args.command == "status":
+        if args.cores < 1:
+            print(f"error: --cores {args.cores}: expected at least 1", file=sys.stderr)
+            return 2
+        try:
+            config = status.study_config(*args.configfile)
+        except (FileNotFoundError, yaml.YAMLError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        print(status.report(status.study_state(config), config, args.cores))
+        return 0
     if args.command == "results-page":
         try:
             new = results_page.fill(args.page.read_text(), args.archives)

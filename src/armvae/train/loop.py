@@ -9,6 +9,7 @@ with status ``diverged``. The files' formats are armvae.model.checkpoint's.
 
 import csv
 import math
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -211,15 +212,17 @@ def train_epochs(
     progress: bool,
 ) -> None:
     """Train the epochs ``record`` has still to do on (train, test) ``data``, adding each to it
-    and saving the resume checkpoint after it; a non-finite loss ends the run as diverged."""
+    and saving the resume checkpoint after it; a non-finite loss ends the run as diverged.
+    Progress is a bar on a terminal and one line per epoch elsewhere (a job's log)."""
     x_train, x_test = data
+    on_terminal = progress and sys.stderr.isatty()
     bar = tqdm(
         range(record.next_epoch, run.epochs + 1),
         initial=record.next_epoch - 1,
         total=run.epochs,
         desc=run.folder,
         unit="epoch",
-        disable=not progress,
+        disable=not on_terminal,
         mininterval=2.0,
         ascii=True,
     )
@@ -228,7 +231,8 @@ def train_epochs(
         order = torch.randperm(len(x_train), generator=setup.order_rng).to(x_train.device)
         train_terms = train_epoch(setup.model, setup.step, x_train, run.batch_size, order)
         test_terms = evaluate_loss(setup.model, x_test, setup.loss, setup.precision)
-        record.seconds += time.perf_counter() - start
+        seconds = time.perf_counter() - start
+        record.seconds += seconds
         row = history_row(epoch, train_terms, test_terms, record.seconds)
         if not all(math.isfinite(v) for v in row.values()):
             record.status, record.diverged_epoch = "diverged", epoch
@@ -236,6 +240,8 @@ def train_epochs(
             break
         record.history.append(row)
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
+        if progress and not on_terminal:
+            print(epoch_line(run, row, seconds), flush=True)
         if epoch in run.snapshots:
             record.snapshots[epoch] = cpu_copy(setup.model.state_dict())
         save_resume(
@@ -252,6 +258,14 @@ def train_epochs(
         # after the checkpoint that holds it: a history.csv is never ahead of what can resume
         write_history(record.history, files.history)  # so that a long run can be watched
     bar.close()
+
+
+def epoch_line(run: Run, row: dict, seconds: float) -> str:
+    """An epoch as one line of a job's log."""
+    return (
+        f"{run.folder} epoch {row['epoch']}/{run.epochs}: loss train {row['train_total']:.4g}, "
+        f"test {row['test_total']:.4g}; {seconds:.1f} s"
+    )
 
 
 def summary_of(

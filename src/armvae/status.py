@@ -1,0 +1,130 @@
+"""How far a study is, from its files alone (``python -m armvae status``): which runs are trained,
+which are training (epochs done of total, the last epoch's seconds, the time left), which have not
+started, which are scored, and about how long the rest of the training takes. It reads what
+Snakemake's jobs write (history.csv after every epoch, model.pt and metrics.json at the end), so
+it works while the study runs, and on a cluster's shared results folder too.
+"""
+
+import statistics
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+import yaml
+from snakemake.utils import update_config
+
+from .config import replace_families
+from .layout import RunFiles
+from .study import Run, expand_runs
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def study_config(*overlays: Path | str, root: Path = ROOT) -> dict:
+    """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it."""
+    config = yaml.safe_load((root / "config.yaml").read_text())
+    loaded = []
+    for overlay in overlays:
+        if not Path(overlay).is_file():
+            raise FileNotFoundError(
+                f"--configfile {overlay}: no such file (e.g. configs/budget.yaml)"
+            )
+        loaded.append(yaml.safe_load(Path(overlay).read_text()))
+    for overlay in loaded:
+        update_config(config, overlay)
+    replace_families(config, loaded)
+    return config
+
+
+@dataclass(frozen=True)
+class RunState:
+    """One run as its files say: its epochs done (0 before the first), whether it is trained
+    and scored, its last epoch's seconds (None before one), and when its history last changed."""
+
+    run: Run
+    epochs_done: int
+    trained: bool
+    scored: bool
+    last_epoch_seconds: float | None
+    updated: float | None  # when history.csv last changed (time.time()'s clock)
+
+    @property
+    def in_progress(self) -> bool:
+        return not self.trained and self.epochs_done > 0
+
+    @property
+    def seconds_left(self) -> float | None:
+        """The epochs still to do at the last epoch's pace."""
+        if self.last_epoch_seconds is None:
+            return None
+        return (self.run.epochs - self.epochs_done) * self.last_epoch_seconds
+
+
+def run_state(run: Run, runs_folder: Path) -> RunState:
+    files = RunFiles.in_folder(runs_folder / run.folder)
+    epochs, last, updated = 0, None, None
+    if files.history.exists():
+        history = pd.read_csv(files.history)
+        if len(history):
+            epochs = int(history["epoch"].iloc[-1])
+            seconds = history["seconds"].to_numpy(float)
+            last = float(seconds[-1] - (seconds[-2] if len(seconds) > 1 else 0.0))
+            updated = files.history.stat().st_mtime
+    return RunState(run, epochs, files.model.exists(), files.metrics.exists(), last, updated)
+
+
+def study_state(config: dict) -> list[RunState]:
+    """Every run of the config's study, as its files under ``results/runs`` say."""
+    runs_folder = Path(config["results"]) / "runs"
+    return [run_state(run, runs_folder) for run in expand_runs(config)]
+
+
+def duration(seconds: float) -> str:
+    """A time left as a person reads it."""
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 90 * 60:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def report(states: list[RunState], config: dict, cores: int, now: float | None = None) -> str:
+    """The status as text: counts, the runs in progress, and the training time left on
+    ``cores`` cores (a run not started at the median pace per epoch of those that have one)."""
+    now = time.time() if now is None else now
+    trained = sum(s.trained for s in states)
+    going = [s for s in states if s.in_progress]
+    waiting = [s for s in states if not s.trained and not s.in_progress]
+    scored = sum(s.scored for s in states)
+    lines = [
+        f"{config['results']} (config {config['name']}): {len(states)} runs, {trained} trained, "
+        f"{len(going)} in progress, {len(waiting)} not started; {scored} of {len(states)} scored"
+    ]
+    if going:
+        lines.append("in progress:")
+        width = max(len(s.run.folder) for s in going)
+        for s in going:
+            left = s.seconds_left or 0.0
+            ago = f", last epoch {duration(now - s.updated)} ago" if s.updated else ""
+            lines.append(
+                f"  {s.run.folder:<{width}}  epoch {s.epochs_done}/{s.run.epochs}  "
+                f"{s.last_epoch_seconds:.1f} s/epoch  about {duration(left)} left{ago}"
+            )
+    paces = [s.last_epoch_seconds for s in states if s.last_epoch_seconds is not None]
+    if waiting or going:
+        if paces:
+            pace = statistics.median(paces)
+            work = sum(s.seconds_left or 0.0 for s in going)
+            work += sum(s.run.epochs * pace for s in waiting)
+            lines.append(
+                f"training left: about {duration(work / cores)} on {cores} cores "
+                f"({pace:.1f} s per epoch, the median so far)"
+            )
+        else:
+            lines.append("training left: no epoch has finished yet to time the rest by")
+    if len(states) - scored:
+        lines.append(f"still to score: {len(states) - scored} runs, then the tables and figures")
+    elif trained == len(states):
+        lines.append("every run is trained and scored")
+    return "\n".join(lines)

@@ -1,0 +1,58 @@
+"""How far a study is, from its files (armvae.status, ``python -m armvae status``)."""
+
+import pandas as pd
+import pytest
+from helpers import ROOT
+
+from armvae.__main__ import main
+from armvae.layout import RunFiles
+from armvae.status import duration, report, study_config, study_state
+
+
+@pytest.fixture
+def config(tmp_path):
+    config = study_config(ROOT / "configs" / "smoke.yaml")
+    config["results"] = str(tmp_path / "results")
+    return config
+
+
+def write_history(folder, epochs, seconds_per_epoch):
+    folder.mkdir(parents=True, exist_ok=True)
+    seconds = [seconds_per_epoch * (e + 1) for e in range(epochs)]
+    pd.DataFrame({"epoch": range(1, epochs + 1), "seconds": seconds}).to_csv(
+        folder / "history.csv", index=False
+    )
+
+
+def test_trained_running_and_waiting_runs_are_told_apart(config):
+    states = study_state(config)
+    done, going, *rest = states
+    runs = RunFiles.in_folder(f"{config['results']}/runs/{done.run.folder}")
+    write_history(runs.model.parent, done.run.epochs, 2.0)
+    runs.model.touch()
+    runs.metrics.touch()
+    going_folder = RunFiles.in_folder(f"{config['results']}/runs/{going.run.folder}")
+    write_history(going_folder.model.parent, 1, 4.0)
+    done, going, *rest = study_state(config)
+    assert done.trained and done.scored and not done.in_progress
+    assert going.in_progress and going.epochs_done == 1 and going.last_epoch_seconds == 4.0
+    assert going.seconds_left == (going.run.epochs - 1) * 4.0
+    assert not any(s.trained or s.in_progress for s in rest)
+    text = report([done, going, *rest], config, cores=2, now=going.updated + 30)
+    assert f"{len(states)} runs, 1 trained, 1 in progress, {len(rest)} not started" in text
+    assert f"epoch 1/{going.run.epochs}" in text and "last epoch 30 s ago" in text
+    # the waiting runs at the median pace of the two timed ones, 3 s per epoch, on 2 cores
+    left = ((going.run.epochs - 1) * 4.0 + sum(s.run.epochs * 3.0 for s in rest)) / 2
+    assert f"training left: about {duration(left)} on 2 cores (3.0 s per epoch" in text
+    assert f"still to score: {len(states) - 1} runs" in text
+
+
+def test_before_any_epoch_the_time_left_is_not_guessed(config):
+    text = report(study_state(config), config, cores=2)
+    assert "0 trained, 0 in progress" in text and "no epoch has finished yet" in text
+
+
+def test_the_command_names_a_missing_configfile(capsys):
+    assert main(["status", "--configfile", "configs/nope.yaml"]) == 2
+    assert "configs/nope.yaml: no such file" in capsys.readouterr().err
+    assert main(["status", "--cores", "0"]) == 2
