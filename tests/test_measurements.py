@@ -149,7 +149,8 @@ def test_a_benchmark_records_its_command_without_the_record_flag():
 # Where no measured time may stand: a figure about speed or time is a record of
 # docs/measurements.csv, shown in docs/benchmarks.md; these files link there.
 NO_TIMINGS = ["README.md", "CHANGELOG.md", "config.yaml", "pyproject.toml", "docs/method.md"]
-NO_TIMINGS += ["docs/workflow.md", "docs/reliability.md", "profiles/slurm/config.yaml"]
+NO_TIMINGS += ["docs/workflow.md", "docs/reliability.md"]
+NO_TIMINGS += [str(p.relative_to(ROOT)) for p in sorted((ROOT / "profiles").glob("*/config.yaml"))]
 NO_TIMINGS += [str(p.relative_to(ROOT)) for p in sorted((ROOT / "configs").glob("*.yaml"))]
 TIMING = re.compile(r"\d\s*(s|sec|seconds?|min|minutes?|h|hours?)\b|samples/s|GFLOP/s")
 
@@ -157,7 +158,8 @@ TIMING = re.compile(r"\d\s*(s|sec|seconds?|min|minutes?|h|hours?)\b|samples/s|GF
 @pytest.mark.parametrize("name", NO_TIMINGS)
 def test_no_measured_time_stands_outside_the_measurements(name):
     text = (ROOT / name).read_text()
-    # the profile's limits are requests, not measurements: `runtime: 30  # minutes`
-    text = re.sub(r"runtime: \d+\s+# minutes|latency-wait: \d+\s+# seconds", "", text)
+    # the profiles' limits are settings, not measurements: `runtime: 30  # minutes`
+    settings = r"runtime: \d+\s+# minutes|latency-wait: \d+\s+# seconds|timespan: \d+/\d+s"
+    text = re.sub(settings, "", text)
     found = [m.group(0) for m in TIMING.finditer(text)]
     assert not found, f"{name} states a time {found}: make it a row of docs/measurements.csv"

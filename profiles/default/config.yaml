@@ -3,8 +3,8 @@
 #
 # Snakemake 9's scheduler starts a one-timespan timer at the end of every scheduling pass that
 # waits, whose firing makes another pass; every finished job adds one more such chain, so with
-# the default limit of 100 jobs per 1 s its own CPU grows with the square of the jobs done
+# Snakemake's default limit (100 jobs a second) its own CPU grows with the square of the jobs done
 # (docs/snakemake-scheduler.md; benchmarks/scheduler_cpu.py measures it). The
-# same rate over a 10 s window fires those timers ten times less often. The price: a run ends up
-# to 10 s after its last job, while the last timers run out.
+# same rate over a window ten times as long fires those timers ten times less often. The price: a
+# run returns up to one window after its last job, while the last timers run out.
 max-jobs-per-timespan: 1000/10s
