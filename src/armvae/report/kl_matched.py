@@ -99,7 +99,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     out = pd.DataFrame(
         {
             "beta, paper": [number(b, False) for b in table["beta_paper"]],
-            "Latent KL, paper": [f"{k:.2f}" for k in table["kl_latent_paper"]],
+            "Latent KL, paper (nats)": [f"{k:.2f}" for k in table["kl_latent_paper"]],
             "beta at the same KL, run": [
                 "–" if pd.isna(b) else f"{b:.3g}{'*' if x else ''}" for b, x in matched
             ],

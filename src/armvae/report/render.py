@@ -13,8 +13,8 @@ from ..files import replacing
 
 # Each metric's name in every table
 LABELS = {
-    "recon_mae": "Recon. MAE",
-    "kl_latent": "Latent KL",
+    "recon_mae": "Recon. MAE (normalised)",
+    "kl_latent": "Latent KL (nats)",
     "mean_corr": "Mean corr. (matched)",
     "probe_corr": "Mean corr. (probe)",
     "mean_corr_active": "Mean corr. (active)",
