@@ -40,15 +40,16 @@ validate(config, SCHEMA)
 raise_if(size_problems(config) + sensitivity_problems(config), config["name"])
 
 
-report: "workflow/report/workflow.rst"
-
-
 include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/training.smk"
 include: "workflow/rules/evaluation.smk"
 include: "workflow/rules/results.smk"
 include: "workflow/rules/archive.smk"
+
+
+# the landing page with the findings where the study has made it, else the description alone
+report: os.path.abspath(LANDING) if os.path.exists(LANDING) else DESCRIPTION
 
 
 rule all:

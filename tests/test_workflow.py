@@ -189,15 +189,19 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "Figure 1",
         "Figure 3",
         "Figure 5",
-        "Table 1",
+        "Claims and Table 1",
         "fig4_sweeps_3d.png",
-        "table1_2d.csv",
         "table1_2d.html",  # Table 1 shown, not only offered for download
         "claims_3d.html",
         "kl_matched_2d.html",
         "Feature Disentanglement of Robot Trajectories",  # the workflow-level description
+        "What this study found",  # and the findings on the landing page
     ):
         assert name in html, name
+    # each table once, as a table: a CSV beside it would make a toggle that opens on the CSV
+    assert '"name": "table1_2d.html"' in html  # a report entry
+    for name in ("table1_2d.csv", "paper_2d.csv", "claims_3d.csv", "kl_matched_2d.csv"):
+        assert f'"name": "{name}"' not in html, name
     # a notebook's parameters are listed by name, not as one shell-quoted blob
     assert "figures_dir=../figures" in html and "-y '" not in html
     # a caption with reStructuredText errors renders as docutils' system messages

@@ -29,6 +29,11 @@ RESULTS = config["results"]
 # The study's one software environment, for `--software-deployment-method conda` (every rule)
 ENVIRONMENT = os.path.join(workflow.basedir, "environment.yaml")
 NOTEBOOKS = os.path.join(workflow.basedir, "notebooks")
+# The report: its menu sorts categories by name, so the tables' category sorts before "Figure 1";
+# its landing page is the description with the study's findings once they exist (report_landing)
+TABLES_CATEGORY = "Claims and Table 1"
+DESCRIPTION = os.path.join(workflow.basedir, "workflow", "report", "workflow.rst")
+LANDING = f"{RESULTS}/report_landing.rst"
 
 
 wildcard_constraints:
@@ -296,4 +301,5 @@ def final_outputs():
         *[executed_notebook(f"training_curves_{v}") for v in variants],
         *[executed_notebook(f"sensitivity_{v}") for v in variants if len(SETTINGS) > 1],
         *[executed_notebook(f"budget_{v}") for v in variants],
+        LANDING,
     ]

@@ -7,19 +7,14 @@ rule results_table:
     input:
         runs=METRICS_JSON,
     output:
-        table=report(
-            table1("{variant}", "csv"),
-            caption="../report/table1.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "Table 1", "format": "csv"},
-        ),
+        table=table1("{variant}", "csv"),
         table_md=table1("{variant}", "md"),
         table_tex=table1("{variant}", "tex"),
         table_html=report(
             table1("{variant}", "html"),
             caption="../report/table1.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "Table 1", "format": "shown"},
+            category=TABLES_CATEGORY,
+            labels={"variant": "{variant}", "table": "Table 1"},
         ),
     log:
         f"{RESULTS}/logs/tables/table1_{{variant}}.log",
@@ -39,41 +34,31 @@ rule paper_tables:
     input:
         runs=METRICS_JSON,
     output:
-        comparison=report(
-            paper_table("paper", "{variant}", "csv"),
-            caption="../report/paper.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "paper side by side", "format": "csv"},
-        ),
+        comparison=paper_table("paper", "{variant}", "csv"),
         comparison_md=paper_table("paper", "{variant}", "md"),
         comparison_tex=paper_table("paper", "{variant}", "tex"),
         comparison_html=report(
             paper_table("paper", "{variant}", "html"),
             caption="../report/paper.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "paper side by side", "format": "shown"},
+            category=TABLES_CATEGORY,
+            labels={"variant": "{variant}", "table": "paper side by side"},
         ),
-        claims=report(
-            paper_table("claims", "{variant}", "csv"),
-            caption="../report/claims.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "claims", "format": "csv"},
-        ),
+        claims=paper_table("claims", "{variant}", "csv"),
         claims_md=paper_table("claims", "{variant}", "md"),
         claims_tex=paper_table("claims", "{variant}", "tex"),
         claims_html=report(
             paper_table("claims", "{variant}", "html"),
             caption="../report/claims.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "claims", "format": "shown"},
+            category=TABLES_CATEGORY,
+            labels={"variant": "{variant}", "table": "claims"},
         ),
         kl_matched=paper_table("kl_matched", "{variant}", "csv"),
         kl_matched_md=paper_table("kl_matched", "{variant}", "md"),
         kl_matched_html=report(
             paper_table("kl_matched", "{variant}", "html"),
             caption="../report/kl_matched.rst",
-            category="Table 1",
-            labels={"variant": "{variant}", "table": "at matched KL", "format": "shown"},
+            category=TABLES_CATEGORY,
+            labels={"variant": "{variant}", "table": "at matched KL"},
         ),
     log:
         f"{RESULTS}/logs/tables/paper_{{variant}}.log",
@@ -85,6 +70,29 @@ rule paper_tables:
         variant="{variant}",
     script:
         "../scripts/paper_tables.py"
+
+
+rule report_landing:
+    """The report's landing page: the description, then the claims' verdicts and the baselines'
+    numbers beside the paper's, with the commit and date."""
+    input:
+        description=DESCRIPTION,
+        claims=[paper_table("claims", v, "csv") for v in config["variants"]],
+        paper=[paper_table("paper", v, "csv") for v in config["variants"]],
+    output:
+        page=LANDING,
+    log:
+        f"{RESULTS}/logs/tables/report_landing.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/tables/report_landing.tsv"
+    conda:
+        ENVIRONMENT
+    params:
+        variants=config["variants"],
+        config_name=config["name"],
+        category=TABLES_CATEGORY,
+    script:
+        "../scripts/landing.py"
 
 
 rule results_notebook:
@@ -228,12 +236,7 @@ rule sensitivity_notebook:
             labels={"variant": "{variant}", "figure": "table"},
         ),
         table_md=notebook_table("sensitivity", "md"),
-        table_csv=report(
-            notebook_table("sensitivity", "csv"),
-            caption="../report/sensitivity.rst",
-            category="Sensitivity",
-            labels={"variant": "{variant}", "figure": "every value (csv)"},
-        ),
+        table_csv=notebook_table("sensitivity", "csv"),
     log:
         f"{RESULTS}/logs/notebooks/sensitivity_{{variant}}.log",
     benchmark:
@@ -262,14 +265,14 @@ rule budget_notebook:
         figure=report(
             figure("budget"),
             caption="../report/budget.rst",
-            category="Budget",
+            category="Training budget",
             labels={"variant": "{variant}", "figure": "curves"},
         ),
         figure_pdf=figure("budget", "pdf"),
         table=report(
             notebook_table("budget", "html"),
             caption="../report/budget.rst",
-            category="Budget",
+            category="Training budget",
             labels={"variant": "{variant}", "figure": "table"},
         ),
         table_md=notebook_table("budget", "md"),
