@@ -12,6 +12,7 @@ import armvae
 from armvae.__main__ import main
 from armvae.data.dataset import flat_normalised
 from armvae.evaluate.scoring import evaluate, physical
+from armvae.explore import listing
 from armvae.files import write_json
 from armvae.model.checkpoint import load_trained
 from armvae.report.leaderboard import leaderboard
@@ -57,8 +58,48 @@ def test_load_run_names_what_is_wrong(trained_2d, tmp_path):
         run.encode(np.zeros((3, 100, 2)))
     with pytest.raises(ValueError, match="15 latents"):
         run.decode(np.zeros((3, 4)))
-    with pytest.raises(KeyError, match="no weights of epoch 7"):
+    with pytest.raises(ValueError, match="no weights of epoch 7, only of epochs 1, 2$"):
         armvae.load_run(paths["vae"].parent, epoch=7)
+    with pytest.raises(ValueError, match="no weights of epoch 2, only of epochs 1$"):
+        armvae.load_run(paths["vae"].parent, epoch=1).at(2)
+
+
+def refusal(folder) -> str:
+    """What armvae.load_run says of a folder with no run to open."""
+    with pytest.raises(FileNotFoundError) as refused:
+        armvae.load_run(folder)
+    return str(refused.value)
+
+
+def test_load_run_names_a_folder_that_does_not_exist_and_what_is_there(
+    trained_2d, tmp_path, monkeypatch
+):
+    _, paths = trained_2d
+    runs = tmp_path / "results" / "runs"
+    (runs / "3d").mkdir(parents=True)
+    (runs / "2d" / "vae_beta1_gamma0").mkdir(parents=True)
+    for seed in (0, 1):  # linked, as a results folder on another disk would be
+        (runs / "2d" / "vae_beta1_gamma0" / f"seed{seed}").symlink_to(paths["vae"].parent)
+    nearest = "does not exist; the nearest folder that does"
+    assert refusal(runs / "4d/ae/seed0") == f"{runs}/4d/ae/seed0 {nearest}, {runs}, holds 2d, 3d"
+    monkeypatch.chdir(tmp_path)
+    assert refusal("result/runs") == f"result/runs {nearest}, {tmp_path}, holds results"
+    below = "is not a run folder: open one of the runs below it,"
+    assert refusal("results/runs/2d/vae_beta1_gamma0") == (
+        f"results/runs/2d/vae_beta1_gamma0 {below} seed0, seed1"
+    )
+    assert refusal("results/runs") == (
+        f"results/runs {below} 2d/vae_beta1_gamma0/seed0, 2d/vae_beta1_gamma0/seed1"
+    )
+    assert refusal("results/runs/3d") == (
+        "results/runs/3d/model.pt does not exist: the run has not been trained"
+    )
+
+
+def test_an_error_names_at_most_twenty_entries_and_counts_the_rest():
+    assert listing([f"seed{i}" for i in range(3)]) == "seed0, seed1, seed2"
+    assert listing([str(i) for i in range(25)]) == ", ".join(map(str, range(20))) + " and 5 more"
+    assert listing([]) == "nothing"
 
 
 def test_importing_armvae_does_not_load_torch():

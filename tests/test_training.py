@@ -145,7 +145,7 @@ def test_a_snapshot_holds_the_weights_a_run_of_that_many_epochs_ends_with(
         assert torch.equal(kept.at(2).network.state_dict()[name], weights), name
     assert not torch.equal(kept.at(1).network.state_dict()[name], weights)
     assert kept.at(3) is kept
-    with pytest.raises(KeyError, match="kept no weights of epoch 4"):
+    with pytest.raises(ValueError, match="kept no weights of epoch 4, only of epochs 1, 2, 3"):
         kept.at(4)
 
 

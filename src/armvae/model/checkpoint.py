@@ -121,11 +121,20 @@ class Trained:
         """The run with the weights it had at the end of ``epoch``: these, or a snapshot's."""
         if epoch == self.epoch:
             return self
+        network = self.network
         if epoch not in self.snapshots:
-            raise KeyError(f"{self.run.folder} kept no weights of epoch {epoch}")
-        model = copy.deepcopy(self.network)
+            kept = ", ".join(str(e) for e in self.kept_epochs)
+            raise ValueError(
+                f"{self.run.folder} kept no weights of epoch {epoch}, only of epochs {kept}"
+            )
+        model = copy.deepcopy(network)
         model.load_state_dict(self.snapshots[epoch])
         return dataclasses.replace(self, model=model.eval(), epoch=epoch)
+
+    @property
+    def kept_epochs(self) -> list[int]:
+        """The epochs whose weights ``at`` opens: the snapshots', and those held now."""
+        return sorted({*self.snapshots, self.epoch})
 
     @property
     def latent_dim(self) -> int:
