@@ -2,13 +2,16 @@
 
 import copy
 import dataclasses
+import shutil
 from pathlib import Path
 
 import pytest
 import yaml
-from helpers import ROOT, SMOKE, snakemake
+from helpers import EVALUATION_SETTINGS, ROOT, SMOKE, snakemake
 
 from armvae.data.dataset import DatasetSpec, generate, load
+from armvae.evaluate.scoring import evaluate
+from armvae.files import write_json
 from armvae.layout import RunFiles
 from armvae.study import Run
 from armvae.train.loop import train
@@ -138,3 +141,26 @@ def trained_2d(tmp_path_factory, make_run):
         train(run, data, files, config_name="test", progress=False)
         paths[name] = files.model
     return data, paths
+
+
+@pytest.fixture(scope="session")
+def checkout_2d(tmp_path_factory, trained_2d, make_run) -> Path:
+    """A checkout as a user has it after a study, around trained_2d's dataset: a Snakefile, an
+    empty notebooks/, and results/ with the 2d dataset and two runs under the default study's
+    names, the VAE baseline (scored) and a beta-VAE: the runs that the README and the explore
+    notebook name."""
+    data, paths = trained_2d
+    root = tmp_path_factory.mktemp("checkout")
+    (root / "Snakefile").symlink_to(ROOT / "Snakefile")
+    (root / "notebooks").mkdir()
+    results = root / "results"
+    (results / "data").mkdir(parents=True)
+    (results / "data" / "2d").symlink_to(data.directory)
+    vae = RunFiles.in_folder(results / "runs" / "2d" / "vae_beta1_gamma0" / "seed0")
+    shutil.copytree(paths["vae"].parent, vae.model.parent)
+    write_json(evaluate(vae.model, data, EVALUATION_SETTINGS, ["VAE"]), vae.metrics)
+    beta_vae = make_run(variant="2d", beta=5.0, gamma=0.0, seed=0)
+    files = RunFiles.in_folder(results / "runs" / beta_vae.folder)
+    files.model.parent.mkdir(parents=True)
+    train(beta_vae, data, files, config_name="test", progress=False)
+    return root

@@ -1,5 +1,5 @@
-"""The notebooks as a user opens them: run by hand, run again where the workflow left them, and
-the explore notebook on a finished study."""
+"""The notebooks as a user opens them: run by hand from the checkout's root or from notebooks/,
+run again where the workflow left them, and the explore notebook on a finished study."""
 
 import hashlib
 import json
@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 from helpers import ROOT
+
+from armvae.layout import checkout_root, project_path
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 WIDGET = "application/vnd.jupyter.widget-view+json"
@@ -52,9 +54,12 @@ def digests(*folders: Path) -> dict[str, str]:
 
 
 def checkout(tmp_path: Path, links: dict[str, Path]) -> Path:
-    """A checkout's layout around finished studies: notebooks/ beside a results/ folder whose
-    entries link to ``links`` (name -> file or folder; linked, not copied)."""
+    """A checkout's layout around finished studies: its Snakefile, docs/ (the archives) and
+    notebooks/ beside a results/ folder whose entries link to ``links`` (name -> file or folder;
+    linked, not copied)."""
     shutil.copytree(ROOT / "notebooks", tmp_path / "notebooks")
+    for name in ("Snakefile", "docs"):
+        (tmp_path / name).symlink_to(ROOT / name)
     results = tmp_path / "results"
     results.mkdir()
     for name, target in links.items():
@@ -76,6 +81,77 @@ def assert_a_hand_run_only_shows(notebook: str, links: dict, study: Path, tmp_pa
     assert shown >= max(saved, 1), f"{notebook} showed {shown} of {saved} figures"
     assert digests(study) == before
     assert sorted(p.name for p in (project / "results").iterdir()) == sorted(links)
+
+
+def parameters_and_first_code(notebook: Path) -> tuple[str, str]:
+    """The source of a notebook's one cell tagged ``parameters``, and of the code cell after it."""
+    cells = json.loads(notebook.read_text())["cells"]
+    (tagged,) = [i for i, c in enumerate(cells) if "parameters" in c["metadata"].get("tags", [])]
+    first = next(c for c in cells[tagged + 1 :] if c["cell_type"] == "code")
+    return "".join(cells[tagged]["source"]), "".join(first["source"])
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda n: n.name)
+def test_a_notebook_reads_its_defaults_from_the_checkout_and_is_kept_without_outputs(notebook):
+    parameters, first = parameters_and_first_code(notebook)
+    assert '"../' not in parameters  # from the root, not from notebooks/: project_path finds them
+    assert "project_path(" in first
+    code = [c for c in json.loads(notebook.read_text())["cells"] if c["cell_type"] == "code"]
+    assert all(not c["outputs"] and c["execution_count"] is None for c in code)
+
+
+def test_a_default_path_is_found_alike_from_the_root_and_from_notebooks(tmp_path, monkeypatch):
+    (tmp_path / "Snakefile").touch()
+    (tmp_path / "notebooks" / "results").mkdir(parents=True)
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / "metrics.csv").touch()
+    assert checkout_root(tmp_path / "notebooks" / "results") == tmp_path
+    assert checkout_root(ROOT / "notebooks") == ROOT
+    monkeypatch.chdir(tmp_path)
+    assert project_path("results/metrics.csv") == Path("results/metrics.csv")
+    monkeypatch.chdir(tmp_path / "notebooks")
+    assert project_path("results/metrics.csv") == tmp_path / "results" / "metrics.csv"
+    # a path found from the working folder is taken as it is (papermill's injected paths)
+    assert project_path("results") == Path("results")
+    assert project_path("../results/metrics.csv") == Path("../results/metrics.csv")
+
+
+def test_a_path_found_nowhere_is_named_with_where_it_was_looked_for(tmp_path, monkeypatch):
+    (tmp_path / "checkout" / "notebooks").mkdir(parents=True)
+    (tmp_path / "checkout" / "Snakefile").touch()
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "checkout" / "notebooks")
+    with pytest.raises(FileNotFoundError) as missing:
+        project_path("results/metrics.csv")
+    assert str(missing.value).startswith(
+        f"results/metrics.csv is neither in {tmp_path}/checkout/notebooks nor under "
+        f"{tmp_path}/checkout: run the study that writes it (`make run`"
+    )
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    with pytest.raises(FileNotFoundError, match="nor in a checkout \\(no Snakefile in .*elsewhere"):
+        project_path("results/metrics.csv")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("where", [".", "notebooks"])
+def test_the_explore_notebook_runs_with_its_defaults_from_the_root_and_from_notebooks(
+    where, checkout_2d, tmp_path
+):
+    code = execute(
+        ROOT / "notebooks" / "explore.ipynb", tmp_path / "explore.ipynb", checkout_2d / where
+    )
+    text = json.dumps([o for c in code for o in c["outputs"]])
+    assert "2d VAE beta 5, gamma 0, seed 0" in text and "2d VAE beta 1, gamma 0, seed 0" in text
+
+
+@pytest.mark.slow
+def test_the_budget_notebook_run_by_hand_from_the_root_joins_the_archives(tmp_path):
+    project = checkout(
+        tmp_path, {"metrics.csv": ROOT / "docs" / "results" / "default" / "metrics.csv"}
+    )
+    code = execute(ROOT / "notebooks" / "budget.ipynb", tmp_path / "budget.ipynb", project)
+    # the archived budget study's last budget beside the default study's own
+    assert all(b in json.dumps(code) for b in ("<th>1.12e+05</th>", "<th>7e+06</th>"))
 
 
 @pytest.mark.workflow

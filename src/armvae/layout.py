@@ -62,3 +62,29 @@ def output_stem(folder: Path | str | None, name: str, **fields: object) -> str |
     if folder is None:
         return None
     return str(Path(folder) / {**FIGURES, **TABLES}[name].format(**fields))
+
+
+# The file that marks a checkout's root, where the notebooks' default paths start
+ROOT_MARK = "Snakefile"
+
+
+def checkout_root(folder: Path) -> Path | None:
+    """The checkout that ``folder`` is in: the nearest of it and its parents with a Snakefile."""
+    return next((p for p in (folder, *folder.parents) if (p / ROOT_MARK).is_file()), None)
+
+
+def project_path(path: Path | str) -> Path:
+    """A notebook's input: ``path`` as found from the working folder (where papermill's injected
+    paths point) or else from the root of the checkout it is in (a default such as
+    ``results/metrics.csv``), so that a notebook runs alike from the root and from notebooks/."""
+    path, here = Path(path), Path.cwd()
+    if path.exists():
+        return path
+    root = checkout_root(here)
+    if root is not None and (root / path).exists():
+        return root / path
+    where = f"under {root}" if root else f"in a checkout (no {ROOT_MARK} in {here} or above)"
+    raise FileNotFoundError(
+        f"{path} is neither in {here} nor {where}: run the study that writes it (`make run` for "
+        "the default one), or give its path as the notebook's parameter"
+    )
