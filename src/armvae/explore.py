@@ -1,8 +1,10 @@
 """One trained run from its folder alone, in metres and radians: for notebooks and by hand.
 
     import armvae
-    run = armvae.load_run("results/runs/2d/vae_beta5_gamma5/seed0")
-    z = run.encode(trajectories)  # (n, T, D) metres and radians -> (n, latent_dim) codes mu
+    from armvae.data import dataset
+    run = armvae.load_run("results/runs/2d/vae_beta1_gamma0/seed0")
+    trajectories = dataset.load("results/data/2d").test[:100]  # (n, T, D) metres and radians
+    z = run.encode(trajectories)  # (n, T, D) -> (n, latent_dim) codes mu
     paths = run.decode(z)  # (n, latent_dim) -> (n, T, D) metres and radians
     run.metrics, run.history  # every scored epoch's metrics; the loss terms per epoch
 
