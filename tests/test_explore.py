@@ -168,5 +168,47 @@ def test_leaderboard_command_prints_the_table(tmp_path, capsys):
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].split()[:5] == ["variant", "model", "seed", "setting", "recon_mae"]
     assert [line.split()[2] for line in lines[1:]] == ["e", "b", "a", "c"]
-    assert main(["leaderboard", str(tmp_path / "missing.csv")]) == 2
-    assert "missing.csv does not exist" in capsys.readouterr().err
+
+
+def command_refusal(capsys, *arguments) -> str:
+    """The one line that the leaderboard command answers bad input with (exit status 2)."""
+    try:
+        status = main(["leaderboard", *arguments])
+    except SystemExit as exit:  # argparse's refusals
+        status = exit.code
+    captured = capsys.readouterr()
+    assert status == 2 and not captured.out
+    (line,) = captured.err.splitlines()
+    return line
+
+
+def test_leaderboard_command_refuses_bad_input_in_one_line(tmp_path, capsys):
+    table = tmp_path / "metrics.csv"
+    TABLE.to_csv(table, index=False)
+    write_json([{"final": True}], tmp_path / "metrics.json")
+    (tmp_path / "study").mkdir()
+    expected = "expected a study's metrics.csv, e.g. results/metrics.csv"
+    assert (
+        command_refusal(capsys, str(tmp_path)) == f"error: {tmp_path} is a folder: expected {table}"
+    )
+    assert command_refusal(capsys, str(tmp_path / "study")) == (
+        f"error: {tmp_path}/study is a folder: {expected}"
+    )
+    assert command_refusal(capsys, str(tmp_path / "metrics.json")).startswith(
+        f"error: {tmp_path}/metrics.json is not a metrics table (its header lacks variant, "
+    )
+    assert "missing.csv does not exist" in command_refusal(capsys, str(tmp_path / "missing.csv"))
+    for top in ("-3", "0", "two"):
+        assert command_refusal(capsys, str(table), "--top", top) == (
+            "python -m armvae leaderboard: error: argument --top: "
+            f"'{top}' is not a number of rows: expected 1 or more"
+        )
+    assert "no metric 'mcc'" in command_refusal(capsys, str(table), "--by", "mcc")
+
+
+def test_leaderboard_command_on_a_folder_ends_without_a_traceback(tmp_path):
+    command = [sys.executable, "-m", "armvae", "leaderboard", str(tmp_path)]
+    done = subprocess.run(command, capture_output=True, text=True)
+    assert done.returncode == 2 and done.stderr == (
+        f"error: {tmp_path} is a folder: expected a study's metrics.csv, e.g. results/metrics.csv\n"
+    )

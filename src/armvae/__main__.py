@@ -6,11 +6,27 @@
 import argparse
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 import pandas as pd
 
 from .records import measurements, results_page
 from .report.leaderboard import leaderboard, read_table
+
+
+class Parser(argparse.ArgumentParser):
+    """Refuses bad arguments in one line, naming the value and what is expected (``--help``
+    gives the usage)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def rows(text: str) -> int:
+    """How many rows to show: a whole number, 1 or more."""
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of rows: expected 1 or more")
+    return int(text)
 
 
 def rewrite_page(page: Path, new: str, source: Path, command: str, check: bool) -> int:
@@ -29,13 +45,13 @@ def rewrite_page(page: Path, new: str, source: Path, command: str, check: bool) 
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m armvae")
+    parser = Parser(prog="python -m armvae")
     commands = parser.add_subparsers(dest="command", required=True)
     board = commands.add_parser("leaderboard", help="the sweep's final models sorted by a metric")
     board.add_argument("table", help="a study's metrics.csv, e.g. results/metrics.csv")
     board.add_argument("--by", default="mean_corr", help="the metric to sort by (mean_corr)")
     board.add_argument("--variant", help="one variant only (2d or 3d)")
-    board.add_argument("--top", type=int, help="show only the best TOP rows")
+    board.add_argument("--top", type=rows, help="show only the best TOP rows")
     measured = commands.add_parser("measurements", help="the measurements and their tables")
     measured.add_argument("action", choices=["render"], help="render: rewrite the tables")
     measured.add_argument("--csv", type=Path, default=measurements.CSV, help="the records")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..evaluate.metrics_table import IDENTITY
+from ..evaluate.metrics_table import CONFIGURATION, IDENTITY
 from ..files import nearest_existing
 from .table1 import TABLE_METRICS
 
@@ -16,6 +16,9 @@ from .table1 import TABLE_METRICS
 # the KL terms, the codes' correlation with each other (any per-channel variant alike)
 LOWER_IS_BETTER = ("recon_mae", "kl_latent", "kl_aggregate", "decorrelation", "kinematic_error")
 SHOWN = ("variant", "model", "seed", "setting", *TABLE_METRICS, "active_units")
+# What a metrics table has besides its metrics: who each row is, and whether it is ranked
+NEEDED = (*CONFIGURATION, "seed", "setting", "status", "final")
+EXPECTED = "expected a study's metrics.csv, e.g. results/metrics.csv"
 
 
 def lower_is_better(metric: str) -> bool:
@@ -23,13 +26,31 @@ def lower_is_better(metric: str) -> bool:
 
 
 def read_table(path: Path | str) -> pd.DataFrame:
+    """A study's metrics.csv; a folder, a file of another kind or one that is missing is refused
+    naming it and what is expected."""
+    path = Path(path)
+    if path.is_dir():
+        inside = path / "metrics.csv"
+        raise ValueError(
+            f"{path} is a folder: {EXPECTED if not inside.is_file() else f'expected {inside}'}"
+        )
     try:
-        return pd.read_csv(path)
+        table = pd.read_csv(path)
     except FileNotFoundError:
         raise FileNotFoundError(
             f"{path} does not exist (nearest folder that does: {nearest_existing(path)}); "
             "run the study first: `snakemake --cores 2`"
         ) from None
+    except (OSError, ValueError) as err:  # unreadable, empty, not CSV, not text (a model.pt)
+        raise ValueError(
+            f"{path} cannot be read as a metrics table ({type(err).__name__}): {EXPECTED}"
+        ) from None
+    missing = [c for c in NEEDED if c not in table.columns]
+    if missing:
+        raise ValueError(
+            f"{path} is not a metrics table (its header lacks {', '.join(missing)}): {EXPECTED}"
+        )
+    return table
 
 
 def leaderboard(
