@@ -15,7 +15,7 @@ from armvae.evaluate.scoring import evaluate, physical
 from armvae.explore import listing
 from armvae.files import write_json
 from armvae.model.checkpoint import load_trained
-from armvae.report.leaderboard import leaderboard
+from armvae.report.leaderboard import formatted, leaderboard, notes
 
 
 def test_load_run_maps_trajectories_in_metres_like_the_evaluation(trained_2d):
@@ -107,7 +107,7 @@ def test_importing_armvae_does_not_load_torch():
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 
 
-def row(model, mean_corr, mae, kl, final=True, status="completed", variant="2d"):
+def row(model, mean_corr, mae, kl, seed=0, final=True, status="completed", variant="2d", **more):
     return {
         "config": "t",
         "variant": variant,
@@ -115,7 +115,7 @@ def row(model, mean_corr, mae, kl, final=True, status="completed", variant="2d")
         "families": "x",
         "beta": 1.0,
         "gamma": 0.0,
-        "seed": 0,
+        "seed": seed,
         "setting": "baseline",
         "status": status,
         "epochs_completed": 2,
@@ -126,33 +126,55 @@ def row(model, mean_corr, mae, kl, final=True, status="completed", variant="2d")
         "kl_latent": kl,
         "mean_corr": mean_corr,
         "active_units": 3,
+        **more,
     }
 
 
 TABLE = pd.DataFrame(
     [
         row("a", 0.3, 0.2, 10.0),
-        row("b", 0.5, 0.1, None),
-        row("c", 0.4, 0.3, 5.0),
+        row("a", 0.5, 0.4, 12.0, seed=1),  # a over its seeds: 0.4 ± 0.141, 0.3, 11
+        row("b", 0.5, 0.1, None),  # an AE: no latent KL
+        row("c", 0.35, 0.35, 5.0),
         row("b", 0.9, 0.0, 1.0, final=False),  # a snapshot
         row("d", 0.99, 0.0, 1.0, status="diverged"),
-        row("e", 0.95, 0.0, 1.0, variant="3d"),
+        row("e", 0.95, 0.0, 1.0, variant="3d", recon_mae_z=0.1),  # a metric of 3d only
+        row("ica_joints", 0.999, 0.3, None, families="references"),
     ]
 )
 
 
-def test_leaderboard_sorts_final_completed_models_best_first():
-    assert list(leaderboard(TABLE, "mean_corr", variant="2d")["model"]) == ["b", "c", "a"]
-    assert list(leaderboard(TABLE, "recon_mae", variant="2d")["model"]) == ["b", "a", "c"]
-    assert list(leaderboard(TABLE, "kl_latent", variant="2d")["model"]) == ["c", "a", "b"]
-    assert list(leaderboard(TABLE, "mean_corr", top=2)["model"]) == ["e", "b"]
-    assert list(leaderboard(TABLE, "mean_corr").columns[:5]) == [
-        "variant",
-        "model",
-        "seed",
-        "setting",
-        "mean_corr",
-    ]
+def models(board) -> list[str]:
+    return list(board.rows["model"])
+
+
+def test_leaderboard_ranks_configurations_over_their_seeds_best_first():
+    board = leaderboard(TABLE, "mean_corr", variant="2d")
+    assert models(board) == ["b", "a", "c"] and list(board.rows["seeds"]) == [1, 2, 1]
+    a = board.rows.iloc[1]
+    assert (a["mean_corr"], a["recon_mae"], a["kl_latent"]) == pytest.approx((0.4, 0.3, 11))
+    assert a["mean_corr_std"] == pytest.approx(np.std([0.3, 0.5], ddof=1))
+    assert models(leaderboard(TABLE, "recon_mae", variant="2d")) == ["b", "a", "c"]
+    assert models(leaderboard(TABLE, "mean_corr", top=2)) == ["e", "b"]
+
+
+def test_leaderboard_leaves_out_what_has_no_value_of_the_metric_and_counts_it():
+    board = leaderboard(TABLE, "kl_latent", variant="2d")
+    assert models(board) == ["c", "a"] and board.unranked == 1  # b, the AE
+    board = leaderboard(TABLE, "recon_mae_z")
+    assert models(board) == ["e"] and board.unranked == 3  # the 2d configurations
+    assert notes(board, "recon_mae_z")[0] == "left out: 3 configurations without recon_mae_z"
+
+
+def test_leaderboard_ranks_the_reference_encoders_only_when_asked_and_marks_them():
+    board = leaderboard(TABLE, "mean_corr")
+    assert "ica_joints" not in models(board) and board.references == 1
+    assert not board.rows["reference"].any()
+    assert "reference" not in formatted(board.rows, "mean_corr")
+    assert notes(board, "mean_corr") == ["left out: 1 reference encoder (--references ranks them)"]
+    board = leaderboard(TABLE, "mean_corr", references=True)
+    assert models(board)[0] == "ica_joints" and board.references == 0
+    assert list(board.rows["reference"]) == [True, False, False, False, False]
 
 
 def test_leaderboard_refuses_unknown_metrics_and_variants_by_name():
@@ -160,14 +182,33 @@ def test_leaderboard_refuses_unknown_metrics_and_variants_by_name():
         leaderboard(TABLE, "mcc")
     with pytest.raises(ValueError, match="no variant '4d'"):
         leaderboard(TABLE, "mean_corr", variant="4d")
+    with pytest.raises(
+        ValueError,
+        match="^no completed model of variant 2d has a value of 'recon_mae_z': expected one of "
+        "recon_mae, kl_latent, mean_corr, active_units$",
+    ):
+        leaderboard(TABLE, "recon_mae_z", variant="2d")
 
 
-def test_leaderboard_command_prints_the_table(tmp_path, capsys):
+def test_leaderboard_command_prints_mean_and_sd_over_seeds(tmp_path, capsys):
     TABLE.to_csv(tmp_path / "metrics.csv", index=False)
-    assert main(["leaderboard", str(tmp_path / "metrics.csv"), "--by", "recon_mae"]) == 0
+    assert main(["leaderboard", str(tmp_path / "metrics.csv"), "--variant", "2d"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[0].split()[:5] == ["variant", "model", "seed", "setting", "recon_mae"]
-    assert [line.split()[2] for line in lines[1:]] == ["e", "b", "a", "c"]
+    assert lines[0].split() == [
+        "variant",
+        "model",
+        "setting",
+        "seeds",
+        "mean_corr",
+        "recon_mae",
+        "kl_latent",
+        "active_units",
+    ]
+    assert " ".join(lines[2].split()) == (
+        "2 2d a baseline 2 0.400 ± 0.141 0.300 ± 0.141 11.000 ± 1.414 3 ± 0"
+    )
+    assert [line.split()[2] for line in lines[1:4]] == ["b", "a", "c"]
+    assert lines[4:] == ["left out: 1 reference encoder (--references ranks them)"]
 
 
 def command_refusal(capsys, *arguments) -> str:
@@ -204,6 +245,9 @@ def test_leaderboard_command_refuses_bad_input_in_one_line(tmp_path, capsys):
             f"'{top}' is not a number of rows: expected 1 or more"
         )
     assert "no metric 'mcc'" in command_refusal(capsys, str(table), "--by", "mcc")
+    assert "has a value of 'recon_mae_z'" in command_refusal(
+        capsys, str(table), "--by", "recon_mae_z", "--variant", "2d"
+    )
 
 
 def test_leaderboard_command_on_a_folder_ends_without_a_traceback(tmp_path):

@@ -11,7 +11,7 @@ from typing import NoReturn
 import pandas as pd
 
 from .records import measurements, results_page
-from .report.leaderboard import leaderboard, read_table
+from .report.leaderboard import formatted, leaderboard, notes, read_table
 
 
 class Parser(argparse.ArgumentParser):
@@ -47,11 +47,16 @@ def rewrite_page(page: Path, new: str, source: Path, command: str, check: bool) 
 def main(argv: list[str] | None = None) -> int:
     parser = Parser(prog="python -m armvae")
     commands = parser.add_subparsers(dest="command", required=True)
-    board = commands.add_parser("leaderboard", help="the sweep's final models sorted by a metric")
+    board = commands.add_parser(
+        "leaderboard", help="the sweep's configurations, over their seeds, sorted by a metric"
+    )
     board.add_argument("table", help="a study's metrics.csv, e.g. results/metrics.csv")
     board.add_argument("--by", default="mean_corr", help="the metric to sort by (mean_corr)")
     board.add_argument("--variant", help="one variant only (2d or 3d)")
     board.add_argument("--top", type=rows, help="show only the best TOP rows")
+    board.add_argument(
+        "--references", action="store_true", help="rank the reference encoders too, marked"
+    )
     measured = commands.add_parser("measurements", help="the measurements and their tables")
     measured.add_argument("action", choices=["render"], help="render: rewrite the tables")
     measured.add_argument("--csv", type=Path, default=measurements.CSV, help="the records")
@@ -77,12 +82,15 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: {err}", file=sys.stderr)
             return 2
     try:
-        board_frame = leaderboard(read_table(args.table), args.by, args.variant, args.top)
+        table = read_table(args.table)
+        ranked = leaderboard(table, args.by, args.variant, args.top, args.references)
     except (FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     with pd.option_context("display.width", 200, "display.max_columns", None):
-        print(board_frame.to_string(float_format=lambda x: f"{x:.4g}"))
+        print(formatted(ranked.rows, args.by).to_string())
+    for line in notes(ranked, args.by):
+        print(line)
     return 0
 
 

@@ -1,24 +1,37 @@
 """The sweep sorted by any metric: ``python -m armvae leaderboard results/metrics.csv --by mig``.
 
-Every final model of ``metrics.csv`` (the runs' and the reference encoders'), best first: the
-lowest first for errors and divergences, the highest for every score.
+Every configuration's completed final models, summarised over seeds as in Table 1 (mean ± sd),
+best first: the lowest first for errors and divergences, the highest for every score. The
+reference encoders are a yardstick, not contenders: ranked, and marked, only when asked.
 """
 
 from pathlib import Path
+from typing import NamedTuple
 
 import pandas as pd
 
-from ..evaluate.metrics_table import CONFIGURATION, IDENTITY
+from ..evaluate.metrics_table import CONFIGURATION, REFERENCE_FAMILY, metric_columns
 from ..files import nearest_existing
-from .table1 import TABLE_METRICS
+from .render import cell
+from .summary import by_configuration
+from .table1 import DIGITS, TABLE_METRICS
 
 # metrics where lower is better (the rest are scores): reconstruction and kinematic errors,
 # the KL terms, the codes' correlation with each other (any per-channel variant alike)
 LOWER_IS_BETTER = ("recon_mae", "kl_latent", "kl_aggregate", "decorrelation", "kinematic_error")
-SHOWN = ("variant", "model", "seed", "setting", *TABLE_METRICS, "active_units")
+SHOWN = (*TABLE_METRICS, "active_units")  # beside the metric ranked by
+WHO = ("variant", "model", "reference", "setting", "seeds")  # a row's identity, as shown
 # What a metrics table has besides its metrics: who each row is, and whether it is ranked
 NEEDED = (*CONFIGURATION, "seed", "setting", "status", "final")
 EXPECTED = "expected a study's metrics.csv, e.g. results/metrics.csv"
+
+
+class Leaderboard(NamedTuple):
+    """The ranked configurations, and how many were left out of the ranking."""
+
+    rows: pd.DataFrame  # best first: who, each metric's mean and <metric>_std over its seeds
+    unranked: int  # configurations without a value of the metric ranked by
+    references: int  # reference encoders, left out unless asked for
 
 
 def lower_is_better(metric: str) -> bool:
@@ -54,11 +67,15 @@ def read_table(path: Path | str) -> pd.DataFrame:
 
 
 def leaderboard(
-    table: pd.DataFrame, by: str, variant: str | None = None, top: int | None = None
-) -> pd.DataFrame:
-    """The completed final models of ``table`` (metrics.csv), best by ``by`` first; models
-    without a value of it (the AE's latent KL) last."""
-    metrics = [c for c in table.columns if c not in IDENTITY]
+    table: pd.DataFrame,
+    by: str,
+    variant: str | None = None,
+    top: int | None = None,
+    references: bool = False,
+) -> Leaderboard:
+    """The configurations of ``table`` (metrics.csv) with a value of ``by``, best first by its
+    mean over seeds; the reference encoders among them only if ``references``."""
+    metrics = metric_columns(table)
     if by not in metrics:
         raise ValueError(f"no metric {by!r} in the table: expected one of {', '.join(metrics)}")
     rows = table[table["final"].astype(bool) & (table["status"] == "completed")]
@@ -68,6 +85,50 @@ def leaderboard(
                 f"no variant {variant!r}: the table has {sorted(set(rows['variant']))}"
             )
         rows = rows[rows["variant"] == variant]
-    rows = rows.sort_values(by, ascending=lower_is_better(by), na_position="last", kind="stable")
-    columns = [c for c in SHOWN if c in rows.columns and c != by]
-    return rows[[*columns[:4], by, *columns[4:]]].head(top).reset_index(drop=True)
+    reference = rows["families"] == REFERENCE_FAMILY
+    left_out = 0 if references else int(reference.sum())
+    summary = by_configuration(
+        rows if references else rows[~reference], (*CONFIGURATION, "setting")
+    )
+    summary["reference"] = summary["families"] == REFERENCE_FAMILY
+    ranked = summary.dropna(subset=[by])
+    if ranked.empty:
+        held = [m for m in metrics if summary[m].notna().any()]
+        of = "" if variant is None else f" of variant {variant}"
+        raise ValueError(
+            f"no completed model{of} has a value of {by!r}: expected one of "
+            f"{', '.join(held) or 'the metrics of a completed model (none completed)'}"
+        )
+    ranked = ranked.sort_values(by, ascending=lower_is_better(by), kind="stable")
+    return Leaderboard(
+        ranked.head(top).reset_index(drop=True), len(summary) - len(ranked), left_out
+    )
+
+
+def formatted(rows: pd.DataFrame, by: str) -> pd.DataFrame:
+    """A leaderboard's rows as strings, ranked from 1: who, then ``by`` and Table 1's metrics as
+    mean ± sd over seeds (in Table 1's digits); the reference column only where one is ranked."""
+    who = [c for c in WHO if c != "reference" or rows["reference"].any()]
+    out = rows[who].copy()
+    for metric in dict.fromkeys((by, *(m for m in SHOWN if m in rows.columns))):
+        out[metric] = [
+            cell(v, s, False, False, DIGITS.get(metric, ".3f"))
+            for v, s in zip(rows[metric], rows[f"{metric}_std"], strict=True)
+        ]
+    out.index = pd.RangeIndex(1, len(out) + 1)
+    return out
+
+
+def counted(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
+def notes(board: Leaderboard, by: str) -> list[str]:
+    """What the ranking left out, and how to see it."""
+    lines = []
+    if board.unranked:
+        lines.append(f"left out: {counted(board.unranked, 'configuration')} without {by}")
+    if board.references:
+        encoders = counted(board.references, "reference encoder")
+        lines.append(f"left out: {encoders} (--references ranks them)")
+    return lines

@@ -23,11 +23,12 @@ def completed(table: pd.DataFrame) -> pd.DataFrame:
     return table[table["status"] == "completed"]
 
 
-def by_configuration(table: pd.DataFrame) -> pd.DataFrame:
-    """Completed runs summarised over seeds: ``<metric>`` (mean), ``<metric>_std``, ``seeds``."""
+def by_configuration(table: pd.DataFrame, keys: tuple[str, ...] = CONFIGURATION) -> pd.DataFrame:
+    """Completed runs summarised over seeds: ``<metric>`` (mean), ``<metric>_std``, ``seeds``;
+    a row per configuration, or per value of ``keys`` (a configuration in each setting)."""
     runs = completed(table)
     metrics = metric_columns(runs)
-    grouped = runs.groupby(list(CONFIGURATION), dropna=False, sort=False)
+    grouped = runs.groupby(list(keys), dropna=False, sort=False)
     summary = grouped[metrics].mean()
     spread = grouped[metrics].std(ddof=1).add_suffix("_std")
     return pd.concat([summary, spread, grouped.size().rename("seeds")], axis=1).reset_index()
