@@ -50,3 +50,11 @@ def test_forward_kinematics_on_hand_computed_poses(q, lengths, expected):
 def test_joint_positions_mark_base_elbow_and_tip():
     points = joint_positions(0.0, np.pi / 2, -np.pi / 2, (0.5, 0.3))
     np.testing.assert_allclose(points, [[0, 0, 0], [0, 0, 0.5], [0.3, 0, 0.5]], atol=1e-12)
+
+
+def test_joint_positions_of_many_poses_are_those_of_each_pose():
+    q = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(3, 4, 2)).astype(np.float32)
+    points = joint_positions(*q, (0.5, 0.3))
+    assert points.shape == (4, 2, 3, 3) and points.dtype == np.float64
+    for i, j in np.ndindex(4, 2):
+        np.testing.assert_allclose(points[i, j], joint_positions(*q[:, i, j], (0.5, 0.3)))

@@ -52,12 +52,13 @@ def forward_kinematics(
 
 
 def joint_positions(
-    q1: float, q2: float, q3: float, link_lengths: Sequence[float] = (0.5, 0.5)
+    q1: Any, q2: Any, q3: Any, link_lengths: Sequence[float] = (0.5, 0.5)
 ) -> np.ndarray:
-    """Base, elbow and end-effector positions of a pose, shape (3 points, 3 coords).
+    """Base, elbow and end-effector positions of poses, shape (..., 3 points, 3 coords).
 
-    For drawing the arm (figure 2): the elbow is the end of link 1.
+    For drawing the arm (figure 2, one pose; the animated traversal, a pose per time step): the
+    elbow is the end of link 1.
     """
-    elbow = forward_kinematics(q1, q2, q3, (link_lengths[0], 0.0))
-    tip = forward_kinematics(q1, q2, q3, link_lengths)
-    return np.array([(0.0, 0.0, 0.0), elbow, tip], dtype=float)
+    elbow = np.stack(forward_kinematics(q1, q2, q3, (link_lengths[0], 0.0)), axis=-1)
+    tip = np.stack(forward_kinematics(q1, q2, q3, link_lengths), axis=-1)
+    return np.stack([np.zeros_like(tip), elbow, tip], axis=-2).astype(float)
