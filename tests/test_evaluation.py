@@ -1,13 +1,15 @@
 """Evaluation of trained runs, and the table that gathers them."""
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
 from helpers import EVALUATION_SETTINGS
 
+from armvae.data.dataset import Normalisation
 from armvae.evaluate.metrics_table import aggregate, scalar_table
-from armvae.evaluate.scoring import evaluate, score
+from armvae.evaluate.scoring import evaluate, score, traversal_paths, traversal_trajectories
 from armvae.files import write_json
 from armvae.model.checkpoint import load_trained
 
@@ -152,3 +154,25 @@ def test_metrics_read_a_sample_z_only_where_asked_and_only_for_a_vae(trained_2d)
     assert vae_z["kl_latent"] == vae_mu["kl_latent"]  # the posterior itself is unchanged
     ae = [evaluate(paths["ae"], data, s, ["AE"]) for s in (EVALUATION_SETTINGS, sampled)]
     assert ae[0] == ae[1]  # the AE has no posterior to sample: its z is mu
+
+
+class PlantedDecoder:
+    """Decodes a code to its first latent in every channel and time step, scaled by 2 on the way
+    back to metres and radians."""
+
+    latent_dim = 2
+    normalisation = Normalisation(np.zeros(5, dtype=np.float32), np.full(5, 2, dtype=np.float32))
+
+    def decode_flat(self, z: np.ndarray) -> np.ndarray:
+        return np.repeat(z[:, :1], 4 * 5, axis=1)
+
+
+def test_a_traversal_decodes_whole_trajectories_and_its_paths_are_their_end_effector():
+    data = SimpleNamespace(meta={"timesteps": 4, "channels": ["x", "y", "q1", "q2", "q3"]})
+    values = np.array([-1.0, 0.5])
+    swept = traversal_trajectories(PlantedDecoder(), data, 0, values)
+    np.testing.assert_array_equal(swept, np.broadcast_to(2 * values[:, None, None], (2, 4, 5)))
+    np.testing.assert_array_equal(
+        traversal_paths(PlantedDecoder(), data, 0, values), swept[..., :2]
+    )
+    assert not traversal_trajectories(PlantedDecoder(), data, 1, values).any()  # z[0] stays 0

@@ -53,11 +53,20 @@ def physical(coder: Coder, flat: np.ndarray, data: Dataset) -> np.ndarray:
     return coder.normalisation.invert(flat.reshape(len(flat), data.meta["timesteps"], -1))
 
 
-def traversal_paths(coder: Coder, data: Dataset, latent: int, values: np.ndarray) -> np.ndarray:
-    """End-effector paths (V, T, C) decoded with every latent 0 except ``latent`` = each value."""
+def traversal_trajectories(
+    coder: Coder, data: Dataset, latent: int, values: np.ndarray
+) -> np.ndarray:
+    """Whole trajectories (V, T, D) decoded with every latent 0 except ``latent`` = each value:
+    the joint angles too, which pose the arm of the animated traversal."""
     z = np.zeros((len(values), coder.latent_dim))
     z[:, latent] = values
-    return physical(coder, coder.decode_flat(z), data)[..., spatial_channels(data.meta["channels"])]
+    return physical(coder, coder.decode_flat(z), data)
+
+
+def traversal_paths(coder: Coder, data: Dataset, latent: int, values: np.ndarray) -> np.ndarray:
+    """End-effector paths (V, T, C) decoded with every latent 0 except ``latent`` = each value."""
+    trajectories = traversal_trajectories(coder, data, latent, values)
+    return trajectories[..., spatial_channels(data.meta["channels"])]
 
 
 def traversal_values(count: int, limit: float) -> np.ndarray:
