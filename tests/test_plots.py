@@ -6,11 +6,15 @@ import subprocess
 import sys
 
 import matplotlib as mpl
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
 from helpers import ROOT
+from matplotlib.animation import PillowWriter
+from PIL import Image, ImageSequence
 
+from armvae.data.dataset import DatasetSpec, spatial_channels, trajectories
 from armvae.data.kinematics import joint_positions
 from armvae.layout import TERMS
 from armvae.report import plots
@@ -108,6 +112,61 @@ def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale_per
         colours = [line.get_color() for line in ax.get_lines()[1::3]]
         assert len(set(map(tuple, colours))) == len(values)  # one colour per value
     assert panels[0].get_xlim() == panels[1].get_xlim() != panels[2].get_xlim()
+
+
+def planted_traversal(variant: str, values: np.ndarray) -> plots.ArmTraversal:
+    """A traversal of latent 7 (index 6) by an exact decoder: each value's trajectory is the
+    arm's own, its factors moving with the value; z = 0 decodes to the middle one."""
+    spec = DatasetSpec(variant, 1, 0.7, 20, (0.5, 0.3), 0)
+    factors = np.linspace(-1, 1, 15) + values[:, None] * np.linspace(0.3, -0.3, 15)
+    swept = trajectories(factors.astype(np.float32), spec)
+    origin = swept[len(values) // 2][:, spatial_channels(spec.channels)]
+    return plots.arm_traversal(6, swept, origin, spec.channels, spec.link_lengths)
+
+
+def test_the_animated_arm_is_posed_by_the_decoded_angles_and_seen_as_its_variant_sees_it():
+    values = np.linspace(-3, 3, 5)
+    steps = np.linspace(0, 19, plots.ARM_POSES).round().astype(int)
+    for variant, dims in (("2d", 2), ("3d", 3)):
+        panel = planted_traversal(variant, values)
+        assert panel.paths.shape == (5, 20, dims)
+        assert panel.arms.shape == (5, plots.ARM_POSES, 3, dims)  # base, elbow, tip
+        assert not panel.arms[:, :, 0].any()
+        np.testing.assert_allclose(panel.arms[:, :, -1], panel.paths[:, steps], atol=1e-6)
+        elbow = np.linalg.norm(panel.arms[:, :, 1], axis=-1)  # link 1 (0.5 m), seen from above
+        assert np.allclose(elbow, 0.5) == (dims == 3) and (elbow <= 0.5 + 1e-6).all()
+
+
+def test_the_animated_traversal_is_a_gif_of_a_frame_per_value_on_one_scale(tmp_path):
+    values = np.linspace(-3, 3, 4)
+    panels = {v: planted_traversal(v, values) for v in ("2d", "3d")}
+    animation = plots.arm_traversal_animation(panels, values, "VAE (beta 1, gamma 0)")
+    fig = plt.gcf()  # the animation's
+    assert len(list(animation.new_frame_seq())) == len(values)
+    assert plots.save_animation(animation, None) is None and not list(tmp_path.iterdir())
+    path = plots.save_animation(animation, tmp_path / "traversal_vae")
+    assert list(tmp_path.iterdir()) == [path] and path.name == "traversal_vae.gif"
+    with Image.open(path) as gif:
+        assert gif.format == "GIF" and gif.n_frames == len(values)
+        assert gif.size == tuple(round(i * plots.ANIMATION_DPI) for i in plots.ANIMATION_SIZE)
+        frames = [np.asarray(frame.convert("RGB")) for frame in ImageSequence.Iterator(gif)]
+    assert (frames[0] != frames[-1]).any() and path.stat().st_size < 300_000
+    above, in_3d = fig.axes
+    assert (above.get_xlabel(), above.get_ylabel()) == ("x [m]", "y [m]") and above.name != "3d"
+    assert (in_3d.get_xlabel(), in_3d.get_zlabel(), in_3d.name) == ("x [m]", "z [m]", "3d")
+    assert fig.get_suptitle() == "VAE (beta 1, gamma 0)"
+    seen = []  # each frame's titles and limits, as it is written
+
+    def record(frame: int, total: int) -> None:
+        seen.append([(ax.get_title(), ax.get_xlim(), ax.get_ylim()) for ax in fig.axes])
+
+    animation.save(tmp_path / "again.gif", writer=PillowWriter(fps=4), progress_callback=record)
+    titles = [[title for title, _, _ in frame] for frame in seen]
+    assert titles == [[f"2d: latent 7 = {v:+.2f}", f"3d: latent 7 = {v:+.2f}"] for v in values]
+    assert all([lims for _, *lims in frame] == [lims for _, *lims in seen[0]] for frame in seen)
+    for ax, panel in zip(fig.axes, panels.values(), strict=True):  # every frame within the scale
+        low, high = ax.get_xlim()
+        assert low <= panel.paths.min() and panel.arms.max() <= high
 
 
 CHANNELS_2D, CHANNELS_3D = ["x", "y", "q1", "q2", "q3"], ["x", "y", "z", "q1", "q2", "q3"]
