@@ -9,6 +9,7 @@ import sys
 import pandas as pd
 import pytest
 from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
+from PIL import Image
 
 from armvae.evaluate.metrics_table import REFERENCES, final_row
 from armvae.study import expand_runs, model_name
@@ -54,6 +55,12 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
     assert jobs["results_table"] == jobs["results_notebook"] == variants
     assert jobs["training_curves_notebook"] == variants
     assert jobs["trajectories_notebook"] == len(default_config["figures"]["selected"])
+
+
+def test_the_smoke_dag_animates_each_selected_models_traversal(tmp_path):
+    gifs = [f"{SMOKE_CONFIG['results']}/figures/traversal_{m}.gif" for m in SELECTED]
+    jobs = planned_jobs(snakemake(tmp_path, "-n", *gifs, "--configfile", str(SMOKE)))
+    assert jobs["trajectories_notebook"] == len(SELECTED) == 2  # the notebook of figure 5
 
 
 def readme_commands() -> list[str]:
@@ -120,6 +127,15 @@ def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
     pdf = (smoke_run / "figures" / f"{stem}.pdf").read_bytes()
     assert png.startswith(PNG_MAGIC) and len(png) > 10_000
     assert pdf.startswith(PDF_MAGIC) and len(pdf) > 5_000
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+@pytest.mark.parametrize("model", SELECTED)
+def test_smoke_run_animates_each_selected_models_traversal_as_a_gif(smoke_run, model):
+    with Image.open(smoke_run / "figures" / f"traversal_{model}.gif") as gif:
+        frames = SMOKE_CONFIG["evaluation"]["traversal_values"]
+        assert (gif.format, gif.n_frames) == ("GIF", frames)
 
 
 @pytest.mark.workflow

@@ -39,8 +39,8 @@ class RunFiles(NamedTuple):
 
 
 # What the notebooks draw, by name: each file's name below the results' figures/ (tables/) folder,
-# without its extension (each is written as .png and .pdf; .csv and .md). The workflow declares
-# these outputs and the notebooks write them, both from here.
+# without its extension (each is written as .png and .pdf; .csv and .md; an animation as .gif).
+# The workflow declares these outputs and the notebooks write them, both from here.
 FIGURES = {
     "trajectories": "fig1_trajectories_{variant}",
     "arm": "fig2_arm_{variant}",
@@ -53,12 +53,13 @@ FIGURES = {
     "budget": "budget_{variant}",
 }
 TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
+ANIMATIONS = {"traversal_animation": "traversal_{model}"}  # below figures/ too, each a .gif
 
 
 def output_stem(folder: Path | str | None, name: str, **fields: object) -> str | None:
-    """Where a notebook writes ``name`` (a key of FIGURES or TABLES) for ``fields``: in
-    ``folder``, or nowhere (None) where none is given, so that a notebook run by hand shows what
-    it draws and never overwrites what the workflow made."""
+    """Where a notebook writes ``name`` (a key of FIGURES, TABLES or ANIMATIONS) for ``fields``:
+    in ``folder``, or nowhere (None) where none is given, so that a notebook run by hand shows
+    what it draws and never overwrites what the workflow made."""
     if folder is None:
         return None
-    return str(Path(folder) / {**FIGURES, **TABLES}[name].format(**fields))
+    return str(Path(folder) / {**FIGURES, **TABLES, **ANIMATIONS}[name].format(**fields))

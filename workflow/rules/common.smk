@@ -6,6 +6,7 @@ from snakemake.exceptions import WorkflowError
 
 from armvae.config import split_sizes
 from armvae.layout import (
+    ANIMATIONS,
     ARCHIVED_METRICS,
     DATASET_FILES,
     FIGURES,
@@ -65,6 +66,11 @@ EXECUTED = f"{RESULTS}/notebooks"  # the executed notebooks, each run in this fo
 def figure(name, ext="png"):
     """A figure drawn by a notebook, by its name in armvae.layout.FIGURES."""
     return f"{FIGURES_DIR}/{FIGURES[name]}.{ext}"
+
+
+def animation(name):
+    """An animation drawn by a notebook, by its name in armvae.layout.ANIMATIONS."""
+    return f"{FIGURES_DIR}/{ANIMATIONS[name]}.gif"
 
 
 # Every notebook rule runs this script, its params the notebook's parameters (only its own, so that

@@ -123,7 +123,8 @@ rule results_notebook:
 
 
 rule trajectories_notebook:
-    """Figure 5 for one selected model: traversals of its three highest-scoring latents, per variant."""
+    """Figure 5 for one selected model: traversals of its three highest-scoring latents, per
+    variant; and the highest-scoring one's animated, the arm following its decoded paths."""
     input:
         models=lambda wildcards: selected_files(wildcards.model, "model"),
         metrics=lambda wildcards: selected_files(wildcards.model, "metrics"),
@@ -135,9 +136,15 @@ rule trajectories_notebook:
             figure("traversals"),
             caption="../report/fig5.rst",
             category="Figure 5",
-            labels={"model": "{model}"},
+            labels={"model": "{model}", "figure": "traversals"},
         ),
         fig5_pdf=figure("traversals", "pdf"),
+        animation=report(
+            animation("traversal_animation"),
+            caption="../report/traversal_animation.rst",
+            category="Figure 5",
+            labels={"model": "{model}", "figure": "animated (GIF)"},
+        ),
     log:
         f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
     benchmark:
