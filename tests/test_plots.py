@@ -83,16 +83,19 @@ def test_a_hand_run_saves_nothing_and_a_saved_figure_is_the_same_bytes_again(tmp
 def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     permutation = np.array([2, 0, 1])
     matrix = np.eye(3)[:, permutation]  # factor i is latent argsort(permutation)[i]
-    fig = plots.correlation_matrices({"model": (matrix, [0, 2])}, ["f1", "f2", "f3"])
+    fig = plots.correlation_matrices(
+        {"model": (matrix, [0, 2])}, ["f1", "f2", "f3"], active_threshold=0.01
+    )
     ax = fig.axes[0]
     drawn = np.asarray(ax.images[0].get_array())
     np.testing.assert_array_equal(drawn, np.eye(3))  # the matched pairs on the diagonal
     ticks = {t.get_text(): t.get_color() for t in ax.get_xticklabels()}
     assert [t.get_text() for t in ax.get_xticklabels()] == ["z2", "z3", "z1"]
     assert ticks["z2"] == "0.6" and ticks["z1"] == ticks["z3"] == "black"
-    faded = [p for p in ax.patches if p.get_facecolor()[:3] == (1, 1, 1)]
-    assert [(p.get_x(), p.get_width(), p.get_height()) for p in faded] == [(-0.5, 1, 3)]
-    assert "inactive" in fig.get_supxlabel()
+    hatched = [p for p in ax.patches if p.get_hatch() and not p.get_fill()]
+    assert [(p.get_x(), p.get_width(), p.get_height()) for p in hatched] == [(-0.5, 1, 3)]
+    assert fig.get_supxlabel().endswith("inactive latents (Var(mu) at most 0.01)")
+    assert fig.axes[-1].get_ylabel() == "|r|, Pearson's"  # the colour bar, not a config key
     every_active = plots.correlation_matrices({"model": (matrix, [0, 1, 2])}, ["f1", "f2", "f3"])
     assert every_active.get_supxlabel() == ""  # no note where nothing is faded
 

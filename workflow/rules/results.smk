@@ -126,6 +126,8 @@ rule results_notebook:
         metrics_json=lambda wildcards, input: from_notebook(input.runs),
         variant="{variant}",
         figures_dir=from_notebook(FIGURES_DIR),
+        correlation=config["evaluation"]["correlation"],
+        active_threshold=config["evaluation"]["active_threshold"],
     script:
         NOTEBOOK_SCRIPT
 

@@ -392,13 +392,16 @@ def correlation_matrices(
     panels: dict[str, tuple[np.ndarray | list, list[int] | None]],
     factor_names: Sequence[str],
     title: str = "",
+    correlation: str = "pearson",
+    active_threshold: float | None = None,
 ) -> Figure:
     """Figure 3: |correlation| matrices (factors x latents), one panel per model, one colour
     scale. ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model
     uses (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
-    pairs ``mean_corr`` averages lie on the diagonal; inactive latents' columns are faded and
-    their labels grey: Pearson's r, blind to scale, may be high for a latent the model does not
-    use."""
+    pairs ``mean_corr`` averages lie on the diagonal; inactive latents' columns are hatched (their
+    colours stay those of the colour bar) and their labels grey: Pearson's r, blind to scale, may
+    be high for a latent the model does not use. ``correlation`` and ``active_threshold`` are
+    the evaluation's, named in the colour bar and the note."""
     if not panels:
         return message([title, "no completed run: no correlation matrix to draw"])
     columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
@@ -435,18 +438,24 @@ def correlation_matrices(
             if j in inactive:
                 ax.add_patch(
                     Rectangle(
-                        (column - 0.5, -0.5), 1, len(matrix), color="white", alpha=0.7, linewidth=0
+                        (column - 0.5, -0.5),
+                        1,
+                        len(matrix),
+                        fill=False,
+                        hatch="////",
+                        edgecolor="white",
+                        linewidth=0,
                     )
                 )
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
-    bar.set_label("|r| (evaluation.correlation)", fontsize=7)
+    bar.set_label(f"|r|, {CORRELATION_NAMES[correlation]}", fontsize=7)
     bar.ax.tick_params(labelsize=6)
     if any(active is not None and len(active) < len(m[0]) for m, active in panels.values()):
+        below = "the active threshold" if active_threshold is None else f"{active_threshold:g}"
         fig.supxlabel(
-            "faded columns, grey labels: inactive latents (Var(mu) at most "
-            "evaluation.active_threshold)",
+            f"hatched columns, grey labels: inactive latents (Var(mu) at most {below})",
             fontsize=6,
         )
     if title:
@@ -619,6 +628,7 @@ def sweep_scatter(
     return fig
 
 
+CORRELATION_NAMES = {"pearson": "Pearson's", "spearman": "Spearman's"}  # evaluation.correlation
 TRAVERSAL_COLOURS = "coolwarm"  # figure 5: the traversed latent's value, negative blue
 ORIGIN = "0.15"  # figure 5: the path of the code z = 0, dashed
 
