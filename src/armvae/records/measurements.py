@@ -188,7 +188,10 @@ def record_all(
     figures: list[tuple[str, float, str, str]],
     path: Path | str = CSV,
 ) -> None:
-    """Append each ``(what, value, unit, note)`` of ``figures`` as measured now, here."""
-    for what, value, unit, note in figures:
-        append(Measurement.here(benchmark, command, what, value, unit, note), path)
+    """Append each ``(what, value, unit, note)`` of ``figures`` as measured now, here: every
+    record made before the first is written, so that none names the checkout dirty for the
+    rows this very call appends."""
+    records = [Measurement.here(benchmark, command, *figure) for figure in figures]
+    for record in records:
+        append(record, path)
     print(f"recorded {len(figures)} figures in {path}")
