@@ -15,7 +15,7 @@ import pandas as pd
 
 from ..evaluate.metrics_table import REFERENCE_FAMILY
 from ..study import model_name
-from .render import cell, latex_table, tex, write_table
+from .render import cell, latex_table, stamp_config, tex, write_table
 from .summary import best, by_configuration, members
 
 BEST_MEAN_CORR = 0.64  # the paper's best mean correlation (its beta-Decorr VAE and its AE)
@@ -204,8 +204,7 @@ def write_claims(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.DataF
     """The claims judged on one variant as ``stem``.csv, .md, .tex and .html, the config's name
     in each; returns them."""
     table = claims(runs, variant)
-    config_name = runs["config"].iloc[0]
-    table.insert(0, "config", config_name)
+    config_name = stamp_config(table, runs)
     caption = (
         f"The paper's findings on this run ({variant} variant, config {config_name}): a claim "
         f"holds or fails where its margin exceeds {RESOLVE:g} seed standard deviations, else it "

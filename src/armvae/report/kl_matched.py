@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from .paper import paper_table1
-from .render import LABELS, cell, number, write_table
+from .render import LABELS, cell, number, stamp_config, write_table
 from .summary import by_configuration
 
 REACH = 1.0  # how far beta is extrapolated past the grid's ends, in segments (log beta)
@@ -119,8 +119,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
 def write_kl_matched(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.DataFrame:
     """The KL-matched comparison of one variant as ``stem``.csv, .md and .html; returns it."""
     table = kl_matched(runs, variant)
-    config_name = runs["config"].iloc[0]
-    table.insert(0, "config", config_name)
+    config_name = stamp_config(table, runs)
     caption = (
         f"The paper's beta-VAE points at matched latent KL ({variant} variant, config "
         f"{config_name}): the beta at which this run's KL equals the paper's (interpolated in log "

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from ..study import model_name
-from .render import LABELS, cell, latex_table, number, tex, write_table
+from .render import LABELS, cell, latex_table, number, stamp_config, tex, write_table
 from .summary import by_configuration
 from .table1 import TABLE_METRICS
 
@@ -93,8 +93,7 @@ def write_paper_table(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.
     """The comparison of one variant with the paper as ``stem``.csv, .md, .tex and .html, the
     config's name in each; returns it."""
     table = comparison(runs, variant)
-    config_name = runs["config"].iloc[0]
-    table.insert(0, "config", config_name)
+    config_name = stamp_config(table, runs)
     caption = (
         f"The paper's Table 1 (its 2D data) beside this run ({variant} variant, config "
         f"{config_name}): mean ± std over seeds, and the ratio run / paper."

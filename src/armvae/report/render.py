@@ -106,3 +106,11 @@ def write_texts(stem: Path | str, texts: dict[str, str]) -> None:
     for suffix, text in texts.items():
         with replacing(f"{stem}{suffix}") as tmp:
             tmp.write_text(text)
+
+
+def stamp_config(table: pd.DataFrame, runs: pd.DataFrame) -> str:
+    """Put the config's name (the runs') first in ``table``, as every written table has it;
+    return the name, for the caption."""
+    name = str(runs["config"].iloc[0])
+    table.insert(0, "config", name)
+    return name
