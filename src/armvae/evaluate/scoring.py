@@ -1,9 +1,10 @@
 """Evaluate one trained run, or any Coder, on its variant's test split (docs/method.md §6).
 
-Scoring is two steps: ``codes_of`` asks the coder for everything the metrics read (the codes of
-the test split and of a training subsample, the reconstructions, the decodings of prior draws and
-of traversals), drawing every random number in one fixed order; the metrics are then pure
-functions of those arrays (``metrics_of``). The latent code of a trajectory is the encoder's mean
+Scoring is three steps: ``inputs_of`` reads what the dataset gives (the normalised test split, the
+subsamples, the prior's draws), once for all the epochs of a run; ``codes_of`` asks the coder for
+everything the metrics read of those (the codes, the reconstructions, the decodings of the prior's
+draws and of traversals); the metrics are then pure functions of the arrays (``metrics_of``). Each
+random number is drawn in one fixed order. The latent code of a trajectory is the encoder's mean
 ``mu`` and reconstructions decode ``mu``, unless ``evaluation.code`` or
 ``evaluation.reconstruct_from`` asks for a posterior sample ``z``. Metrics whose cost grows faster
 than linearly (MIG, DCI) use seeded subsamples whose sizes are in the config (``evaluation``).
@@ -116,11 +117,13 @@ def evaluate(
         "diverged_epoch": trained.diverged_epoch,
     }
 
+    inputs = None if trained.model is None else inputs_of(trained, data, settings)
+
     def row(epoch: int, final: bool) -> dict:
         head = identity | {"epoch": epoch, "final": final}
-        if final and trained.status != "completed":
+        if inputs is None or (final and trained.status != "completed"):
             return head
-        return head | score(trained.at(epoch), data, settings)
+        return head | score(trained.at(epoch), data, settings, inputs)
 
     return [row(e, False) for e in sorted(trained.snapshots)] + [
         row(trained.epochs_completed, True)
@@ -139,53 +142,73 @@ def read_code(
 
 
 @dataclass(frozen=True)
-class Codes:
-    """What a coder makes of a dataset: every array the metrics read."""
+class Inputs:
+    """What scoring reads of the dataset, in one coder's normalisation: the same for every epoch
+    of a run, so made once per run (``inputs_of``)."""
 
     x: np.ndarray  # the test split as the coder reads it (n, T*D)
-    mu: np.ndarray  # its codes' means
+    truth: np.ndarray  # the test trajectories in metres and radians (n, T, D)
+    factors: np.ndarray  # the test split's factors (n, K), float64
+    pick: np.ndarray  # the test rows that MIG and DCI read
+    train_x: np.ndarray  # a subsample of the training split as the coder reads it
+    train_factors: np.ndarray  # and its factors
+    prior_z: np.ndarray  # draws z ~ N(0, I), whose decodings are the prior's trajectories
+    traversal_values: np.ndarray  # the values each latent takes in its traversal
+
+
+def inputs_of(coder: Coder, data: Dataset, settings: dict) -> Inputs:
+    """The dataset's side of scoring: the subsamples and the prior's draws come from one
+    generator seeded with ``evaluation.seed``, consumed in this order."""
+    rng = np.random.default_rng(settings["seed"])
+    x = flat_normalised(data, "test", coder.normalisation)
+    pick = subsample(len(x), settings["metric_samples"], rng)
+    train_pick = subsample(len(data.train), settings["metric_samples"], rng)
+    return Inputs(
+        x=x,
+        truth=np.asarray(data.test),
+        factors=np.asarray(data.test_factors, dtype=np.float64),
+        pick=pick,
+        train_x=flat_normalised(data, "train", coder.normalisation, train_pick),
+        train_factors=np.asarray(data.train_factors, dtype=np.float64)[train_pick],
+        prior_z=rng.standard_normal((settings["prior_samples"], coder.latent_dim)),
+        traversal_values=traversal_values(
+            settings["traversal_values"], settings["traversal_range"]
+        ),
+    )
+
+
+@dataclass(frozen=True)
+class Codes:
+    """What a coder makes of the inputs: every array the metrics read."""
+
+    inputs: Inputs
+    mu: np.ndarray  # the test split's codes' means
     logvar: np.ndarray | None  # and log-variances (a VAE's)
     codes: np.ndarray  # the codes the metrics read (evaluation.code)
     decoded: np.ndarray  # x decoded from evaluation.reconstruct_from, flattened
     reconstruction: np.ndarray  # the same in metres and radians (n, T, D)
-    truth: np.ndarray  # the test trajectories in metres and radians (n, T, D)
-    factors: np.ndarray  # the test split's factors (n, K), float64
-    pick: np.ndarray  # the test rows that MIG and DCI read
-    train_codes: np.ndarray  # the codes of a subsample of the training split
-    train_factors: np.ndarray  # and its factors
-    prior: np.ndarray  # decodings of draws z ~ N(0, I) in metres and radians
+    train_codes: np.ndarray  # the codes of the training subsample
+    prior: np.ndarray  # decodings of the prior's draws in metres and radians
     traversals: list[np.ndarray]  # per latent, the end-effector paths of its traversal
 
 
-def codes_of(coder: Coder, data: Dataset, settings: dict) -> Codes:
-    """Everything the metrics read of ``coder`` on ``data``: the subsamples and the prior's draws
-    come from one generator seeded with ``evaluation.seed``, the posterior samples from another,
-    each consumed in this order."""
-    x = flat_normalised(data, "test", coder.normalisation)
-    mu, logvar = coder.encode_flat(x)
-    rng = np.random.default_rng(settings["seed"])
+def codes_of(coder: Coder, inputs: Inputs, data: Dataset, settings: dict) -> Codes:
+    """Everything the metrics read of ``coder``: the posterior samples (``evaluation.code`` or
+    ``reconstruct_from`` z) come from a generator of their own, consumed in this order."""
+    mu, logvar = coder.encode_flat(inputs.x)
     draws = np.random.default_rng([settings["seed"], 1])  # the z samples, apart from the subsamples
     codes = read_code(mu, logvar, settings["code"], draws)
     decoded = coder.decode_flat(read_code(mu, logvar, settings["reconstruct_from"], draws))
-    pick = subsample(len(mu), settings["metric_samples"], rng)
-    train_pick = subsample(len(data.train), settings["metric_samples"], rng)
-    train = flat_normalised(data, "train", coder.normalisation, train_pick)
-    train_codes = read_code(*coder.encode_flat(train), settings["code"], draws)
-    prior = coder.decode_flat(rng.standard_normal((settings["prior_samples"], mu.shape[1])))
-    values = traversal_values(settings["traversal_values"], settings["traversal_range"])
+    values = inputs.traversal_values
     return Codes(
-        x=x,
+        inputs=inputs,
         mu=mu,
         logvar=logvar,
         codes=codes,
         decoded=decoded,
         reconstruction=physical(coder, decoded, data),
-        truth=np.asarray(data.test),
-        factors=np.asarray(data.test_factors, dtype=np.float64),
-        pick=pick,
-        train_codes=train_codes,
-        train_factors=np.asarray(data.train_factors, dtype=np.float64)[train_pick],
-        prior=physical(coder, prior, data),
+        train_codes=read_code(*coder.encode_flat(inputs.train_x), settings["code"], draws),
+        prior=physical(coder, coder.decode_flat(inputs.prior_z), data),
         traversals=[traversal_paths(coder, data, i, values) for i in range(mu.shape[1])],
     )
 
@@ -204,19 +227,20 @@ class Readings:
 
 
 def readings(c: Codes, settings: dict) -> Readings:
+    i = c.inputs
     active = metrics.active_latents(c.mu, settings["active_threshold"])  # Var(mu), by definition
     trees = metrics.tree_probe(
-        c.train_factors, c.train_codes, c.codes[c.pick], settings["dci_trees"], settings["seed"]
+        i.train_factors, c.train_codes, c.codes[i.pick], settings["dci_trees"], settings["seed"]
     )
     return Readings(
-        corr=metrics.abs_correlation(c.factors, c.codes, settings["correlation"]),
+        corr=metrics.abs_correlation(i.factors, c.codes, settings["correlation"]),
         active=active,
-        probes=metrics.probe_corr(c.train_codes, c.train_factors, c.codes, c.factors),
+        probes=metrics.probe_corr(c.train_codes, i.train_factors, c.codes, i.factors),
         active_probes=metrics.probe_corr(
-            c.train_codes[:, active], c.train_factors, c.codes[:, active], c.factors
+            c.train_codes[:, active], i.train_factors, c.codes[:, active], i.factors
         ),
         trees=trees,
-        tree_probes=metrics.prediction_corr(trees.predictions, c.factors[c.pick]),
+        tree_probes=metrics.prediction_corr(trees.predictions, i.factors[i.pick]),
     )
 
 
@@ -237,9 +261,9 @@ def matched_corrs(r: Readings, matching: str) -> dict:
 
 def reconstruction_errors(c: Codes, channels: list[str]) -> dict:
     """The MAE of the normalised values, and per channel in its unit."""
-    per_channel = metrics.channel_mae(c.reconstruction, c.truth)
+    per_channel = metrics.channel_mae(c.reconstruction, c.inputs.truth)
     return {
-        "recon_mae": float(np.abs(c.decoded - c.x).mean(dtype=np.float64)),
+        "recon_mae": float(np.abs(c.decoded - c.inputs.x).mean(dtype=np.float64)),
         **{f"recon_mae_{ch}": float(e) for ch, e in zip(channels, per_channel, strict=True)},
     }
 
@@ -259,15 +283,16 @@ def divergences(mu: np.ndarray, logvar: np.ndarray | None, codes: np.ndarray) ->
 
 def disentanglement(c: Codes, r: Readings, settings: dict) -> dict:
     """The mean correlation in every reading, the active units, MIG, SAP and DCI."""
+    picked = c.inputs.factors[c.inputs.pick]  # the test rows that MIG and DCI read
     return {
         **matched_corrs(r, settings["matching"]),
         "active_units": int(r.active.sum()),
         "mean_corr_max": metrics.mean_corr_max(r.corr),
         "probe_corr": float(r.probes.mean()),
         "probe_corr_trees": float(r.tree_probes.mean()),
-        "mig": metrics.mig(c.factors[c.pick], c.codes[c.pick], settings["mig_bins"]),
+        "mig": metrics.mig(picked, c.codes[c.inputs.pick], settings["mig_bins"]),
         "sap": metrics.sap(r.corr),
-        **metrics.dci_scores(r.trees, c.factors[c.pick]),
+        **metrics.dci_scores(r.trees, picked),
     }
 
 
@@ -301,9 +326,9 @@ def metrics_of(c: Codes, settings: dict, channels: list[str], link_lengths: list
     }
 
 
-def score(coder: Coder, data: Dataset, settings: dict) -> dict:
-    """Every metric of a coder on the dataset's test split (docs/method.md §6)."""
+def score(coder: Coder, data: Dataset, settings: dict, inputs: Inputs | None = None) -> dict:
+    """Every metric of a coder on the dataset's test split (docs/method.md §6); ``inputs`` where
+    coders of one normalisation and latent size share them (the epochs of a run)."""
     meta = data.meta
-    return metrics_of(
-        codes_of(coder, data, settings), settings, meta["channels"], meta["link_lengths"]
-    )
+    codes = codes_of(coder, inputs or inputs_of(coder, data, settings), data, settings)
+    return metrics_of(codes, settings, meta["channels"], meta["link_lengths"])
