@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import sklearn
 from scipy.optimize import linear_sum_assignment
 from scipy.stats import rankdata
 from sklearn.ensemble import ExtraTreesRegressor
@@ -184,14 +185,18 @@ def tree_probe(
     trees: int = 50,
     seed: int = 0,
 ) -> TreeProbe:
-    """Fit one extra-trees regressor (depth 8) per factor and predict the test codes' factors."""
+    """Fit one extra-trees regressor (depth 8) per factor and predict the test codes' factors.
+
+    scikit-learn checks an estimator's parameters on every fit; these are fixed here, and the
+    check costs a sixth of the fits' time (benchmarks/scoring_profile.py), so it is skipped."""
     importance = np.zeros((train_codes.shape[1], train_factors.shape[1]))
     predictions = np.zeros((len(test_codes), train_factors.shape[1]))
-    for k in range(train_factors.shape[1]):
-        model = ExtraTreesRegressor(n_estimators=trees, max_depth=8, random_state=seed)
-        model.fit(train_codes, train_factors[:, k])
-        importance[:, k] = model.feature_importances_
-        predictions[:, k] = model.predict(test_codes)
+    with sklearn.config_context(skip_parameter_validation=True):
+        for k in range(train_factors.shape[1]):
+            model = ExtraTreesRegressor(n_estimators=trees, max_depth=8, random_state=seed)
+            model.fit(train_codes, train_factors[:, k])
+            importance[:, k] = model.feature_importances_
+            predictions[:, k] = model.predict(test_codes)
     return TreeProbe(importance, predictions)
 
 
