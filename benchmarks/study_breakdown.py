@@ -3,7 +3,9 @@
 Prints per stage the number of jobs and their wall seconds (Snakemake's `benchmark:` files under
 ``<results>/benchmarks/``); for the training jobs, the seconds of the training loop itself
 (``train_seconds`` in each run.json: the epochs and their test-split losses) against the rest of
-the job (start-up and imports, loading the data, checkpoints, writing); and, given the
+the job (start-up and imports, loading the data, checkpoints, writing); for the evaluation jobs,
+the seconds of each scored epoch against those of the job besides (a line fitted to the jobs'
+seconds in the epochs each scored: the selected runs score their snapshots too); and, given the
 Snakemake log of the run, its wall-clock time. With ``--run``, it runs the study first (the
 command given, from the repository root) and samples the ``snakemake`` process's own CPU while it
 runs (armvae.records.process), which no benchmark file records: the scheduler's share of one core,
@@ -31,6 +33,7 @@ from dataclasses import asdict
 from datetime import datetime
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from armvae.records.process import Usage, watch
@@ -60,6 +63,22 @@ def training_loop_seconds(results: Path) -> float:
     """The training loops' own seconds, summed over every run."""
     runs = (results / "runs").glob("*/*/seed*/run.json")
     return sum(json.loads(path.read_text())["train_seconds"] for path in runs)
+
+
+def evaluation_split(results: Path) -> tuple[float, float] | None:
+    """An evaluation job's seconds as a line in the epochs it scored (a run's metrics.json has a
+    row per scored epoch): the seconds of each scoring and those of the job besides (start-up,
+    loading, writing); None where every job scored the same number of epochs."""
+    seconds, scorings = [], []
+    for tsv in sorted((results / "benchmarks" / "evaluate").glob("*/*/seed*.tsv")):
+        variant, model = tsv.parts[-3:-1]
+        metrics = results / "runs" / variant / model / tsv.stem / "metrics.json"
+        seconds.append(pd.read_csv(tsv, sep="\t")["s"].iloc[0])
+        scorings.append(len(json.loads(metrics.read_text())))
+    if len(set(scorings)) < 2:
+        return None
+    per_scoring, besides = np.polyfit(scorings, seconds, 1)
+    return float(per_scoring), float(besides)
 
 
 def wall_clock(log: Path) -> float:
@@ -134,6 +153,15 @@ def main() -> None:
         runs = int(table.loc["train", "jobs"])
         figure("training loops, seconds", round(loop))
         figure("training loops, seconds per run", round(loop / runs, 1), f"{runs} runs")
+    split = evaluation_split(args.results)
+    if split:
+        per_scoring, besides = split
+        print(
+            f"evaluation jobs: {per_scoring:.2f} s per scored epoch, {besides:.2f} s a job besides "
+            "(start-up, loading, writing; a line fitted to the jobs' seconds)"
+        )
+        figure("evaluation jobs, seconds per scored epoch", round(per_scoring, 2))
+        figure("evaluation jobs, seconds a job besides the scoring", round(besides, 2))
     scheduler = args.results / "benchmarks" / "snakemake.json"
     watched = json.loads(scheduler.read_text()) if scheduler.exists() else None
     if args.log and not watched:
