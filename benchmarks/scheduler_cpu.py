@@ -1,25 +1,34 @@
 """Benchmark: the CPU that the `snakemake` process itself takes while it waits for its jobs.
 
-Snakemake 9's local scheduler, with a job rate limit set (`--max-jobs-per-timespan`, by default
-100/1s, and it cannot be switched off), ends every scheduling pass that waits by starting a
-`threading.Timer` of one timespan whose firing makes another pass; every finished job starts one
-more such chain, so the passes per second grow with the jobs done and their CPU with the square of
-them (docs/snakemake-scheduler.md). This runs N trivial jobs (`sleep`, one
-core each) on 2 cores for each N, once under Snakemake's default and once under this project's
-workflow profile (profiles/default), and prints for each the wall time against the ideal
-(N / 2 x the sleep), the snakemake process's own CPU seconds, that as a share of one core, and the
-most threads it had at once.
+Two costs, both in Snakemake 9's own process (docs/snakemake-scheduler.md):
 
-    python benchmarks/scheduler_cpu.py [--jobs 20 40 80] [--sleep 2] [--record]
+- With a job rate limit set (`--max-jobs-per-timespan`, by default 100/1s, and it cannot be
+  switched off), every scheduling pass that waits starts a `threading.Timer` of one timespan whose
+  firing makes another pass; every finished job starts one more such chain, so the passes per
+  second grow with the jobs done. This project's workflow profile (profiles/default) lengthens
+  the timespan.
+- A rule with `benchmark:` is sampled by a thread of the snakemake process every 0.5 s for its
+  first 15 s (then every 30 s), and each sample reads the job's /proc/<pid>/smaps_rollup
+  (psutil's memory_full_info), which costs tens of milliseconds for a process that has imported
+  PyTorch.
 
-The last line, ``scheduler_cpu_default=<share> scheduler_cpu_profile=<share>``, gives both shares
-at the largest N. ``--record`` appends the figures to docs/measurements.csv.
+This runs N jobs on 2 cores that each import PyTorch and sleep (as a job of this workflow starts),
+once under Snakemake's default, once under the profile, and once under the profile with a
+`benchmark:` file per job, and prints for each the wall time, the snakemake process's own CPU
+seconds, that as a share of one core, and the most threads it had at once.
+
+    python benchmarks/scheduler_cpu.py [--jobs 20 40] [--sleep 2] [--record]
+
+The last line, ``scheduler_cpu_default=<share> scheduler_cpu_profile=<share>
+scheduler_cpu_benchmarked=<share>``, gives the three shares at the largest N. ``--record``
+appends the figures to docs/measurements.csv.
 """
 
 import argparse
 import subprocess
 import sys
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 from armvae.records.process import Usage, watch
@@ -32,18 +41,36 @@ rule all:
 
 rule one:
     output: "out/{{i}}.txt"
-    shell: "sleep {sleep} && touch {{output}}"
+    {benchmark}
+    shell: "{python} -c 'import time, torch; time.sleep({sleep})' && touch {{output}}"
 """
-SETTINGS = {"Snakemake's default": "none", "profiles/default": str(PROFILE)}
 
 
-def run(jobs: int, sleep: float, profile: str) -> Usage:
-    """``jobs`` trivial jobs on 2 cores in a fresh folder, with the workflow profile ``profile``."""
+@dataclass(frozen=True)
+class Setting:
+    """How the toy workflow is run: with which workflow profile, with or without `benchmark:`."""
+
+    name: str
+    profile: str  # a --workflow-profile, or "none"
+    benchmarked: bool
+
+
+SETTINGS = [
+    Setting("Snakemake's default", "none", False),
+    Setting("profiles/default", str(PROFILE), False),
+    Setting("profiles/default, benchmark:", str(PROFILE), True),
+]
+
+
+def run(jobs: int, sleep: float, setting: Setting) -> Usage:
+    """``jobs`` jobs on 2 cores in a fresh folder, run as ``setting`` says."""
+    benchmark = 'benchmark: "bench/{i}.tsv"' if setting.benchmarked else ""
+    snakefile = SNAKEFILE.format(jobs=jobs, sleep=sleep, benchmark=benchmark, python=sys.executable)
     with tempfile.TemporaryDirectory() as folder:
-        Path(folder, "Snakefile").write_text(SNAKEFILE.format(jobs=jobs, sleep=sleep))
+        Path(folder, "Snakefile").write_text(snakefile)
         command = [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet", "all"]
         usage = watch(
-            [*command, "--workflow-profile", profile],
+            [*command, "--workflow-profile", setting.profile],
             cwd=folder,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE,
@@ -55,39 +82,37 @@ def run(jobs: int, sleep: float, profile: str) -> Usage:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--jobs", type=int, nargs="+", default=[20, 40, 80])
+    parser.add_argument("--jobs", type=int, nargs="+", default=[20, 40])
     parser.add_argument("--sleep", type=float, default=2.0, help="seconds each job sleeps")
     parser.add_argument("--record", action="store_true", help="append to docs/measurements.csv")
     args = parser.parse_args()
     if min(args.jobs) < 1 or args.sleep <= 0:
         raise SystemExit("--jobs must be at least 1 and --sleep above 0")
-    print(
-        f"{'setting':<20} {'jobs':>5} {'wall s':>7} {'ideal s':>7} {'cpu s':>7} {'share':>6} "
-        f"{'threads':>7}"
-    )
+    print(f"{'setting':<30} {'jobs':>5} {'wall s':>7} {'cpu s':>7} {'share':>6} {'threads':>7}")
     figures, last = [], {}
     for jobs in args.jobs:
-        for name, profile in SETTINGS.items():
-            usage = run(jobs, args.sleep, profile)
-            ideal = -(-jobs // 2) * args.sleep
+        for setting in SETTINGS:
+            usage = run(jobs, args.sleep, setting)
             print(
-                f"{name:<20} {jobs:>5} {usage.wall:>7.1f} {ideal:>7.1f} {usage.cpu:>7.2f} "
+                f"{setting.name:<30} {jobs:>5} {usage.wall:>7.1f} {usage.cpu:>7.2f} "
                 f"{usage.share:>6.1%} {usage.peak_threads:>7}"
             )
-            what = f"{jobs} jobs of sleep {args.sleep:g} s on 2 cores, {name}"
+            what = f"{jobs} jobs importing PyTorch, sleep {args.sleep:g} s, 2 cores, {setting.name}"
             figures += [
                 (f"{what}: snakemake's own CPU", round(usage.cpu, 2), "s", ""),
                 (f"{what}: share of one core", round(usage.share, 3), "x", ""),
                 (f"{what}: threads at most", usage.peak_threads, "threads", ""),
-                (f"{what}: wall time beyond the ideal", round(usage.wall - ideal, 1), "s", ""),
             ]
-            last[name] = usage.share
+            last[setting.name] = usage.share
     if args.record:
         from armvae.records.measurements import command_of, record_all
 
         record_all("scheduler", command_of("benchmarks/scheduler_cpu.py", sys.argv[1:]), figures)
-    shares = list(last.values())
-    print(f"scheduler_cpu_default={shares[0]:.3f} scheduler_cpu_profile={shares[1]:.3f}")
+    default, profile, benchmarked = last.values()
+    print(
+        f"scheduler_cpu_default={default:.3f} scheduler_cpu_profile={profile:.3f} "
+        f"scheduler_cpu_benchmarked={benchmarked:.3f}"
+    )
 
 
 if __name__ == "__main__":
