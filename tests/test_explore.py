@@ -256,3 +256,13 @@ def test_leaderboard_command_on_a_folder_ends_without_a_traceback(tmp_path):
     assert done.returncode == 2 and done.stderr == (
         f"error: {tmp_path} is a folder: expected a study's metrics.csv, e.g. results/metrics.csv\n"
     )
+
+
+def test_leaderboard_piped_into_a_reader_that_stops_early_ends_quietly(tmp_path):
+    """``python -m armvae leaderboard ... | head -1``: no BrokenPipeError traceback."""
+    table = tmp_path / "metrics.csv"
+    many = pd.DataFrame([row(f"m{i}", 0.5, 0.1, 1.0) for i in range(2000)])
+    many.to_csv(table, index=False)  # a ranking longer than a pipe's buffer holds
+    command = f"{sys.executable} -m armvae leaderboard {table} | head -1"
+    done = subprocess.run(command, shell=True, capture_output=True, text=True)
+    assert done.stdout.count("\n") == 1 and done.stderr == ""
