@@ -60,8 +60,8 @@ def test_load_run_names_what_is_wrong(trained_2d, tmp_path):
         run.decode(np.zeros((3, 4)))
     with pytest.raises(ValueError, match="no weights of epoch 7, only of epochs 1, 2$"):
         armvae.load_run(paths["vae"].parent, epoch=7)
-    with pytest.raises(ValueError, match="no weights of epoch 2, only of epochs 1$"):
-        armvae.load_run(paths["vae"].parent, epoch=1).at(2)
+    with pytest.raises(ValueError, match="no weights of epoch 7, only of epochs 1, 2$"):
+        armvae.load_run(paths["vae"].parent, epoch=1).at(7)
 
 
 def refusal(folder) -> str:

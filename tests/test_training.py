@@ -145,6 +145,11 @@ def test_a_snapshot_holds_the_weights_a_run_of_that_many_epochs_ends_with(
         assert torch.equal(kept.at(2).network.state_dict()[name], weights), name
     assert not torch.equal(kept.at(1).network.state_dict()[name], weights)
     assert kept.at(3) is kept
+    back = kept.at(1).at(3)  # from a snapshot back to the final weights
+    assert all(
+        torch.equal(w, kept.network.state_dict()[n]) for n, w in back.network.state_dict().items()
+    )
+    assert back.kept_epochs == kept.at(2).kept_epochs == [1, 2, 3]
     with pytest.raises(ValueError, match="kept no weights of epoch 4, only of epochs 1, 2, 3"):
         kept.at(4)
 

@@ -129,7 +129,9 @@ class Trained:
             )
         model = copy.deepcopy(network)
         model.load_state_dict(self.snapshots[epoch])
-        return dataclasses.replace(self, model=model.eval(), epoch=epoch)
+        # the weights held now become a snapshot of the new view, so that it can go back to them
+        held: dict[int, Weights] = {**self.snapshots, self.epoch: network.state_dict()}
+        return dataclasses.replace(self, model=model.eval(), epoch=epoch, snapshots=held)
 
     @property
     def kept_epochs(self) -> list[int]:
