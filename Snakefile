@@ -18,6 +18,7 @@ sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
 from armvae.config import (
+    family_problems,
     raise_if,
     replace_families,
     sensitivity_problems,
@@ -37,7 +38,9 @@ SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.ya
 with open(SCHEMA) as schema:
     raise_if(value_problems(config, yaml.safe_load(schema)), config.get("name"))
 validate(config, SCHEMA)
-raise_if(size_problems(config) + sensitivity_problems(config), config["name"])
+raise_if(
+    size_problems(config) + sensitivity_problems(config) + family_problems(config), config["name"]
+)
 
 
 include: "workflow/rules/common.smk"

@@ -33,7 +33,13 @@ from helpers import (
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from armvae.config import ConfigError, raise_if, size_problems, value_problems
+from armvae.config import (
+    ConfigError,
+    family_problems,
+    raise_if,
+    size_problems,
+    value_problems,
+)
 from armvae.data import dataset
 from armvae.data.dataset import Dataset, DatasetSpec, generate, load
 from armvae.evaluate.metrics_table import aggregate, load_runs, runs_frame
@@ -204,6 +210,17 @@ def test_snapshots_at_or_after_the_last_epoch_are_refused(smoke):
     assert size_problems(smoke) == [
         "training.snapshots.epochs [2, 5] must lie before the last epoch (training.epochs 2), "
         "which every run is scored at anyway"
+    ]
+
+
+def test_families_whose_figure_files_would_share_a_name_are_refused(smoke):
+    assert family_problems(smoke) == []
+    grid = {"beta": [1], "gamma": [0]}
+    smoke["families"] |= {"decorr vae": grid, "β": grid}
+    assert family_problems(smoke) == [
+        "families 'Decorr VAE' and 'decorr vae' would share the file name 'decorr-vae': rename "
+        "one (files are named by the letters and digits of a family's name)",
+        "family 'β' has no letter a-z or digit for its file name: rename it",
     ]
 
 

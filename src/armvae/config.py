@@ -9,6 +9,8 @@ import copy
 import math
 from collections.abc import Iterator
 
+from .layout import family_slug
+
 
 class ConfigError(ValueError):
     """A config value that cannot work; the message names every such key."""
@@ -107,6 +109,24 @@ def sensitivity_problems(config: dict) -> list[str]:
                 f"sensitivity.{choice} lists {own!r}, which is {section}.{choice} itself (the "
                 "baseline): list only the alternatives"
             )
+    return problems
+
+
+def family_problems(config: dict) -> list[str]:
+    """Families whose figure files would share a name (armvae.layout.family_slug), or have none."""
+    names: dict[str, list[str]] = {}
+    for family in config["families"]:
+        names.setdefault(family_slug(family), []).append(family)
+    problems = [
+        f"families {' and '.join(map(repr, same))} would share the file name {slug!r}: "
+        "rename one (files are named by the letters and digits of a family's name)"
+        for slug, same in names.items()
+        if slug and len(same) > 1
+    ]
+    problems += [
+        f"family {family!r} has no letter a-z or digit for its file name: rename it"
+        for family in names.get("", [])
+    ]
     return problems
 
 

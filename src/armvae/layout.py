@@ -2,6 +2,7 @@
 whatever environment runs Snakemake (with `--software-deployment-method conda`, one without numpy).
 """
 
+import re
 from pathlib import Path
 from typing import NamedTuple
 
@@ -54,6 +55,12 @@ FIGURES = {
 }
 TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
 ANIMATIONS = {"traversal_animation": "traversal_{model}"}  # below figures/ too, each a .gif
+
+
+def family_slug(family: str) -> str:
+    """A family's name as it stands in a file name: lower case, each run of characters other
+    than letters and digits one hyphen ("beta-Decorr VAE" -> "beta-decorr-vae")."""
+    return re.sub(r"[^a-z0-9]+", "-", family.lower()).strip("-")
 
 
 def output_stem(folder: Path | str | None, name: str, **fields: object) -> str | None:
