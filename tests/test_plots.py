@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+import seaborn as sns
 from helpers import ROOT
 from matplotlib.animation import PillowWriter
 from PIL import Image, ImageSequence
@@ -247,46 +248,69 @@ def sweep(betas, gammas, family) -> pd.DataFrame:
     )
 
 
-def test_figure_4_draws_a_point_per_configuration_in_a_row_per_family_and_hyper_parameter():
-    sweeps = {
-        "beta-VAE": sweep([1.0, 5.0, 100.0], [0.0], "b"),
-        "both": sweep([1.0, 5.0], [0.1, 1.0], "d"),
-    }
-    baselines = {
-        "AE": pd.Series({"recon_mae": 0.05, "mean_corr": 0.2, "kl_latent": np.nan}),
-        "VAE": pd.Series({"recon_mae": 0.1, "mean_corr": 0.3, "kl_latent": 20.0}),
-    }
-    fig = plots.sweep_scatter(sweeps, title="3d", baselines=baselines)
-    grid = np.array(fig.axes).reshape(5, 3)  # beta-VAE: metrics, beta; both: metrics, beta, gamma
-    rows = [
-        ("beta-VAE", None),
-        ("beta-VAE", "beta"),
-        ("both", None),
-        ("both", "beta"),
-        ("both", "gamma"),
-    ]
-    for panels, (family, h) in zip(grid, rows, strict=True):
-        data = sweeps[family]
+BASELINES = {
+    "AE": pd.Series({"recon_mae": 0.05, "mean_corr": 0.2, "kl_latent": np.nan}),
+    "VAE": pd.Series({"recon_mae": 0.1, "mean_corr": 0.3, "kl_latent": 20.0}),
+}
+
+
+def test_figure_4_draws_a_point_per_configuration_in_a_row_per_hyper_parameter():
+    data = sweep([1.0, 5.0], [0.1, 1.0], "d")
+    fig = plots.sweep_scatter("beta-Decorr VAE", data, title="3d", baselines=BASELINES)
+    grid = np.array([ax for ax in fig.axes]).reshape(3, 3)  # metrics, beta, gamma
+    for panels, h in zip(grid, (None, "beta", "gamma"), strict=True):
         pairs = plots.SWEEP_PAIRS if h is None else [(h, y) for y in plots.HYPER_TARGETS]
         for ax, (x, y) in zip(panels, pairs, strict=True):
             (points,) = ax.collections  # one point per configuration, at its (x, y)
             np.testing.assert_allclose(points.get_offsets(), data[[x, y]].to_numpy())
-            assert (ax.get_xlabel(), ax.get_ylabel()) == (
-                plots.AXIS_LABELS[x],
-                plots.AXIS_LABELS[y],
-            )
-    assert [grid[r, 0].get_title(loc="left") for r in range(5)] == ["beta-VAE", "", "both", "", ""]
+            labels = (ax.get_xlabel(), ax.get_ylabel())
+            assert labels == (plots.AXIS_LABELS[x], plots.AXIS_LABELS[y])
     # the baselines' lines where they have a value: the AE has no KL (mean corr vs KL: three)
     assert len(grid[0, 0].get_lines()) == 4 and len(grid[0, 2].get_lines()) == 3
-    assert grid[1, 0].get_xscale() == "log" and grid[4, 0].get_xscale() == "log"
-    assert grid[2, 0].get_shared_y_axes().joined(grid[0, 0], grid[2, 0])  # across families
-    legend = [t.get_text() for t in grid[2, 2].get_legend().get_texts()]
+    assert grid[1, 0].get_xscale() == "log" and grid[2, 0].get_xscale() == "log"
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert legend == ["gamma 0.1", "gamma 1", "beta 1", "beta 5", "AE", "VAE"]
-    markers = {line.get_marker() for line in grid[2, 2].get_legend().get_lines()[2:4]}
+    markers = {line.get_marker() for line in fig.legends[0].get_lines()[2:4]}
     assert markers == set(plots.BETA_MARKERS[:2])  # beta's marker where gamma varies too
-    assert fig.get_suptitle() == "3d"
-    empty = plots.sweep_scatter({}, title="3d")
-    assert "no family" in empty.axes[0].texts[0].get_text()
+    assert fig.get_suptitle() == "beta-Decorr VAE: 3d"
+    assert max(fig.get_size_inches()) <= 7.0  # a page, whatever the family
+    few = plots.sweep_scatter("beta-VAE", data.iloc[:1], title="3d")
+    assert "fewer than two completed" in few.axes[0].texts[0].get_text()
+
+
+def test_figure_4_colours_every_panel_by_one_hyper_parameter():
+    """Colour means one thing in a family's figure: gamma where the family varies it (beta
+    the marker), beta where only beta varies; the baselines' lines are grey."""
+    for betas, gammas, hue in (
+        ([1.0, 5.0], [0.1, 1.0], "gamma"),
+        ([1.0, 5.0, 100.0], [0.0], "beta"),
+    ):
+        data = sweep(betas, gammas, "f")
+        fig = plots.sweep_scatter("family", data, baselines=BASELINES)
+        palette = sns.color_palette(plots.HUE_PALETTES[hue], data[hue].nunique())
+        values = sorted(data[hue].unique())
+        expected = [mpl.colors.to_rgba(palette[values.index(v)]) for v in data[hue]]
+        for ax in fig.axes:
+            (points,) = ax.collections
+            np.testing.assert_allclose(points.get_facecolors(), expected)
+            lines = {mpl.colors.to_rgba(line.get_color()) for line in ax.get_lines()}
+            assert lines <= {mpl.colors.to_rgba("0.2")}
+
+
+def test_every_family_s_figure_4_spans_a_metric_over_one_range():
+    families = [sweep([1.0, 5.0], [0.0], "b"), sweep([1.0], [0.0, 1.0, 5.0], "d") * 3]
+    limits = plots.sweep_limits(families, BASELINES)
+    figures = [plots.sweep_scatter("f", data, limits=limits) for data in families]
+    for metric in ("recon_mae", "kl_latent", "mean_corr"):  # the baselines' values inside
+        low, high = limits[metric]
+        everything = pd.concat(
+            [*(f[metric] for f in families), *(b[[metric]] for b in BASELINES.values())]
+        )
+        assert low < everything.min() and everything.max() < high
+    mae_vs_corr = [fig.axes[0] for fig in figures]
+    assert {ax.get_xlim() for ax in mae_vs_corr} == {limits["recon_mae"]}
+    assert {ax.get_ylim() for ax in mae_vs_corr} == {limits["mean_corr"]}
+    assert {fig.axes[5].get_ylim() for fig in figures} == {limits["decorrelation"]}
 
 
 def test_the_sensitivity_figure_draws_every_ratio_per_metric_and_marks_a_collapsed_kl():

@@ -694,6 +694,7 @@ def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
         "metrics_json": str(tmp_path / "metrics.json"),
         "variant": "3d",
         "figures_dir": str(tmp_path),
+        "sweeps": ["beta-VAE", "beta-Decorr VAE"],  # as the workflow names them
     }
     result = subprocess.run(
         [
@@ -712,8 +713,12 @@ def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
         text=True,
     )
     assert result.returncode == 0, result.stderr[-3000:]
-    for name in ("correlations", "sweeps"):  # each a figure that says why it is empty
-        stem = output_stem(tmp_path, name, variant="3d")
+    stems = [output_stem(tmp_path, "correlations", variant="3d")]
+    stems += [
+        output_stem(tmp_path, "sweeps", variant="3d", family=f)
+        for f in ("beta-vae", "beta-decorr-vae")
+    ]
+    for stem in stems:  # each a figure that says why it is empty
         assert Path(f"{stem}.png").stat().st_size > 1000 and Path(f"{stem}.pdf").is_file()
 
 

@@ -12,7 +12,8 @@ from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
 from PIL import Image
 
 from armvae.evaluate.metrics_table import REFERENCES, final_row
-from armvae.study import expand_runs, model_name
+from armvae.layout import family_slug
+from armvae.study import expand_runs, model_name, swept_families
 from armvae.workflow import logged
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
@@ -110,10 +111,15 @@ def test_smoke_run_builds_both_datasets(smoke_run):
 
 FIGURES = [
     f"{figure}_{v}"
-    for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations", "fig4_sweeps")
+    for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations")
     + ("training_curves", "metric_curves")
     for v in VARIANTS
 ] + [f"fig5_traversals_{m}" for m in SELECTED]
+SWEEPS = [  # figure 4, a figure per family of two or more configurations
+    f"fig4_sweeps_{v}_{family_slug(f)}"
+    for v in VARIANTS
+    for f in swept_families(SMOKE_CONFIG["families"])
+]
 NOTEBOOKS = [
     f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in VARIANTS
 ] + [f"trajectories_{m}" for m in SELECTED]
@@ -121,7 +127,7 @@ NOTEBOOKS = [
 
 @pytest.mark.workflow
 @pytest.mark.slow
-@pytest.mark.parametrize("stem", FIGURES)
+@pytest.mark.parametrize("stem", FIGURES + SWEEPS)
 def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
     png = (smoke_run / "figures" / f"{stem}.png").read_bytes()
     pdf = (smoke_run / "figures" / f"{stem}.pdf").read_bytes()
@@ -206,7 +212,7 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "Figure 3",
         "Figure 5",
         "Claims and Table 1",
-        "fig4_sweeps_3d.png",
+        "fig4_sweeps_3d_decorr-vae.png",  # figure 4, a figure per family
         "table1_2d.html",  # Table 1 shown, not only offered for download
         "claims_3d.html",
         "kl_matched_2d.html",

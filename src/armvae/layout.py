@@ -46,7 +46,7 @@ FIGURES = {
     "trajectories": "fig1_trajectories_{variant}",
     "arm": "fig2_arm_{variant}",
     "correlations": "fig3_correlations_{variant}",
-    "sweeps": "fig4_sweeps_{variant}",
+    "sweeps": "fig4_sweeps_{variant}_{family}",  # a figure per family: family_slug
     "traversals": "fig5_traversals_{model}",
     "training_curves": "training_curves_{variant}",
     "metric_curves": "metric_curves_{variant}",

@@ -112,6 +112,11 @@ def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
     return {pair: tuple(names) for pair, names in members.items()}
 
 
+def swept_families(families: dict) -> list[str]:
+    """The families of more than one configuration: each is drawn in a figure 4 of its own."""
+    return [name for name, grid in families.items() if len(grid["beta"]) * len(grid["gamma"]) > 1]
+
+
 def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     """Every unique run of the config -> the families it belongs to, in a stable order
     (variant, model, seed); then, for each training setting of the sensitivity study, the same

@@ -15,6 +15,7 @@ from armvae.layout import (
     STUDY_FILE,
     TABLES,
     RunFiles,
+    family_slug,
 )
 from armvae.study import (
     BASELINE,
@@ -23,6 +24,7 @@ from armvae.study import (
     extra_seed_models,
     model_name,
     settings,
+    swept_families,
     with_setting,
 )
 
@@ -68,9 +70,11 @@ TABLES_DIR = f"{RESULTS}/tables"
 EXECUTED = f"{RESULTS}/notebooks"  # the executed notebooks, each run in this folder
 
 
-def figure(name, ext="png"):
-    """A figure drawn by a notebook, by its name in armvae.layout.FIGURES."""
-    return f"{FIGURES_DIR}/{FIGURES[name]}.{ext}"
+def figure(name, ext="png", **fields):
+    """A figure drawn by a notebook, by its name in armvae.layout.FIGURES; the variant and the
+    model stay wildcards unless given."""
+    stem = FIGURES[name].format(**{"variant": "{variant}", "model": "{model}", **fields})
+    return f"{FIGURES_DIR}/{stem}.{ext}"
 
 
 def animation(name):
@@ -218,6 +222,25 @@ METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
 
 # --- results (docs/method.md §7) ---
 FIRST_SEED = config["training"]["seeds"][0]
+SWEPT = swept_families(config["families"])  # figure 4: a figure per family
+
+
+def sweep_figures():
+    """Figure 4's files by output name: per swept family a PNG (in the report) and a PDF."""
+    files = {}
+    for family in SWEPT:
+        slug = family_slug(family)
+        name = f"fig4_{slug.replace('-', '_')}"
+        files[name] = report(
+            figure("sweeps", family=slug),
+            caption="../report/fig4.rst",
+            category="Figure 4",
+            labels={"variant": "{variant}", "family": family},
+        )
+        files[f"{name}_pdf"] = figure("sweeps", "pdf", family=slug)
+    return files
+
+
 SELECTED = [model_name(float(b), float(g)) for b, g in config["figures"]["selected"]]
 
 
@@ -282,10 +305,11 @@ def archived_outputs():
     tables = [table1(v, "md") for v in variants]
     tables += [paper_table(n, v, "md") for n in ("paper", "claims", "kl_matched") for v in variants]
     tables += [notebook_table(n, "md").format(variant=v) for n in notebook_tables for v in variants]
-    per_variant = ["trajectories", "arm", "correlations", "sweeps", "training_curves"]
+    per_variant = ["trajectories", "arm", "correlations", "training_curves"]
     per_variant += ["metric_curves", *notebook_tables]
-    figures = [figure(n).format(variant=v) for n in per_variant for v in variants]
-    figures += [figure("traversals").format(model=m) for m in SELECTED]
+    figures = [figure(n, variant=v) for n in per_variant for v in variants]
+    figures += [figure("sweeps", variant=v, family=family_slug(f)) for v in variants for f in SWEPT]
+    figures += [figure("traversals", model=m) for m in SELECTED]
     return {"tables": tables, "figures": figures}
 
 

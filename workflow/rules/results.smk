@@ -96,11 +96,12 @@ rule report_landing:
 
 
 rule results_notebook:
-    """Figure 3 and figure 4 of one variant (and Table 1, shown)."""
+    """Figure 3 and figure 4 (a figure per swept family) of one variant (and Table 1, shown)."""
     input:
         runs=METRICS_JSON,
         notebook=f"{NOTEBOOKS}/results.ipynb",
     output:
+        **sweep_figures(),
         notebook=executed_notebook("results_{variant}"),
         fig3=report(
             figure("correlations"),
@@ -109,13 +110,6 @@ rule results_notebook:
             labels={"variant": "{variant}"},
         ),
         fig3_pdf=figure("correlations", "pdf"),
-        fig4=report(
-            figure("sweeps"),
-            caption="../report/fig4.rst",
-            category="Figure 4",
-            labels={"variant": "{variant}"},
-        ),
-        fig4_pdf=figure("sweeps", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
     benchmark:
@@ -128,6 +122,7 @@ rule results_notebook:
         figures_dir=from_notebook(FIGURES_DIR),
         correlation=config["evaluation"]["correlation"],
         active_threshold=config["evaluation"]["active_threshold"],
+        sweeps=SWEPT,
     script:
         NOTEBOOK_SCRIPT
 

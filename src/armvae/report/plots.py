@@ -493,32 +493,16 @@ AXIS_LABELS = {
 # figure 4's baselines: colour and line style
 REFERENCE_STYLES: dict[str, tuple[str, LineStyleType]] = {
     "AE": ("0.2", ":"),
-    "VAE": ("tab:red", "--"),
+    "VAE": ("0.2", "--"),  # grey as the AE's: in figure 4 colour is a hyper-parameter's
 }
 HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
 BETA_MARKERS = "osD^vPX*"  # figure 4: beta's marker where a family varies gamma too
 
 
-# A row of figure 4: its family, the hyper-parameter on its x axis (None: the row of metric
-# pairs), the hyper-parameters the family varies, and its configurations
-SweepRow = tuple[str, str | None, list[str], pd.DataFrame]
-
-
-def sweep_rows(sweeps: dict[str, pd.DataFrame]) -> list[SweepRow]:
-    """Figure 4's rows: per family its metric pairs, then each hyper-parameter it varies."""
-    rows = []
-    for family, data in sweeps.items():
-        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
-        rows += [(family, x, varying, data) for x in (None, *varying)]
-    return rows
-
-
-def sweep_panels(h: str | None, varying: list[str]) -> list[tuple[str, str, str | None]]:
-    """(x, y, hue) of each panel of a row: the metric pairs coloured by the family's last varying
-    hyper-parameter, or ``h`` against each target coloured by the other one."""
-    if h is None:
-        return [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
-    return [(h, y, next((o for o in varying if o != h), None)) for y in HYPER_TARGETS]
+def sweep_panels(h: str | None) -> list[tuple[str, str]]:
+    """(x, y) of each panel of a row: the metric pairs, or the hyper-parameter ``h`` against
+    each target."""
+    return list(SWEEP_PAIRS) if h is None else [(h, y) for y in HYPER_TARGETS]
 
 
 def sweep_style(
@@ -539,6 +523,27 @@ def sweep_style(
     return data, style
 
 
+def sweep_limits(
+    families: Iterable[pd.DataFrame], baselines: dict[str, pd.Series]
+) -> dict[str, tuple[float, float]]:
+    """Each metric's axis range over every family's configurations and the baselines' lines,
+    with a tenth of it to spare each side: one range per metric in every family's figure 4, so
+    that the figures compare."""
+    families = list(families)
+    limits = {}
+    for metric in {*HYPER_TARGETS, *(m for pair in SWEEP_PAIRS for m in pair)}:
+        values = [f[metric] for f in families if metric in f]
+        if metric != "decorrelation":  # no baseline line: the AE's codes are free
+            values.append(pd.Series([row.get(metric) for row in baselines.values()], dtype=float))
+        finite = pd.concat(values).dropna() if values else pd.Series(dtype=float)
+        if finite.empty:
+            continue
+        low, high = float(finite.min()), float(finite.max())
+        spare = 0.1 * (high - low) or 0.05 * (abs(high) or 1.0)
+        limits[metric] = (low - spare, high + spare)
+    return limits
+
+
 def sweep_panel(
     ax: Axes,
     data: pd.DataFrame,
@@ -547,9 +552,10 @@ def sweep_panel(
     hue: str | None,
     varying: list[str],
     baselines: dict[str, pd.Series],
+    limits: dict[str, tuple[float, float]],
 ) -> None:
     """One panel of figure 4: a point per configuration, above the baselines' lines (which would
-    hide the points on them)."""
+    hide the points on them); a metric's axis over ``limits``, where given."""
     data, style = sweep_style(data, hue, varying)
     sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, zorder=3, **style)
     for name, row in baselines.items():
@@ -558,73 +564,89 @@ def sweep_panel(
             ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
         if x not in ("beta", "gamma") and pd.notna(row.get(x)):
             ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
+    ax.margins(0.1)
     if x in ("beta", "gamma"):
         _hyper_axis(ax, "x", data[x])
-    ax.margins(0.1)
+    else:  # a metric: few enough ticks that a narrow range's labels keep apart
+        ax.xaxis.set_major_locator(MaxNLocator(4))
+        if x in limits:
+            ax.set_xlim(limits[x])
+    if y in limits:
+        ax.set_ylim(limits[y])
     ax.set_xlabel(AXIS_LABELS[x], fontsize=7)
     ax.set_ylabel(AXIS_LABELS[y], fontsize=7)
-    ax.tick_params(labelsize=6, labelleft=True, labelbottom=True)
+    ax.tick_params(labelsize=6)
 
 
 def sweep_legend(
-    ax: Axes, data: pd.DataFrame, varying: list[str], baselines: dict[str, pd.Series]
+    fig: Figure,
+    data: pd.DataFrame,
+    hue: str | None,
+    varying: list[str],
+    baselines: dict[str, pd.Series],
 ) -> None:
-    """A family's legend beside its first row: the colours of its rows, beta's markers, the
-    baselines' lines."""
+    """The figure's legend, under its panels: the colour of each value of ``hue``, beta's
+    markers (in grey: colour is ``hue``'s alone), the baselines' lines."""
     handles = []
-    for hue in reversed(varying):
+    if hue:
         values = sorted(data[hue].unique())
         palette = sns.color_palette(HUE_PALETTES[hue], len(values))
-        shapes = BETA_MARKERS if hue == "beta" and len(varying) == 2 else "o" * len(values)
         handles += [
-            Line2D([], [], linestyle="", marker=shapes[i], color=palette[i], label=f"{hue} {v:g}")
-            for i, v in enumerate(values)
+            Line2D([], [], linestyle="", marker="o", color=c, label=f"{hue} {v:g}")
+            for v, c in zip(values, palette, strict=True)
+        ]
+    if len(varying) == 2:
+        handles += [
+            Line2D([], [], linestyle="", marker=m, color="0.4", label=f"beta {v:g}")
+            for v, m in zip(sorted(data["beta"].unique()), BETA_MARKERS, strict=False)
         ]
     handles += [
         Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
         for n in baselines
     ]
-    ax.legend(
-        handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=6, frameon=False
+    fig.legend(
+        handles=handles,
+        loc="outside lower center",
+        ncols=min(len(handles), 7),
+        fontsize=6,
+        frameon=False,
     )
 
 
 @styled
 def sweep_scatter(
-    sweeps: dict[str, pd.DataFrame], title: str = "", baselines: dict[str, pd.Series] | None = None
+    family: str,
+    data: pd.DataFrame,
+    title: str = "",
+    baselines: dict[str, pd.Series] | None = None,
+    limits: dict[str, tuple[float, float]] | None = None,
 ) -> Figure:
-    """Figure 4: per family (``sweeps[family]`` its configurations) a row of its metrics against
-    each other (MAE vs mean corr, MAE vs KL, mean corr vs KL), then a row per hyper-parameter that
-    varies in the family (log axis) against KL, MAE and decorrelation: three panels abreast, so
-    that the figure reads at a page's width. Points are coloured by the family's other
-    hyper-parameter (the one not on the x axis); panels of the same metrics share their axes
-    across families; ``baselines`` (name -> a configuration's row: AE, VAE) are drawn as lines
-    where they have a value."""
-    if not sweeps:
-        return message([title, "no family with two or more completed configurations to draw"])
+    """Figure 4 of one family (``data``, its configurations): a row of its metrics against each
+    other (MAE vs mean corr, MAE vs KL, mean corr vs KL), then a row per hyper-parameter it varies
+    (log axis) against KL, MAE and decorrelation; three panels abreast, at a page's width and at
+    most as tall. Colour is one hyper-parameter in every panel (gamma where the family varies it,
+    else beta), and beta's marker where both vary; ``baselines`` (name -> a configuration's row:
+    AE, VAE) are lines where they have a value; ``limits`` (sweep_limits) spans the metrics' axes
+    alike in every family's figure."""
+    heading = f"{family}: {title}" if title else family
+    if len(data) < 2:
+        return message([heading, "fewer than two completed configurations: no sweep to draw"])
     baselines = baselines or {}
-    rows = sweep_rows(sweeps)
+    varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
+    hue = varying[-1] if varying else None
+    rows = [None, *varying]
     fig, axes = plt.subplots(
         len(rows),
         len(SWEEP_PAIRS),
-        figsize=(7.0, 1.95 * len(rows) + 0.4),
+        figsize=(7.0, 1.95 * len(rows) + 0.9),
         squeeze=False,
         layout="constrained",
     )
-    first: dict = {}  # the first row of each kind: the others share its axes
-    for ax_row, (family, h, varying, data) in zip(axes, rows, strict=True):
-        lead = first.setdefault(h, ax_row)
-        for ax, other, (x, y, hue) in zip(ax_row, lead, sweep_panels(h, varying), strict=True):
-            if ax is not other:
-                ax.sharey(other)
-                if h is None:  # a hyper-parameter's axis is its own: symlog where it has 0
-                    ax.sharex(other)
-            sweep_panel(ax, data, x, y, hue, varying, baselines)
-        if h is None:
-            ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
-            sweep_legend(ax_row[-1], data, varying, baselines)
-    if title:
-        fig.suptitle(title, fontsize=9)
+    for ax_row, h in zip(axes, rows, strict=True):
+        for ax, (x, y) in zip(ax_row, sweep_panels(h), strict=True):
+            sweep_panel(ax, data, x, y, hue, varying, baselines, limits or {})
+    sweep_legend(fig, data, hue, varying, baselines)
+    fig.suptitle(heading, fontsize=9)
     return fig
 
 
