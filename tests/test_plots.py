@@ -29,6 +29,13 @@ assert not changed, changed
 """
 
 
+@pytest.fixture(autouse=True)
+def closed_figures():
+    """Each test's figures closed after it: pyplot keeps every figure it made."""
+    yield
+    plt.close("all")
+
+
 def test_importing_the_module_changes_no_matplotlib_setting():
     result = subprocess.run([sys.executable, "-c", IMPORT_CHANGES_NOTHING], capture_output=True)
     assert result.returncode == 0, result.stderr.decode()
@@ -96,7 +103,7 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     hatched = [p for p in ax.patches if p.get_hatch() and not p.get_fill()]
     assert [(p.get_x(), p.get_width(), p.get_height()) for p in hatched] == [(-0.5, 1, 3)]
     assert fig.get_supxlabel().endswith("inactive latents (Var(mu) at most 0.01)")
-    assert fig.axes[-1].get_ylabel() == "|r|, Pearson's"  # the colour bar, not a config key
+    assert fig.axes[-1].get_xlabel() == "|r|, Pearson's"  # the colour bar, not a config key
     every_active = plots.correlation_matrices({"model": (matrix, [0, 1, 2])}, ["f1", "f2", "f3"])
     assert every_active.get_supxlabel() == ""  # no note where nothing is faded
 

@@ -66,38 +66,72 @@ def styled(draw: Callable[P, R]) -> Callable[P, R]:
     return in_style
 
 
+# The width of a figure that a paper prints (1, 2, 3, 5), in inches, by the config's
+# figures.width: a column or a page of a two-column paper; its smallest text, in points, is
+# SMALLEST at either width
+WIDTHS = {"column": 3.5, "page": 7.0}
+SMALLEST = 7
+DPI = 150  # of the PNGs
+AT_SIZE = "armvae-at-size"  # the gid of a figure drawn to its size: saved uncropped
+
+
+def at_size(fig: Figure) -> Figure:
+    """Mark ``fig`` to be saved at its size (a paper's width; or a grid laid out by hand, which
+    a crop would take seconds to measure), not cropped to what is drawn."""
+    fig.set_gid(AT_SIZE)
+    return fig
+
+
+def fitted(parts: Sequence[str], width: float, size: float = SMALLEST, sep: str = ", ") -> str:
+    """``parts`` joined by ``sep`` into as few lines as fit ``width`` inches at ``size`` points
+    (the style's characters are about 0.55 of a point size wide on average), a part never
+    broken and a line that breaks ending in the separator: a title that reads at a page's width
+    and at a column's."""
+    chars = width * 72 / (0.55 * size)
+    lines: list[str] = []
+    for part in parts:
+        if lines and len(lines[-1]) + len(sep) + len(part) <= chars:
+            lines[-1] += sep + part
+        else:
+            if lines:
+                lines[-1] += sep.rstrip()
+            lines.append(part)
+    return "\n".join(lines)
+
+
 @styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
 def save_figure(
     fig: Figure, stem: Path | str | None, formats: Sequence[str] = ("png", "pdf")
 ) -> list[Path]:
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed;
-    cropped to what is drawn, except a panel grid, which has its margins (and would take long).
+    cropped to what is drawn, except a figure drawn to its size (at_size), saved as it is.
     Nothing is saved where ``stem`` is None (a notebook run by hand: armvae.layout.output_stem).
     The files carry no date, so that the same figure is the same bytes."""
     if stem is None:
         return []
     paths = [Path(f"{stem}.{fmt}") for fmt in formats]
-    crop = None if fig.get_gid() == PANEL_GRID else "tight"
+    crop = None if fig.get_gid() == AT_SIZE else "tight"
     for path, fmt in zip(paths, formats, strict=True):
         undated = {"CreationDate": None} if fmt == "pdf" else None
         with replacing(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches=crop, metadata=undated)
+            fig.savefig(tmp, format=fmt, dpi=DPI, bbox_inches=crop, metadata=undated)
     return paths
 
 
 @styled
 def footnote(fig: Figure, text: str) -> None:
-    """A small note in the figure's bottom-right corner (which config made it)."""
-    fig.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=6)
+    """A note in the figure's bottom-right corner (which config made it), in the smallest text
+    a printed figure carries."""
+    fig.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=SMALLEST)
 
 
 @styled
-def message(lines: Iterable[str]) -> Figure:
-    """A figure that only says why there is nothing to draw."""
-    fig, ax = plt.subplots(figsize=(6, 1.5))
+def message(lines: Iterable[str], width: float = 6.0) -> Figure:
+    """A figure that only says why there is nothing to draw, ``width`` inches wide."""
+    fig, ax = plt.subplots(figsize=(width, 1.5))
     ax.axis("off")
-    ax.text(0.5, 0.5, "\n".join(lines), ha="center", va="center")
-    return fig
+    ax.text(0.5, 0.5, "\n".join(lines), ha="center", va="center", fontsize=9, wrap=True)
+    return at_size(fig)
 
 
 def draw_path(ax: Axes, path: np.ndarray, size: float = 2.0) -> None:
@@ -111,7 +145,6 @@ def draw_path(ax: Axes, path: np.ndarray, size: float = 2.0) -> None:
 # Figure 1's panel grid, in inches: laid out by hand because a layout engine or a tight bounding
 # box measures every tick label of every panel, seconds for tens of panels
 CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.2, 0.2, 0.38, 0.95, 0.15, 0.45, 0.45
-PANEL_GRID = "armvae-panel-grid"  # the gid of a figure laid out by hand: saved uncropped
 
 
 def panel_grids(blocks: list[tuple[str, int, int]], cols: int) -> tuple[Figure, list[np.ndarray]]:
@@ -121,7 +154,7 @@ def panel_grids(blocks: list[tuple[str, int, int]], cols: int) -> tuple[Figure, 
     heights = [TITLE + rows * (CELL + ROW_GAP) + BOTTOM for _, rows, _ in blocks]
     width, height = LEFT + cols * CELL + (cols - 1) * COL_GAP + RIGHT, sum(heights)
     fig = plt.figure(figsize=(width, height))
-    fig.set_gid(PANEL_GRID)
+    at_size(fig)
     grids, top = [], height
     for (title, rows, dims), block_height in zip(blocks, heights, strict=True):
         fig.text(0.5, (top - TITLE / 2) / height, title, ha="center", va="center", fontsize=9)
@@ -306,21 +339,27 @@ def arm_pose(
     link_lengths: Sequence[float],
     channels: Sequence[str],
     title: str = "",
+    width: float = WIDTHS["page"],
 ) -> Figure:
     """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3) as the variant with ``channels``
     observes its end effector (from above, x and y, for 2d; in 3D for 3d), and in the arm's
     vertical plane, where q2 (tilt of link 1) and q3 (elbow, relative to link 1) are drawn; q1
     (pan about z) is drawn from above. ``title`` (which variant and config) goes under the
-    pose's."""
+    pose's. ``width`` inches wide: the two views abreast at a page's width, one above the other
+    at a column's."""
     q1, q2, q3 = q
     l1, l2 = link_lengths
     reach = l1 + l2
     points = joint_positions(q1, q2, q3, link_lengths)
     names = ["base", "elbow", "end effector"]
-    fig = plt.figure(figsize=(7.0, 3.3), layout="constrained")
+    abreast = width >= WIDTHS["page"]
+    shape = (1, 2) if abreast else (2, 1)
+    fig = plt.figure(figsize=(width, 3.3 if abreast else 5.6))
+    # under a 3D view above the other, room for its axis names, which the layout misses
+    fig.set_layout_engine("constrained", h_pad=0.04 if abreast else 0.1)
     observed = ", ".join(c for c in channels if c in ("x", "y", "z"))
     if "z" in channels:
-        ax = fig.add_subplot(1, 2, 1, projection="3d")
+        ax = fig.add_subplot(*shape, 1, projection="3d")
         ax.plot(*points.T, color="0.2", linewidth=3)
         ax.scatter(*points.T, s=45, c=["0.2", "tab:blue", END], depthshade=False, zorder=3)
         floor = points * [1, 1, 0]  # the arm's shadow on the floor, where q1 is measured
@@ -342,11 +381,11 @@ def arm_pose(
             xlim=box[0], ylim=box[1], zlim=box[2], xlabel="x [m]", ylabel="y [m]", zlabel="z [m]"
         )
         ax.set_box_aspect([hi - lo for lo, hi in box])
-        ax.tick_params(labelsize=6)
+        ax.tick_params(labelsize=SMALLEST)
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.set_major_locator(MaxNLocator(4))
     else:
-        ax = fig.add_subplot(1, 2, 1)
+        ax = fig.add_subplot(*shape, 1)
         draw_links(ax, points[:, :2], names, [(0, -10), (0, 10), (0, 10)])
         ax.axhline(0, color="0.6", linewidth=0.8, linestyle=":")
         angle_arc(ax, (0, 0), 0.0, q1, 0.25 * reach, "q1")
@@ -363,7 +402,7 @@ def arm_pose(
     # the arm's vertical plane: signed distance from the z axis along the pan direction
     rho = np.array([0.0, l1 * np.cos(q2), l1 * np.cos(q2) + l2 * np.cos(q2 + q3)])
     plane = np.column_stack([rho, points[:, 2]])
-    ax = fig.add_subplot(1, 2, 2)
+    ax = fig.add_subplot(*shape, 2)
     ax.plot(
         *np.array([plane[1], plane[1] + 0.6 * l2 * np.array([np.cos(q2), np.sin(q2)])]).T,
         color="0.6",
@@ -382,9 +421,13 @@ def arm_pose(
         ylabel="z [m]",
     )
     ax.set_title("the arm's vertical plane: tilt q2, elbow q3", fontsize=8)
-    pose = f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad, l1 = {l1} m, l2 = {l2} m"
+    pose = fitted(
+        [f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad", f"l1 = {l1} m", f"l2 = {l2} m"],
+        width,
+        9,
+    )
     fig.suptitle(f"{pose}\n{title}" if title else pose, fontsize=9)
-    return fig
+    return at_size(fig)
 
 
 @styled
@@ -394,26 +437,32 @@ def correlation_matrices(
     title: str = "",
     correlation: str = "pearson",
     active_threshold: float | None = None,
+    width: float = WIDTHS["page"],
 ) -> Figure:
     """Figure 3: |correlation| matrices (factors x latents), one panel per model, one colour
-    scale. ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model
-    uses (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
+    scale, ``width`` inches wide (three panels abreast at a page's width, two at a column's).
+    ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model uses
+    (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
     pairs ``mean_corr`` averages lie on the diagonal; inactive latents' columns are hatched (their
     colours stay those of the colour bar) and their labels grey: Pearson's r, blind to scale, may
     be high for a latent the model does not use. ``correlation`` and ``active_threshold`` are
-    the evaluation's, named in the colour bar and the note."""
+    the evaluation's, named in the colour bar and the note. A line of a label wraps between its
+    parts (", "; " = " between the names of families that share a panel)."""
     if not panels:
-        return message([title, "no completed run: no correlation matrix to draw"])
-    columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
+        return message([title, "no completed run: no correlation matrix to draw"], width)
+    columns = min(len(panels), 3 if width >= WIDTHS["page"] else 2)
     rows = -(-len(panels) // columns)
+    side = (width - 0.8) / columns  # a panel's, in inches: the factors' names take the rest
+    titles = [wrapped_label(label, side) for label in panels]
+    lines = max(t.count("\n") + 1 for t in titles)
     fig, axes = plt.subplots(
         rows,
         columns,
-        figsize=(2.6 * columns + 1.0, 3.6 * rows + 0.3),
+        figsize=(width, rows * (side + 0.14 * lines + 0.35) + 1.2),
         squeeze=False,
         layout="constrained",
     )
-    for i, (label, (matrix, active)) in enumerate(panels.items()):
+    for i, (heading, (matrix, active)) in enumerate(zip(titles, panels.values(), strict=True)):
         ax = axes.flat[i]
         matrix = np.asarray(matrix)
         order = matched_order(matrix)
@@ -426,12 +475,13 @@ def correlation_matrices(
         ax.set_yticks(range(len(factor_names)), factor_names if i % columns == 0 else [])
         for spine in ax.spines.values():
             spine.set_visible(False)
-        ax.set_title(label, fontsize=7)
-        ax.set_xlabel("latent, in matched order", fontsize=7)
-        ax.tick_params(labelsize=6, length=0)
+        ax.set_title(heading, fontsize=SMALLEST)
+        if i + columns >= len(panels):  # the lowest panel of its column
+            ax.set_xlabel("latent, in matched order", fontsize=SMALLEST)
+        ax.tick_params(labelsize=SMALLEST, length=0)
         ax.tick_params(axis="x", labelrotation=90)
         if i % columns == 0:
-            ax.set_ylabel("factor (joint j, coefficient k)", fontsize=7)
+            ax.set_ylabel("factor (joint j, coefficient k)", fontsize=SMALLEST)
         inactive = set() if active is None else set(range(len(order))) - set(active)
         for column, (tick, j) in enumerate(zip(ax.get_xticklabels(), order, strict=True)):
             tick.set_color("0.6" if j in inactive else "black")
@@ -449,18 +499,27 @@ def correlation_matrices(
                 )
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
-    bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
-    bar.set_label(f"|r|, {CORRELATION_NAMES[correlation]}", fontsize=7)
-    bar.ax.tick_params(labelsize=6)
+    bar = fig.colorbar(image, ax=axes, location="bottom", shrink=min(0.6, 2.5 / width), aspect=25)
+    bar.set_label(f"|r|, {CORRELATION_NAMES[correlation]}", fontsize=SMALLEST)
+    bar.ax.tick_params(labelsize=SMALLEST)
     if any(active is not None and len(active) < len(m[0]) for m, active in panels.values()):
         below = "the active threshold" if active_threshold is None else f"{active_threshold:g}"
-        fig.supxlabel(
-            f"hatched columns, grey labels: inactive latents (Var(mu) at most {below})",
-            fontsize=6,
-        )
+        note = ["hatched columns, grey labels:", f"inactive latents (Var(mu) at most {below})"]
+        fig.supxlabel(fitted(note, width, SMALLEST, " "), fontsize=SMALLEST)
     if title:
         fig.suptitle(title, fontsize=8)
-    return fig
+    return at_size(fig)
+
+
+def wrapped_label(label: str, width: float) -> str:
+    """A panel's label, each line wrapped between its parts to ``width`` inches: between the
+    names of the families that share the panel (" = "), else at its commas."""
+    lines = label.splitlines()
+    return "\n".join(
+        fitted(line.split(sep), width, SMALLEST, sep)
+        for line in lines
+        for sep in [" = " if " = " in line else ", "]
+    )
 
 
 def _hyper_axis(ax: Axes, axis: str, values: Iterable[float]) -> None:
@@ -686,7 +745,7 @@ def traversals(
     row_height, legend = 2.5, 0.3
     height = row_height * len(blocks) + legend
     fig = plt.figure(figsize=(7.0, height))
-    fig.set_gid(PANEL_GRID)
+    at_size(fig)
     for b, (title, (paths, scores, origin)) in enumerate(blocks.items()):
         dims = origin.shape[-1]
         top = 1 - b * row_height / height
