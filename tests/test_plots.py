@@ -108,21 +108,49 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     assert every_active.get_supxlabel() == ""  # no note where nothing is faded
 
 
-def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale_per_variant():
-    values = np.linspace(-3, 3, 4)
+def traversal_blocks(size: float = 1.0, latents=(4, 9), n_values: int = 4) -> dict:
+    """Figure 5's blocks of a planted model whose paths reach ``size`` metres: straight lines
+    from the origin, one per value, for each variant."""
     t = np.linspace(0, 1, 20)[:, None]
     blocks = {}
-    for variant, dims, size in (("2d", 2, 1.0), ("3d", 3, 5.0)):
-        paths = {i: np.stack([size * v * t * np.ones(dims) for v in values]) for i in (4, 9)}
-        blocks[variant] = (paths, {4: 0.5, 9: 0.25}, np.zeros((20, dims)))
-    fig = plots.traversals(blocks, values)
+    for variant, dims in (("2d", 2), ("3d", 3)):
+        values = np.linspace(-1, 1, n_values)
+        paths = {i: np.stack([size * v * t * np.ones(dims) for v in values]) for i in latents}
+        scores = {i: 0.5 / (k + 1) for k, i in enumerate(latents)}
+        blocks[variant] = (paths, scores, np.zeros((20, dims)))
+    return blocks
+
+
+def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale():
+    values = np.linspace(-3, 3, 4)
+    fig = plots.traversals(traversal_blocks(), values, (0.5, 0.5), title="VAE (1, 0)")
     panels = [ax for ax in fig.axes if ax.get_title()]
-    assert [ax.get_title() for ax in panels] == ["latent 5: s = 0.500", "latent 10: s = 0.250"] * 2
+    titles = [ax.get_title() for ax in panels]
+    assert titles == [
+        f"{v}, latent {i}\ns = {s}" for v in ("2d", "3d") for i, s in ((5, "0.500"), (10, "0.250"))
+    ]
     for ax in panels:  # z = 0, then each value's path with its start and end markers
         assert len(ax.get_lines()) == 1 + 3 * len(values)
         colours = [line.get_color() for line in ax.get_lines()[1::3]]
         assert len(set(map(tuple, colours))) == len(values)  # one colour per value
-    assert panels[0].get_xlim() == panels[1].get_xlim() != panels[2].get_xlim()
+    # one scale, the arm's workspace (1 m), in every panel of both variants
+    assert {ax.get_xlim() for ax in panels} == {plots.workspace((0.5, 0.5))} == {(-1.05, 1.05)}
+    assert fig.texts[0].get_text() == "VAE (1, 0)"
+
+
+def test_figure_5_draws_every_model_on_the_same_scale():
+    """A model whose traversals move the end effector by 0.15 m and one that moves it by 0.6 m
+    are drawn on the same axes, so that their figures compare."""
+    small, large = (
+        plots.traversals(traversal_blocks(size), np.linspace(-3, 3, 4), (0.5, 0.5))
+        for size in (0.15, 0.6)
+    )
+    limits = [
+        [(ax.get_xlim(), ax.get_ylim()) for ax in f.axes if ax.get_title()] for f in (small, large)
+    ]
+    assert limits[0] == limits[1]
+    both = [ax for f in (small, large) for ax in f.axes if ax.name == "3d"]
+    assert {ax.get_zlim() for ax in both} == {(-1.05, 1.05)}
 
 
 def planted_traversal(variant: str, values: np.ndarray) -> plots.ArmTraversal:
@@ -192,7 +220,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
         "train": planted_trajectories(12, CHANNELS_2D),
         "test": planted_trajectories(9, CHANNELS_2D, 1),
     }
-    fig = plots.trajectory_examples(splits, CHANNELS_2D, examples=7, seed=3)
+    fig = plots.trajectory_examples(splits, CHANNELS_2D, 7, 3, (0.5, 0.5))
     rng = np.random.default_rng(3)
     chosen = {s: np.sort(rng.choice(len(d), 7, replace=False)) for s, d in splits.items()}
     grid = np.array(fig.axes).reshape(4, 5)  # two rows of five per split
@@ -211,7 +239,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
     labels = [t.get_text() for ax in grid[:, 0] for t in ax.texts]
     assert labels == ["train", "train", "test", "test"]
     three_d = plots.trajectory_examples(
-        {"train": planted_trajectories(3, CHANNELS_3D)}, CHANNELS_3D, examples=2, seed=0
+        {"train": planted_trajectories(3, CHANNELS_3D)}, CHANNELS_3D, 2, 0, (0.5, 0.5)
     )
     assert [ax.name for ax in three_d.axes if ax.get_visible()] == ["3d", "3d"]
 
@@ -418,3 +446,31 @@ def test_a_message_figure_says_why_there_is_nothing_to_draw():
     (ax,) = fig.axes
     assert not ax.axison and ax.texts[0].get_text() == "3d\nno completed run"
     assert fig.texts[0].get_text() == "config test"
+
+
+def test_a_3d_panel_names_its_axes_off_their_tick_labels_and_labels_z():
+    """The one labelled 3D panel of figures 1, 2 and 5: z's tick labels shown, and no axis name
+    (y's stood on a tick label) over any tick label."""
+    splits = {"train": planted_trajectories(6, CHANNELS_3D)}
+    figures = [
+        plots.trajectory_examples(splits, CHANNELS_3D, 6, 0, (0.5, 0.5), width=w)
+        for w in plots.WIDTHS.values()
+    ]
+    figures.append(plots.arm_pose((0.6, 0.7, -1.2), (0.5, 0.5), CHANNELS_3D))
+    figures += [
+        plots.traversals(traversal_blocks(), np.linspace(-3, 3, 4), (0.5, 0.5), width=w)
+        for w in plots.WIDTHS.values()
+    ]
+    for fig in figures:
+        fig.canvas.draw()
+        (labelled,) = [ax for ax in fig.axes if ax.name == "3d" and ax.get_zlabel()]
+        ticks = [
+            t.get_window_extent()
+            for axis in (labelled.xaxis, labelled.yaxis, labelled.zaxis)
+            for t in axis.get_ticklabels()
+            if t.get_visible() and t.get_text()
+        ]
+        assert any(t.get_text() for t in labelled.zaxis.get_ticklabels())
+        for axis in (labelled.xaxis, labelled.yaxis, labelled.zaxis):
+            name = axis.label.get_window_extent()
+            assert not any(name.overlaps(tick) for tick in ticks), axis.label.get_text()

@@ -7,7 +7,7 @@ these functions only: importing the module changes nobody's matplotlib settings.
 import functools
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple, ParamSpec, TypeVar, cast
+from typing import TYPE_CHECKING, Any, NamedTuple, ParamSpec, TypeVar, cast
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -143,53 +143,68 @@ def draw_path(ax: Axes, path: np.ndarray, size: float = 2.0) -> None:
 
 
 # Figure 1's panel grid, in inches: laid out by hand because a layout engine or a tight bounding
-# box measures every tick label of every panel, seconds for tens of panels
-CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.2, 0.2, 0.38, 0.95, 0.15, 0.45, 0.45
+# box measures every tick label of every panel, seconds for tens of panels. A 2D grid names its
+# first column's y axes and its last row's x axes; a 3D grid its last panel's alone, whose tick
+# labels reach into the margins at its right and below rather than into a neighbour
+ROW_GAP, TITLE_LINE, LEGEND = 0.24, 0.17, 0.25
+# by dims: the margins left, right and below, and the gap between columns (in 2D, the tick
+# labels at the ends of two neighbours' x axes keep apart)
+GRID_MARGINS = {2: (0.85, 0.08, 0.55, 0.14), 3: (0.45, 0.55, 0.75, 0.08)}
+ROW_LABEL_OFFSET = {2: -33, 3: -4}  # points left of a row's first panel: past its tick labels
 
 
-def panel_grids(blocks: list[tuple[str, int, int]], cols: int) -> tuple[Figure, list[np.ndarray]]:
-    """A figure of blocks, each (title, rows, dims): a title line over a rows x cols grid of
-    square panels, 3D where dims is 3, under a legend of the start and end markers. Returns the
-    figure and one (rows, cols) axes array per block."""
-    heights = [TITLE + rows * (CELL + ROW_GAP) + BOTTOM for _, rows, _ in blocks]
-    width, height = LEFT + cols * CELL + (cols - 1) * COL_GAP + RIGHT, sum(heights)
-    fig = plt.figure(figsize=(width, height))
-    at_size(fig)
-    grids, top = [], height
-    for (title, rows, dims), block_height in zip(blocks, heights, strict=True):
-        fig.text(0.5, (top - TITLE / 2) / height, title, ha="center", va="center", fontsize=9)
-        grid = fig.add_gridspec(
-            rows,
-            cols,
-            left=LEFT / width,
-            right=1 - RIGHT / width,
-            top=(top - TITLE) / height,
-            bottom=(top - block_height + BOTTOM) / height,
-            wspace=COL_GAP / CELL,
-            hspace=ROW_GAP / CELL,
-        )
-        projection = "3d" if dims == 3 else None
-        grids.append(
-            np.array(
-                [
-                    [fig.add_subplot(grid[r, c], projection=projection) for c in range(cols)]
-                    for r in range(rows)
-                ]
-            )
-        )
-        top -= block_height
+def panel_grid(
+    title: str, rows: int, cols: int, dims: int, width: float
+) -> tuple[Figure, np.ndarray]:
+    """A figure ``width`` inches wide of ``title`` over a legend of the start and end markers
+    over a rows x cols grid of square panels, 3D where dims is 3; and its (rows, cols) axes."""
+    left, right, bottom, gap = GRID_MARGINS[dims]
+    cell = (width - left - right - (cols - 1) * gap) / cols
+    heading = fitted(title.split(": "), width, 9, ": ")
+    top = TITLE_LINE * (heading.count("\n") + 1) + 0.1 + LEGEND
+    height = top + rows * (ROW_GAP + cell) + bottom
+    fig = at_size(plt.figure(figsize=(width, height)))
+    fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
+    grid = fig.add_gridspec(
+        rows,
+        cols,
+        left=left / width,
+        right=1 - right / width,
+        top=1 - (top + ROW_GAP) / height,
+        bottom=bottom / height,
+        wspace=gap / cell,
+        hspace=ROW_GAP / cell,
+    )
+    projection = "3d" if dims == 3 else None
+    axes = np.array(
+        [
+            [fig.add_subplot(grid[r, c], projection=projection) for c in range(cols)]
+            for r in range(rows)
+        ]
+    )
     handles = [
         Line2D([], [], marker="o", linestyle="", color=c, label=n)
         for n, c in (("start", START), ("end", END))
     ]
     fig.legend(
         handles=handles,
-        loc="upper left",
-        bbox_to_anchor=(0, 1 - TITLE / height),
-        fontsize=7,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 1 - (top - LEGEND) / height),
+        ncols=2,
+        fontsize=SMALLEST,
         frameon=False,
     )
-    return fig, grids
+    return fig, axes
+
+
+WORKSPACE_MARGIN = 1.05  # the workspace's axes reach this far beyond the arm's reach
+
+
+def workspace(link_lengths: Sequence[float]) -> tuple[float, float]:
+    """The range of every axis, in metres, that holds the arm's reach (l1 + l2) about its base,
+    with a small margin: one scale for every trajectory, data and decoded alike."""
+    reach = float(sum(link_lengths))
+    return -WORKSPACE_MARGIN * reach, WORKSPACE_MARGIN * reach
 
 
 def common_limits(paths: Iterable[np.ndarray]) -> tuple[float, float]:
@@ -203,92 +218,94 @@ def common_limits(paths: Iterable[np.ndarray]) -> tuple[float, float]:
 def metre_axes(
     ax: Axes, limits: tuple[float, float], dims: int, label_x: bool, label_y: bool
 ) -> None:
-    """Equal axes ``limits`` in metres, three ticks each; tick labels and axis names where asked
-    (a 3D panel labels all of its axes or none; z by its name alone, its ticks' labels being those
-    of x and y, which would reach into the next panel)."""
+    """Equal axes ``limits`` in metres (the workspace), ticked at 0 and the reach each way;
+    tick labels and axis names where asked (a 3D panel labels all three of its axes or none:
+    its tick labels reach into a neighbour, so that a grid labels one, where they have room)."""
+    reach = limits[1] / WORKSPACE_MARGIN
+    middle = "0" if dims == 2 else ""  # a 3D axis is short: its ends' labels alone keep apart
+    ticks = [-reach, 0, reach], [f"\N{MINUS SIGN}{reach:g}", middle, f"{reach:g}"]
     for name in "xyz"[:dims]:
         getattr(ax, f"set_{name}lim")(limits)
-        getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
-    ax.tick_params(labelsize=6, pad=0)
+        getattr(ax, f"set_{name}ticks")(*ticks)
+    ax.tick_params(labelsize=SMALLEST, pad=0)
     if dims == 3:
         ax3 = cast("Axes3D", ax)
-        ax3.set_box_aspect((1, 1, 1))
+        ax3.set_box_aspect((1, 1, 1), zoom=1.1)  # into the margin the 3D axes keep around it
         if label_x and label_y:
-            ax3.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", zticklabels=[])
+            ax3.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
             for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
-                axis.label.set_fontsize(6)
-                axis.labelpad = -6
-            ax3.zaxis.labelpad = -14  # beside the axis, where no tick label stands
+                axis.label.set_fontsize(SMALLEST)
+                axis.labelpad = -4
         else:
             ax3.set(xticklabels=[], yticklabels=[], zticklabels=[])
         return
     ax.set_aspect("equal")
-    ax.tick_params(labelleft=label_y, labelbottom=label_x)
+    # tick marks rather than grid lines, which would double the frame at the reach
+    ax.grid(False)
+    ax.tick_params(bottom=True, left=True, length=2, labelleft=label_y, labelbottom=label_x)
     if label_y:
-        ax.set_ylabel("y [m]", fontsize=6, labelpad=1)
+        ax.set_ylabel("y [m]", fontsize=SMALLEST, labelpad=1)
     if label_x:
-        ax.set_xlabel("x [m]", fontsize=6, labelpad=1)
+        ax.set_xlabel("x [m]", fontsize=SMALLEST, labelpad=1)
 
 
-def path_panel(
-    ax: Axes, path: np.ndarray, limits: tuple[float, float], first_column: bool, last_row: bool
-) -> None:
-    """One panel of a grid: ``path`` on equal axes ``limits``, tick labels and axis names on the
-    grid's outer panels only."""
-    draw_path(ax, path)
-    metre_axes(ax, limits, path.shape[-1], label_x=last_row, label_y=first_column)
-
-
-def row_label(ax: Axes, text: str) -> None:
-    """A row's label, left of its first panel."""
+def row_label(ax: Axes, text: str, dims: int) -> None:
+    """A row's label, left of its first panel (and of its tick labels, in 2D)."""
     ax.annotate(
         text,
         xy=(0, 0.5),
         xycoords="axes fraction",
-        xytext=(-32, 0),
+        xytext=(ROW_LABEL_OFFSET[dims], 0),
         textcoords="offset points",
         ha="right",
         va="center",
-        fontsize=7,
+        fontsize=SMALLEST,
     )
 
 
-EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a page's width
+EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a column's width
 
 
 @styled
 def trajectory_examples(
-    splits: dict[str, np.ndarray], channels: Sequence[str], examples: int, seed: int
+    splits: dict[str, np.ndarray],
+    channels: Sequence[str],
+    examples: int,
+    seed: int,
+    link_lengths: Sequence[float],
+    width: float = WIDTHS["page"],
 ) -> Figure:
     """Figure 1: ``examples`` random trajectories of each split (rows of five each), one panel
-    each, on one scale."""
+    each, on one scale, the arm's workspace, ``width`` inches wide."""
     rng = np.random.default_rng(seed)
     spatial = spatial_channels(channels)
+    dims = len(spatial)
     names = ", ".join(channels[i] for i in spatial)
     title = f"{examples} random trajectories per split: the end-effector path ({names})"
     columns = min(examples, EXAMPLES_PER_ROW)
     per_split = -(-examples // columns)  # rows of panels per split
-    fig, (axes,) = panel_grids([(title, len(splits) * per_split, len(spatial))], columns)
+    fig, axes = panel_grid(title, len(splits) * per_split, columns, dims, width)
     chosen = {
         split: np.sort(rng.choice(len(data), examples, replace=False))
         for split, data in splits.items()
     }
-    paths = {
-        split: [np.asarray(data[i])[:, spatial] for i in chosen[split]]
-        for split, data in splits.items()
-    }
-    limits = common_limits(p for split_paths in paths.values() for p in split_paths)
+    limits = workspace(link_lengths)
     for ax in axes.flat:
         ax.set_visible(False)  # until a trajectory is drawn in it
     for s, split in enumerate(splits):
-        for k, (index, path) in enumerate(zip(chosen[split], paths[split], strict=True)):
+        for k, index in enumerate(chosen[split]):
             r, c = s * per_split + k // columns, k % columns
             ax = axes[r, c]
             ax.set_visible(True)
-            path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
-            ax.set_title(f"#{index}", fontsize=6, pad=2)
+            draw_path(ax, np.asarray(splits[split][index])[:, spatial])
+            if dims == 3:  # the last panel alone
+                label_x = label_y = (s, k) == (len(splits) - 1, examples - 1)
+            else:
+                label_x, label_y = r == len(axes) - 1, c == 0
+            metre_axes(ax, limits, dims, label_x, label_y)
+            ax.set_title(f"#{index}", fontsize=SMALLEST, pad=2)
         for r in range(s * per_split, (s + 1) * per_split):
-            row_label(axes[r, 0], split)
+            row_label(axes[r, 0], split, dims)
     return fig
 
 
@@ -726,48 +743,78 @@ def value_colours(values: np.ndarray) -> tuple[mpl.colors.ListedColormap, mpl.co
     return mpl.colors.ListedColormap(picked), mpl.colors.BoundaryNorm(edges, len(values))
 
 
+def traversal_grid(rows: int, cols: int, transposed: bool) -> list[list[tuple[int, int]]]:
+    """Where figure 5 puts each variant's latents: ``[variant][latent] = (row, col)`` of a
+    rows x cols grid, a row per variant, or (``transposed``) a column per variant."""
+    variants, latents = (cols, rows) if transposed else (rows, cols)
+    return [[(k, b) if transposed else (b, k) for k in range(latents)] for b in range(variants)]
+
+
+# Figure 5's grid, in inches, laid out by hand (a layout engine measures 3D axes for seconds):
+# the margins left (2D tick labels), right (3D ones), the gap between columns, the room above a
+# panel (its title) and below it (2D tick labels), and the colour bar and legend at the foot
+TRAVERSAL_MARGINS, TRAVERSAL_GAP = (0.6, 0.55), 0.3
+PANEL_TOP, PANEL_FOOT, TRAVERSAL_FOOT = 0.27, 0.32, 0.85
+
+
 @styled
 def traversals(
     blocks: dict[str, tuple[dict[int, np.ndarray], dict[int, float], np.ndarray]],
     values: Iterable[float],
+    link_lengths: Sequence[float],
+    title: str = "",
+    width: float = WIDTHS["page"],
 ) -> Figure:
-    """Figure 5: a row per variant, a panel per latent with its decoded end-effector paths at
-    every value v overlaid (coloured by v, start a circle, end a square) over the path of the
-    code z = 0 (dashed), on equal axes and one scale per row, so that the panels compare.
+    """Figure 5, ``width`` inches wide: a panel per variant and latent with its decoded
+    end-effector paths at every value v overlaid (coloured by v, start a circle, end a square)
+    over the path of the code z = 0 (dashed), on equal axes, each the arm's workspace: one scale
+    for every panel and every model, so that they compare. A row per variant at a page's width,
+    a column per variant at a column's.
 
-    ``blocks[title] = (paths, scores, origin)`` with ``paths[latent]`` (V, T, C) in metres,
+    ``blocks[variant] = (paths, scores, origin)`` with ``paths[latent]`` (V, T, C) in metres,
     ``scores[latent]`` that latent's traversal score and ``origin`` (T, C) the path of z = 0.
     """
     values = np.asarray(values, dtype=float)
     colours, norm = value_colours(values)
-    columns = max(len(paths) for paths, _, _ in blocks.values())
-    # laid out by hand, in figure fractions: a layout engine measures the 3D axes for seconds
-    row_height, legend = 2.5, 0.3
-    height = row_height * len(blocks) + legend
-    fig = plt.figure(figsize=(7.0, height))
-    at_size(fig)
-    for b, (title, (paths, scores, origin)) in enumerate(blocks.items()):
+    limits = workspace(link_lengths)
+    transposed = width < WIDTHS["page"]
+    latents = max(len(paths) for paths, _, _ in blocks.values())
+    rows, cols = (latents, len(blocks)) if transposed else (len(blocks), latents)
+    left, right = TRAVERSAL_MARGINS
+    cell = (width - left - right - (cols - 1) * TRAVERSAL_GAP) / cols
+    heading = fitted(title.split(", "), width, 9) if title else ""
+    top = 0.17 * (heading.count("\n") + 1) + 0.1 if title else 0.0
+    height = top + rows * (PANEL_TOP + cell + PANEL_FOOT) + TRAVERSAL_FOOT
+    fig = at_size(plt.figure(figsize=(width, height)))
+    if title:
+        fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
+    grid = fig.add_gridspec(
+        rows,
+        cols,
+        left=left / width,
+        right=1 - right / width,
+        top=1 - (top + PANEL_TOP) / height,
+        bottom=(TRAVERSAL_FOOT + PANEL_FOOT) / height,
+        wspace=TRAVERSAL_GAP / cell,
+        hspace=(PANEL_TOP + PANEL_FOOT) / cell,
+    )
+    places = traversal_grid(rows, cols, transposed)
+    drawn_3d = [
+        place
+        for (paths, _, origin), cells in zip(blocks.values(), places, strict=True)
+        if origin.shape[-1] == 3
+        for place in cells[: len(paths)]
+    ]
+    last_3d = max(drawn_3d, default=None)  # the bottom right 3D panel: the one labelled
+    for (variant, (paths, scores, origin)), cells in zip(blocks.items(), places, strict=True):
         dims = origin.shape[-1]
-        top = 1 - b * row_height / height
-        bottom = top - row_height / height
-        fig.text(0.5, top - 0.1 / height, title, ha="center", va="top", fontsize=8)
-        grid = fig.add_gridspec(
-            1,
-            columns,
-            left=0.08,
-            right=0.88,
-            top=top - 0.55 / height,
-            bottom=bottom + 0.45 / height,
-            wspace=0.3,
-        )
-        projection = "3d" if dims == 3 else None
-        axes = [fig.add_subplot(grid[0, i], projection=projection) for i in range(len(paths))]
-        limits = common_limits([origin, *(p for ps in paths.values() for p in ps)])
-        for i, (ax, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
-            ax.plot(*origin.T, color=ORIGIN, linestyle="--", linewidth=0.8)
+        clip: dict[str, Any] = {"axlim_clip": True} if dims == 3 else {}  # 2D clips anyway
+        for (latent, latent_paths), (r, c) in zip(paths.items(), cells, strict=False):
+            ax = fig.add_subplot(grid[r, c], projection="3d" if dims == 3 else None)
+            ax.plot(*origin.T, color=ORIGIN, linestyle="--", linewidth=0.8, **clip)
             for value, path in zip(values, latent_paths, strict=True):
                 colour = colours(norm(value))
-                ax.plot(*path.T, color=colour, linewidth=0.9)
+                ax.plot(*path.T, color=colour, linewidth=0.9, **clip)
                 for end, marker in ((path[:1], "o"), (path[-1:], "s")):  # edged: seen on a line
                     ax.plot(
                         *end.T,
@@ -777,15 +824,44 @@ def traversals(
                         markeredgecolor="0.2",
                         markeredgewidth=0.4,
                         zorder=3,
+                        **clip,
                     )
-            metre_axes(ax, limits, dims, label_x=True, label_y=i == 0 or dims == 3)
-            ax.set_title(f"latent {latent + 1}: s = {scores[latent]:.3f}", fontsize=7, pad=2)
-        bar_ax = fig.add_axes((0.91, bottom + 0.6 / height, 0.012, (row_height - 1.2) / height))
-        bar = fig.colorbar(
-            mpl.cm.ScalarMappable(norm, colours), cax=bar_ax, ticks=values, format="{x:.1f}"
-        )
-        bar.set_label("value v of the latent", fontsize=6)
-        bar.ax.tick_params(labelsize=6)
+            if dims == 3:
+                label_x = label_y = (r, c) == last_3d
+            else:
+                label_x, label_y = True, c == 0
+            metre_axes(ax, limits, dims, label_x, label_y)
+            ax.set_title(
+                f"{variant}, latent {latent + 1}\ns = {scores[latent]:.3f}",
+                fontsize=SMALLEST,
+                pad=2,
+            )
+    traversal_key(fig, colours, norm, values, height)
+    return fig
+
+
+def traversal_key(
+    fig: Figure,
+    colours: mpl.colors.ListedColormap,
+    norm: mpl.colors.BoundaryNorm,
+    values: np.ndarray,
+    height: float,
+) -> None:
+    """Figure 5's foot: the colour bar of the values v, over the legend of the markers and the
+    path of z = 0."""
+    width = fig.get_figwidth()
+    length = min(3.2, 0.7 * width)
+    bar_ax = fig.add_axes(((1 - length / width) / 2, 0.6 / height, length / width, 0.1 / height))
+    every = 1 if length / len(values) >= 0.3 else 2  # tick labels that keep apart
+    bar = fig.colorbar(
+        mpl.cm.ScalarMappable(norm, colours),
+        cax=bar_ax,
+        orientation="horizontal",
+        ticks=values[::every],
+        format="{x:.1f}",
+    )
+    bar.set_label("value v of the latent", fontsize=SMALLEST, labelpad=1)
+    bar.ax.tick_params(labelsize=SMALLEST)
     handles = [
         Line2D(
             [],
@@ -801,8 +877,7 @@ def traversals(
         for m, name in (("o", "start"), ("s", "end"))
     ]
     handles.append(Line2D([], [], color=ORIGIN, linestyle="--", linewidth=0.8, label="z = 0"))
-    fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=6, frameon=False)
-    return fig
+    fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=SMALLEST, frameon=False)
 
 
 # The animated traversal (a GIF per selected model): the arm at ARM_POSES time steps of each
