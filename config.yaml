@@ -73,6 +73,7 @@ references:
   fit_samples: 20000         # training trajectories each is fitted on (a seeded subsample)
 
 figures:
+  width: page      # figures 1, 2, 3, 5 at a paper's page (7 in) | column (3.5 in); docs/workflow.md
   seed: 0          # picks the trajectories drawn in figure 1
   examples: 10     # trajectories per split in figure 1
   # [beta, gamma] of the models drawn in figure 5 and the training curves (docs/workflow.md): VAE;

@@ -2,8 +2,10 @@
 
 import ast
 import json
+import re
 import subprocess
 import sys
+from typing import NamedTuple
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -13,6 +15,8 @@ import pytest
 import seaborn as sns
 from helpers import ROOT
 from matplotlib.animation import PillowWriter
+from matplotlib.figure import Figure
+from matplotlib.transforms import Bbox
 from PIL import Image, ImageSequence
 
 from armvae.data.dataset import DatasetSpec, spatial_channels, trajectories
@@ -446,6 +450,83 @@ def test_a_message_figure_says_why_there_is_nothing_to_draw():
     (ax,) = fig.axes
     assert not ax.axison and ax.texts[0].get_text() == "3d\nno completed run"
     assert fig.texts[0].get_text() == "config test"
+
+
+def paper_figures(width: float) -> dict[str, Figure]:
+    """Figures 1, 2, 3 and 5 (of each variant) ``width`` inches wide, of the default study's
+    size: ten examples a split, five models' matrices, three latents a variant."""
+    figures = {}
+    for variant, channels in (("2d", CHANNELS_2D), ("3d", CHANNELS_3D)):
+        splits = {s: planted_trajectories(12, channels, k) for k, s in enumerate(("train", "test"))}
+        figures[f"1 {variant}"] = plots.trajectory_examples(
+            splits, channels, 10, 0, (0.5, 0.5), width=width
+        )
+        figures[f"2 {variant}"] = plots.arm_pose(
+            (0.6, 0.7, -1.2), (0.5, 0.5), channels, f"{variant}, config default", width=width
+        )
+    rng = np.random.default_rng(0)
+    panels = {
+        f"VAE = beta-VAE = Decorr VAE {k}\nbeta 1, gamma 0\nmean corr 0.287, active only 0.287"
+        "\n15 of 15 active, seed 0": (rng.uniform(size=(15, 15)), list(range(k, 15)))
+        for k in range(5)
+    }
+    names = [f"q{j}.a{k}" for j in (1, 2, 3) for k in range(5)]
+    figures["3"] = plots.correlation_matrices(panels, names, "3d, config default", width=width)
+    title = "VAE / beta-VAE / Decorr VAE (beta 1, gamma 0), seed 0, config default"
+    blocks = traversal_blocks(0.6, latents=(4, 9, 11), n_values=10)
+    figures["5"] = plots.traversals(blocks, np.linspace(-3, 3, 10), (0.5, 0.5), title, width)
+    return figures
+
+
+# a config key (evaluation.correlation) or a metric's column (mean_corr) in a figure's text
+CONFIG_KEY = re.compile(r"[a-z]_[a-z]|\b(?:dataset|model|training|families|evaluation|figures)\.")
+
+
+class Drawn(NamedTuple):
+    text: str
+    size: float  # points
+    extent: Bbox  # pixels, where it was drawn
+
+
+def drawn_texts(fig: Figure) -> list[Drawn]:
+    """Every text the figure draws (tick labels included, none out of its axis' view), as the
+    renderer draws it: a 3D axes' texts are where they are only while it draws them."""
+    renderer = fig.canvas.get_renderer()
+    drawn = []
+    draw_text = renderer.draw_text
+
+    def record(gc, x, y, s, prop, angle, ismath=False, mtext=None):
+        if s.strip():
+            extent = mtext.get_window_extent(renderer) if mtext else Bbox([[x, y], [x, y]])
+            drawn.append(Drawn(s, prop.get_size_in_points(), extent.frozen()))
+        return draw_text(gc, x, y, s, prop, angle, ismath, mtext)
+
+    renderer.draw_text = record
+    try:
+        fig.draw(renderer)
+    finally:
+        del renderer.draw_text
+    return drawn
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("width", plots.WIDTHS)
+def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut_off(width):
+    inches = plots.WIDTHS[width]
+    for name, fig in paper_figures(inches).items():
+        assert fig.get_figwidth() == inches and fig.get_gid() == plots.AT_SIZE, name  # uncropped
+        texts = drawn_texts(fig)
+        small = [(t.text, t.size) for t in texts if t.size < 7]
+        assert not small, (name, small)
+        keys = [t.text for t in texts if CONFIG_KEY.search(t.text)]
+        assert not keys, (name, keys)  # what a key means, never the key
+        bounds = fig.bbox.padded(1)
+        outside = [
+            t.text
+            for t in texts
+            if not (bounds.contains(*t.extent.p0) and bounds.contains(*t.extent.p1))
+        ]
+        assert not outside, (name, outside)
 
 
 def test_a_3d_panel_names_its_axes_off_their_tick_labels_and_labels_z():

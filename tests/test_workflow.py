@@ -336,3 +336,13 @@ def test_adding_a_sensitivity_study_trains_only_its_alternatives(smoke_run, tmp_
     assert jobs["train"] == jobs["evaluate"] == decorrelated
     assert jobs["evaluate_setting"] == runs + (runs - decorrelated)  # code: z, and decov_on: mu
     assert jobs["sensitivity_metrics"] == 1 and "aggregate" not in jobs and "dataset" not in jobs
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_changing_the_figures_width_redraws_only_the_figures_jobs(smoke_run, tmp_path):
+    column = tmp_path / "column.yaml"
+    column.write_text("figures: {width: column}\n")
+    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(column))
+    figures = {"dataset_notebook": 2, "results_notebook": 2, "trajectories_notebook": 2}
+    assert planned_jobs(result) == {**figures, "all": 1}

@@ -51,5 +51,6 @@ rule dataset_notebook:
         figures_dir=from_notebook(FIGURES_DIR),
         seed=config["figures"]["seed"],
         examples=config["figures"]["examples"],
+        width=config["figures"]["width"],
     script:
         NOTEBOOK_SCRIPT

@@ -123,6 +123,7 @@ rule results_notebook:
         correlation=config["evaluation"]["correlation"],
         active_threshold=config["evaluation"]["active_threshold"],
         sweeps=SWEPT,
+        width=config["figures"]["width"],
     script:
         NOTEBOOK_SCRIPT
 
@@ -169,6 +170,7 @@ rule trajectories_notebook:
         top_latents=3,
         traversal_values=config["evaluation"]["traversal_values"],
         traversal_range=config["evaluation"]["traversal_range"],
+        width=config["figures"]["width"],
     script:
         NOTEBOOK_SCRIPT
 

@@ -226,8 +226,14 @@ properties:
   figures:
     type: object
     additionalProperties: false
-    required: [seed, examples, selected]
+    required: [seed, examples, selected, width]
     properties:
+      width:
+        enum: [column, page]
+        description: >
+          The width figures 1, 2, 3 and 5 (those a paper prints) are drawn at: a two-column
+          paper's column (3.5 in) or its page (7 in), every text at least 7 pt either way.
+          Changing it redraws only those figures' jobs. Figure 4 and the curves are a page wide.
       selected:
         type: array
         minItems: 1
