@@ -71,7 +71,9 @@ def styled(draw: Callable[P, R]) -> Callable[P, R]:
 # SMALLEST at either width
 WIDTHS = {"column": 3.5, "page": 7.0}
 SMALLEST = 7
-DPI = 150  # of the PNGs
+# of the PNGs: the report (snakemake --report) shows an image at its pixel size in a pane of a
+# 900-pixel-high window's height less 24, so that a figure 7 in tall (840 pixels) is shown whole
+DPI = 120
 AT_SIZE = "armvae-at-size"  # the gid of a figure drawn to its size: saved uncropped
 
 
