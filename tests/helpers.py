@@ -77,3 +77,17 @@ EVALUATION_SETTINGS = {
     "dci_trees": 5,
     "prior_samples": 50,
 }
+
+
+# The Snakemake report in a window of 1400 x 900 pixels (snakemake/report/html_reporter/template):
+# an image is shown at its pixel size, centred in the content pane (so that what is taller than
+# the pane loses its top) and no wider than it (Tailwind's img max-width: 100 %). The pane is
+# the window beside the menu, less its padding (p-3: 12 pixels a side); the widest, with the menu
+# hidden, scales a wide image down least: the bound that every figure must meet
+REPORT_PANE = (1400 - 2 * 12, 900 - 2 * 12)
+
+
+def shown_whole(pixels: tuple[int, int]) -> bool:
+    """Whether an image of ``pixels`` (width, height) is shown whole in the report's pane."""
+    width, height = pixels
+    return height * min(1.0, REPORT_PANE[0] / width) <= REPORT_PANE[1]

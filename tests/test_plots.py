@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import seaborn as sns
-from helpers import ROOT
+from helpers import ROOT, shown_whole
 from matplotlib.animation import PillowWriter
 from matplotlib.figure import Figure
 from matplotlib.transforms import Bbox
@@ -312,7 +312,8 @@ def test_figure_4_draws_a_point_per_configuration_in_a_row_per_hyper_parameter()
     markers = {line.get_marker() for line in fig.legends[0].get_lines()[2:4]}
     assert markers == set(plots.BETA_MARKERS[:2])  # beta's marker where gamma varies too
     assert fig.get_suptitle() == "beta-Decorr VAE: 3d"
-    assert max(fig.get_size_inches()) <= 7.0  # a page, whatever the family
+    inches = fig.get_size_inches()  # a page, whatever the family, and whole in the report
+    assert max(inches) <= 7.0 and shown_whole(tuple(round(i * plots.DPI) for i in inches))
     few = plots.sweep_scatter("beta-VAE", data.iloc[:1], title="3d")
     assert "fewer than two completed" in few.axes[0].texts[0].get_text()
 
@@ -511,7 +512,9 @@ def drawn_texts(fig: Figure) -> list[Drawn]:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("width", plots.WIDTHS)
-def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut_off(width):
+def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut_off(
+    width, default_config
+):
     inches = plots.WIDTHS[width]
     for name, fig in paper_figures(inches).items():
         assert fig.get_figwidth() == inches and fig.get_gid() == plots.AT_SIZE, name  # uncropped
@@ -527,6 +530,9 @@ def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut
             if not (bounds.contains(*t.extent.p0) and bounds.contains(*t.extent.p1))
         ]
         assert not outside, (name, outside)
+        pixels = tuple(round(i * plots.DPI) for i in fig.get_size_inches())
+        if width == default_config["figures"]["width"]:  # in the report, whole
+            assert shown_whole(pixels), (name, pixels)
 
 
 def test_a_3d_panel_names_its_axes_off_their_tick_labels_and_labels_z():

@@ -1,5 +1,7 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
+import base64
+import io
 import json
 import re
 import shlex
@@ -8,7 +10,7 @@ import sys
 
 import pandas as pd
 import pytest
-from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
+from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, shown_whole, snakemake
 from PIL import Image
 
 from armvae.evaluate.metrics_table import REFERENCES, final_row
@@ -200,6 +202,20 @@ def test_smoke_run_compares_the_papers_beta_vae_at_matched_kl(smoke_run):
         assert (smoke_run / "tables" / f"kl_matched_{variant}.md").exists()
 
 
+def report_entries(html: str) -> dict[str, dict]:
+    """The report's entries (name, labels, mime type, data URI), each with its path: the page
+    holds them as one JSON object in its script "results"."""
+    script = html.split('<script id="results">', 1)[1].split("</script>", 1)[0]
+    entries = json.loads(script.strip().removeprefix("var results =").rstrip().rstrip(";"))
+    return {path: {**entry, "path": path} for path, entry in entries.items()}
+
+
+def png_size(data_uri: str) -> tuple[int, int]:
+    """The pixel size of a PNG given as a data URI."""
+    with Image.open(io.BytesIO(base64.b64decode(data_uri.split(",", 1)[1]))) as image:
+        return image.size
+
+
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_report_gathers_tables_and_figures(smoke_run):
@@ -221,9 +237,24 @@ def test_report_gathers_tables_and_figures(smoke_run):
     ):
         assert name in html, name
     # each table once, as a table: a CSV beside it would make a toggle that opens on the CSV
-    assert '"name": "table1_2d.html"' in html  # a report entry
-    for name in ("table1_2d.csv", "paper_2d.csv", "claims_3d.csv", "kl_matched_2d.csv"):
-        assert f'"name": "{name}"' not in html, name
+    entries = report_entries(html)
+    tables = [e for e in entries.values() if "/tables/" in e["path"]]
+    assert "table1_2d.html" in {e["name"] for e in tables}
+    assert {e["mime_type"] for e in tables} == {"text/html"}
+    assert not [e["name"] for e in entries.values() if e["name"].endswith(".csv")]
+    # every figure whole in the report's pane at 1400 x 900 (helpers.REPORT_PANE)
+    images = {
+        e["name"]: png_size(e["data_uri"])
+        for e in entries.values()
+        if e["mime_type"] == "image/png"
+    }
+    assert set(images) >= {f"{stem}.png" for stem in FIGURES + SWEEPS}
+    assert [(name, size) for name, size in images.items() if not shown_whole(size)] == []
+    # figure 4 a figure per family, labelled with it and the variant
+    sweeps = [e["labels"] for e in entries.values() if e["name"].startswith("fig4_")]
+    families = swept_families(SMOKE_CONFIG["families"])
+    pairs = sorted((v, f) for v in VARIANTS for f in families)
+    assert sorted((labels["variant"], labels["family"]) for labels in sweeps) == pairs
     # a notebook's parameters are listed by name, not as one shell-quoted blob
     assert "figures_dir=../figures" in html and "-y '" not in html
     # a caption with reStructuredText errors renders as docutils' system messages
