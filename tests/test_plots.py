@@ -2,16 +2,21 @@
 
 import ast
 import json
+import re
 import subprocess
 import sys
+from typing import NamedTuple
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import ROOT
+import seaborn as sns
+from helpers import ROOT, shown_whole
 from matplotlib.animation import PillowWriter
+from matplotlib.figure import Figure
+from matplotlib.transforms import Bbox
 from PIL import Image, ImageSequence
 
 from armvae.data.dataset import DatasetSpec, spatial_channels, trajectories
@@ -26,6 +31,13 @@ import armvae.report.plots
 changed = [k for k, v in mpl.rcParams.items() if before[k] != v]
 assert not changed, changed
 """
+
+
+@pytest.fixture(autouse=True)
+def closed_figures():
+    """Each test's figures closed after it: pyplot keeps every figure it made."""
+    yield
+    plt.close("all")
 
 
 def test_importing_the_module_changes_no_matplotlib_setting():
@@ -95,26 +107,54 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     hatched = [p for p in ax.patches if p.get_hatch() and not p.get_fill()]
     assert [(p.get_x(), p.get_width(), p.get_height()) for p in hatched] == [(-0.5, 1, 3)]
     assert fig.get_supxlabel().endswith("inactive latents (Var(mu) at most 0.01)")
-    assert fig.axes[-1].get_ylabel() == "|r|, Pearson's"  # the colour bar, not a config key
+    assert fig.axes[-1].get_xlabel() == "|r|, Pearson's"  # the colour bar, not a config key
     every_active = plots.correlation_matrices({"model": (matrix, [0, 1, 2])}, ["f1", "f2", "f3"])
     assert every_active.get_supxlabel() == ""  # no note where nothing is faded
 
 
-def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale_per_variant():
-    values = np.linspace(-3, 3, 4)
+def traversal_blocks(size: float = 1.0, latents=(4, 9), n_values: int = 4) -> dict:
+    """Figure 5's blocks of a planted model whose paths reach ``size`` metres: straight lines
+    from the origin, one per value, for each variant."""
     t = np.linspace(0, 1, 20)[:, None]
     blocks = {}
-    for variant, dims, size in (("2d", 2, 1.0), ("3d", 3, 5.0)):
-        paths = {i: np.stack([size * v * t * np.ones(dims) for v in values]) for i in (4, 9)}
-        blocks[variant] = (paths, {4: 0.5, 9: 0.25}, np.zeros((20, dims)))
-    fig = plots.traversals(blocks, values)
+    for variant, dims in (("2d", 2), ("3d", 3)):
+        values = np.linspace(-1, 1, n_values)
+        paths = {i: np.stack([size * v * t * np.ones(dims) for v in values]) for i in latents}
+        scores = {i: 0.5 / (k + 1) for k, i in enumerate(latents)}
+        blocks[variant] = (paths, scores, np.zeros((20, dims)))
+    return blocks
+
+
+def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale():
+    values = np.linspace(-3, 3, 4)
+    fig = plots.traversals(traversal_blocks(), values, (0.5, 0.5), title="VAE (1, 0)")
     panels = [ax for ax in fig.axes if ax.get_title()]
-    assert [ax.get_title() for ax in panels] == ["latent 5: s = 0.500", "latent 10: s = 0.250"] * 2
+    titles = [ax.get_title() for ax in panels]
+    assert titles == [
+        f"{v}, latent {i}\ns = {s}" for v in ("2d", "3d") for i, s in ((5, "0.500"), (10, "0.250"))
+    ]
     for ax in panels:  # z = 0, then each value's path with its start and end markers
         assert len(ax.get_lines()) == 1 + 3 * len(values)
         colours = [line.get_color() for line in ax.get_lines()[1::3]]
         assert len(set(map(tuple, colours))) == len(values)  # one colour per value
-    assert panels[0].get_xlim() == panels[1].get_xlim() != panels[2].get_xlim()
+    # one scale, the arm's workspace (1 m), in every panel of both variants
+    assert {ax.get_xlim() for ax in panels} == {plots.workspace((0.5, 0.5))} == {(-1.05, 1.05)}
+    assert fig.texts[0].get_text() == "VAE (1, 0)"
+
+
+def test_figure_5_draws_every_model_on_the_same_scale():
+    """A model whose traversals move the end effector by 0.15 m and one that moves it by 0.6 m
+    are drawn on the same axes, so that their figures compare."""
+    small, large = (
+        plots.traversals(traversal_blocks(size), np.linspace(-3, 3, 4), (0.5, 0.5))
+        for size in (0.15, 0.6)
+    )
+    limits = [
+        [(ax.get_xlim(), ax.get_ylim()) for ax in f.axes if ax.get_title()] for f in (small, large)
+    ]
+    assert limits[0] == limits[1]
+    both = [ax for f in (small, large) for ax in f.axes if ax.name == "3d"]
+    assert {ax.get_zlim() for ax in both} == {(-1.05, 1.05)}
 
 
 def planted_traversal(variant: str, values: np.ndarray) -> plots.ArmTraversal:
@@ -184,7 +224,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
         "train": planted_trajectories(12, CHANNELS_2D),
         "test": planted_trajectories(9, CHANNELS_2D, 1),
     }
-    fig = plots.trajectory_examples(splits, CHANNELS_2D, examples=7, seed=3)
+    fig = plots.trajectory_examples(splits, CHANNELS_2D, 7, 3, (0.5, 0.5))
     rng = np.random.default_rng(3)
     chosen = {s: np.sort(rng.choice(len(d), 7, replace=False)) for s, d in splits.items()}
     grid = np.array(fig.axes).reshape(4, 5)  # two rows of five per split
@@ -203,7 +243,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
     labels = [t.get_text() for ax in grid[:, 0] for t in ax.texts]
     assert labels == ["train", "train", "test", "test"]
     three_d = plots.trajectory_examples(
-        {"train": planted_trajectories(3, CHANNELS_3D)}, CHANNELS_3D, examples=2, seed=0
+        {"train": planted_trajectories(3, CHANNELS_3D)}, CHANNELS_3D, 2, 0, (0.5, 0.5)
     )
     assert [ax.name for ax in three_d.axes if ax.get_visible()] == ["3d", "3d"]
 
@@ -247,46 +287,70 @@ def sweep(betas, gammas, family) -> pd.DataFrame:
     )
 
 
-def test_figure_4_draws_a_point_per_configuration_in_a_row_per_family_and_hyper_parameter():
-    sweeps = {
-        "beta-VAE": sweep([1.0, 5.0, 100.0], [0.0], "b"),
-        "both": sweep([1.0, 5.0], [0.1, 1.0], "d"),
-    }
-    baselines = {
-        "AE": pd.Series({"recon_mae": 0.05, "mean_corr": 0.2, "kl_latent": np.nan}),
-        "VAE": pd.Series({"recon_mae": 0.1, "mean_corr": 0.3, "kl_latent": 20.0}),
-    }
-    fig = plots.sweep_scatter(sweeps, title="3d", baselines=baselines)
-    grid = np.array(fig.axes).reshape(5, 3)  # beta-VAE: metrics, beta; both: metrics, beta, gamma
-    rows = [
-        ("beta-VAE", None),
-        ("beta-VAE", "beta"),
-        ("both", None),
-        ("both", "beta"),
-        ("both", "gamma"),
-    ]
-    for panels, (family, h) in zip(grid, rows, strict=True):
-        data = sweeps[family]
+BASELINES = {
+    "AE": pd.Series({"recon_mae": 0.05, "mean_corr": 0.2, "kl_latent": np.nan}),
+    "VAE": pd.Series({"recon_mae": 0.1, "mean_corr": 0.3, "kl_latent": 20.0}),
+}
+
+
+def test_figure_4_draws_a_point_per_configuration_in_a_row_per_hyper_parameter():
+    data = sweep([1.0, 5.0], [0.1, 1.0], "d")
+    fig = plots.sweep_scatter("beta-Decorr VAE", data, title="3d", baselines=BASELINES)
+    grid = np.array([ax for ax in fig.axes]).reshape(3, 3)  # metrics, beta, gamma
+    for panels, h in zip(grid, (None, "beta", "gamma"), strict=True):
         pairs = plots.SWEEP_PAIRS if h is None else [(h, y) for y in plots.HYPER_TARGETS]
         for ax, (x, y) in zip(panels, pairs, strict=True):
             (points,) = ax.collections  # one point per configuration, at its (x, y)
             np.testing.assert_allclose(points.get_offsets(), data[[x, y]].to_numpy())
-            assert (ax.get_xlabel(), ax.get_ylabel()) == (
-                plots.AXIS_LABELS[x],
-                plots.AXIS_LABELS[y],
-            )
-    assert [grid[r, 0].get_title(loc="left") for r in range(5)] == ["beta-VAE", "", "both", "", ""]
+            labels = (ax.get_xlabel(), ax.get_ylabel())
+            assert labels == (plots.AXIS_LABELS[x], plots.AXIS_LABELS[y])
     # the baselines' lines where they have a value: the AE has no KL (mean corr vs KL: three)
     assert len(grid[0, 0].get_lines()) == 4 and len(grid[0, 2].get_lines()) == 3
-    assert grid[1, 0].get_xscale() == "log" and grid[4, 0].get_xscale() == "log"
-    assert grid[2, 0].get_shared_y_axes().joined(grid[0, 0], grid[2, 0])  # across families
-    legend = [t.get_text() for t in grid[2, 2].get_legend().get_texts()]
+    assert grid[1, 0].get_xscale() == "log" and grid[2, 0].get_xscale() == "log"
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert legend == ["gamma 0.1", "gamma 1", "beta 1", "beta 5", "AE", "VAE"]
-    markers = {line.get_marker() for line in grid[2, 2].get_legend().get_lines()[2:4]}
+    markers = {line.get_marker() for line in fig.legends[0].get_lines()[2:4]}
     assert markers == set(plots.BETA_MARKERS[:2])  # beta's marker where gamma varies too
-    assert fig.get_suptitle() == "3d"
-    empty = plots.sweep_scatter({}, title="3d")
-    assert "no family" in empty.axes[0].texts[0].get_text()
+    assert fig.get_suptitle() == "beta-Decorr VAE: 3d"
+    inches = fig.get_size_inches()  # a page, whatever the family, and whole in the report
+    assert max(inches) <= 7.0 and shown_whole(tuple(round(i * plots.DPI) for i in inches))
+    few = plots.sweep_scatter("beta-VAE", data.iloc[:1], title="3d")
+    assert "fewer than two completed" in few.axes[0].texts[0].get_text()
+
+
+def test_figure_4_colours_every_panel_by_one_hyper_parameter():
+    """Colour means one thing in a family's figure: gamma where the family varies it (beta
+    the marker), beta where only beta varies; the baselines' lines are grey."""
+    for betas, gammas, hue in (
+        ([1.0, 5.0], [0.1, 1.0], "gamma"),
+        ([1.0, 5.0, 100.0], [0.0], "beta"),
+    ):
+        data = sweep(betas, gammas, "f")
+        fig = plots.sweep_scatter("family", data, baselines=BASELINES)
+        palette = sns.color_palette(plots.HUE_PALETTES[hue], data[hue].nunique())
+        values = sorted(data[hue].unique())
+        expected = [mpl.colors.to_rgba(palette[values.index(v)]) for v in data[hue]]
+        for ax in fig.axes:
+            (points,) = ax.collections
+            np.testing.assert_allclose(points.get_facecolors(), expected)
+            lines = {mpl.colors.to_rgba(line.get_color()) for line in ax.get_lines()}
+            assert lines <= {mpl.colors.to_rgba("0.2")}
+
+
+def test_every_family_s_figure_4_spans_a_metric_over_one_range():
+    families = [sweep([1.0, 5.0], [0.0], "b"), sweep([1.0], [0.0, 1.0, 5.0], "d") * 3]
+    limits = plots.sweep_limits(families, BASELINES)
+    figures = [plots.sweep_scatter("f", data, limits=limits) for data in families]
+    for metric in ("recon_mae", "kl_latent", "mean_corr"):  # the baselines' values inside
+        low, high = limits[metric]
+        everything = pd.concat(
+            [*(f[metric] for f in families), *(b[[metric]] for b in BASELINES.values())]
+        )
+        assert low < everything.min() and everything.max() < high
+    mae_vs_corr = [fig.axes[0] for fig in figures]
+    assert {ax.get_xlim() for ax in mae_vs_corr} == {limits["recon_mae"]}
+    assert {ax.get_ylim() for ax in mae_vs_corr} == {limits["mean_corr"]}
+    assert {fig.axes[5].get_ylim() for fig in figures} == {limits["decorrelation"]}
 
 
 def test_the_sensitivity_figure_draws_every_ratio_per_metric_and_marks_a_collapsed_kl():
@@ -387,3 +451,113 @@ def test_a_message_figure_says_why_there_is_nothing_to_draw():
     (ax,) = fig.axes
     assert not ax.axison and ax.texts[0].get_text() == "3d\nno completed run"
     assert fig.texts[0].get_text() == "config test"
+
+
+def paper_figures(width: float) -> dict[str, Figure]:
+    """Figures 1, 2, 3 and 5 (of each variant) ``width`` inches wide, of the default study's
+    size: ten examples a split, five models' matrices, three latents a variant."""
+    figures = {}
+    for variant, channels in (("2d", CHANNELS_2D), ("3d", CHANNELS_3D)):
+        splits = {s: planted_trajectories(12, channels, k) for k, s in enumerate(("train", "test"))}
+        figures[f"1 {variant}"] = plots.trajectory_examples(
+            splits, channels, 10, 0, (0.5, 0.5), width=width
+        )
+        figures[f"2 {variant}"] = plots.arm_pose(
+            (0.6, 0.7, -1.2), (0.5, 0.5), channels, f"{variant}, config default", width=width
+        )
+    rng = np.random.default_rng(0)
+    panels = {
+        f"VAE = beta-VAE = Decorr VAE {k}\nbeta 1, gamma 0\nmean corr 0.287, active only 0.287"
+        "\n15 of 15 active, seed 0": (rng.uniform(size=(15, 15)), list(range(k, 15)))
+        for k in range(5)
+    }
+    names = [f"q{j}.a{k}" for j in (1, 2, 3) for k in range(5)]
+    figures["3"] = plots.correlation_matrices(panels, names, "3d, config default", width=width)
+    title = "VAE / beta-VAE / Decorr VAE (beta 1, gamma 0), seed 0, config default"
+    blocks = traversal_blocks(0.6, latents=(4, 9, 11), n_values=10)
+    figures["5"] = plots.traversals(blocks, np.linspace(-3, 3, 10), (0.5, 0.5), title, width)
+    return figures
+
+
+# a config key (evaluation.correlation) or a metric's column (mean_corr) in a figure's text
+CONFIG_KEY = re.compile(r"[a-z]_[a-z]|\b(?:dataset|model|training|families|evaluation|figures)\.")
+
+
+class Drawn(NamedTuple):
+    text: str
+    size: float  # points
+    extent: Bbox  # pixels, where it was drawn
+
+
+def drawn_texts(fig: Figure) -> list[Drawn]:
+    """Every text the figure draws (tick labels included, none out of its axis' view), as the
+    renderer draws it: a 3D axes' texts are where they are only while it draws them."""
+    renderer = fig.canvas.get_renderer()
+    drawn = []
+    draw_text = renderer.draw_text
+
+    def record(gc, x, y, s, prop, angle, ismath=False, mtext=None):
+        if s.strip():
+            extent = mtext.get_window_extent(renderer) if mtext else Bbox([[x, y], [x, y]])
+            drawn.append(Drawn(s, prop.get_size_in_points(), extent.frozen()))
+        return draw_text(gc, x, y, s, prop, angle, ismath, mtext)
+
+    renderer.draw_text = record
+    try:
+        fig.draw(renderer)
+    finally:
+        del renderer.draw_text
+    return drawn
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("width", plots.WIDTHS)
+def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut_off(
+    width, default_config
+):
+    inches = plots.WIDTHS[width]
+    for name, fig in paper_figures(inches).items():
+        assert fig.get_figwidth() == inches and fig.get_gid() == plots.AT_SIZE, name  # uncropped
+        texts = drawn_texts(fig)
+        small = [(t.text, t.size) for t in texts if t.size < 7]
+        assert not small, (name, small)
+        keys = [t.text for t in texts if CONFIG_KEY.search(t.text)]
+        assert not keys, (name, keys)  # what a key means, never the key
+        bounds = fig.bbox.padded(1)
+        outside = [
+            t.text
+            for t in texts
+            if not (bounds.contains(*t.extent.p0) and bounds.contains(*t.extent.p1))
+        ]
+        assert not outside, (name, outside)
+        pixels = tuple(round(i * plots.DPI) for i in fig.get_size_inches())
+        if width == default_config["figures"]["width"]:  # in the report, whole
+            assert shown_whole(pixels), (name, pixels)
+
+
+def test_a_3d_panel_names_its_axes_off_their_tick_labels_and_labels_z():
+    """The one labelled 3D panel of figures 1, 2 and 5: z's tick labels shown, and no axis name
+    (y's stood on a tick label) over any tick label."""
+    splits = {"train": planted_trajectories(6, CHANNELS_3D)}
+    figures = [
+        plots.trajectory_examples(splits, CHANNELS_3D, 6, 0, (0.5, 0.5), width=w)
+        for w in plots.WIDTHS.values()
+    ]
+    figures.append(plots.arm_pose((0.6, 0.7, -1.2), (0.5, 0.5), CHANNELS_3D))
+    figures += [
+        plots.traversals(traversal_blocks(), np.linspace(-3, 3, 4), (0.5, 0.5), width=w)
+        for w in plots.WIDTHS.values()
+    ]
+    for fig in figures:
+        fig.canvas.draw()
+        (labelled,) = [ax for ax in fig.axes if ax.name == "3d" and ax.get_zlabel()]
+        ticks = [
+            t.get_window_extent()
+            for axis in (labelled.xaxis, labelled.yaxis, labelled.zaxis)
+            for t in axis.get_ticklabels()
+            if t.get_visible() and t.get_text()
+        ]
+        assert any(t.get_text() for t in labelled.zaxis.get_ticklabels())
+        for axis in (labelled.xaxis, labelled.yaxis, labelled.zaxis):
+            name = axis.label.get_window_extent()
+            assert not any(name.overlaps(tick) for tick in ticks), axis.label.get_text()

@@ -1,5 +1,7 @@
 """The Snakemake DAG, run for real on the smoke config in a temporary working directory."""
 
+import base64
+import io
 import json
 import re
 import shlex
@@ -8,11 +10,12 @@ import sys
 
 import pandas as pd
 import pytest
-from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, snakemake
+from helpers import ROOT, SMOKE, SMOKE_CONFIG, planned_jobs, shown_whole, snakemake
 from PIL import Image
 
 from armvae.evaluate.metrics_table import REFERENCES, final_row
-from armvae.study import expand_runs, model_name
+from armvae.layout import family_slug
+from armvae.study import expand_runs, model_name, swept_families
 from armvae.workflow import logged
 
 PNG_MAGIC, PDF_MAGIC = b"\x89PNG\r\n\x1a\n", b"%PDF"
@@ -110,10 +113,15 @@ def test_smoke_run_builds_both_datasets(smoke_run):
 
 FIGURES = [
     f"{figure}_{v}"
-    for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations", "fig4_sweeps")
+    for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations")
     + ("training_curves", "metric_curves")
     for v in VARIANTS
 ] + [f"fig5_traversals_{m}" for m in SELECTED]
+SWEEPS = [  # figure 4, a figure per family of two or more configurations
+    f"fig4_sweeps_{v}_{family_slug(f)}"
+    for v in VARIANTS
+    for f in swept_families(SMOKE_CONFIG["families"])
+]
 NOTEBOOKS = [
     f"{name}_{v}" for name in ("dataset", "results", "training_curves") for v in VARIANTS
 ] + [f"trajectories_{m}" for m in SELECTED]
@@ -121,7 +129,7 @@ NOTEBOOKS = [
 
 @pytest.mark.workflow
 @pytest.mark.slow
-@pytest.mark.parametrize("stem", FIGURES)
+@pytest.mark.parametrize("stem", FIGURES + SWEEPS)
 def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
     png = (smoke_run / "figures" / f"{stem}.png").read_bytes()
     pdf = (smoke_run / "figures" / f"{stem}.pdf").read_bytes()
@@ -194,6 +202,20 @@ def test_smoke_run_compares_the_papers_beta_vae_at_matched_kl(smoke_run):
         assert (smoke_run / "tables" / f"kl_matched_{variant}.md").exists()
 
 
+def report_entries(html: str) -> dict[str, dict]:
+    """The report's entries (name, labels, mime type, data URI), each with its path: the page
+    holds them as one JSON object in its script "results"."""
+    script = html.split('<script id="results">', 1)[1].split("</script>", 1)[0]
+    entries = json.loads(script.strip().removeprefix("var results =").rstrip().rstrip(";"))
+    return {path: {**entry, "path": path} for path, entry in entries.items()}
+
+
+def png_size(data_uri: str) -> tuple[int, int]:
+    """The pixel size of a PNG given as a data URI."""
+    with Image.open(io.BytesIO(base64.b64decode(data_uri.split(",", 1)[1]))) as image:
+        return image.size
+
+
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_report_gathers_tables_and_figures(smoke_run):
@@ -206,7 +228,7 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "Figure 3",
         "Figure 5",
         "Claims and Table 1",
-        "fig4_sweeps_3d.png",
+        "fig4_sweeps_3d_decorr-vae.png",  # figure 4, a figure per family
         "table1_2d.html",  # Table 1 shown, not only offered for download
         "claims_3d.html",
         "kl_matched_2d.html",
@@ -215,9 +237,24 @@ def test_report_gathers_tables_and_figures(smoke_run):
     ):
         assert name in html, name
     # each table once, as a table: a CSV beside it would make a toggle that opens on the CSV
-    assert '"name": "table1_2d.html"' in html  # a report entry
-    for name in ("table1_2d.csv", "paper_2d.csv", "claims_3d.csv", "kl_matched_2d.csv"):
-        assert f'"name": "{name}"' not in html, name
+    entries = report_entries(html)
+    tables = [e for e in entries.values() if "/tables/" in e["path"]]
+    assert "table1_2d.html" in {e["name"] for e in tables}
+    assert {e["mime_type"] for e in tables} == {"text/html"}
+    assert not [e["name"] for e in entries.values() if e["name"].endswith(".csv")]
+    # every figure whole in the report's pane at 1400 x 900 (helpers.REPORT_PANE)
+    images = {
+        e["name"]: png_size(e["data_uri"])
+        for e in entries.values()
+        if e["mime_type"] == "image/png"
+    }
+    assert set(images) >= {f"{stem}.png" for stem in FIGURES + SWEEPS}
+    assert [(name, size) for name, size in images.items() if not shown_whole(size)] == []
+    # figure 4 a figure per family, labelled with it and the variant
+    sweeps = [e["labels"] for e in entries.values() if e["name"].startswith("fig4_")]
+    families = swept_families(SMOKE_CONFIG["families"])
+    pairs = sorted((v, f) for v in VARIANTS for f in families)
+    assert sorted((labels["variant"], labels["family"]) for labels in sweeps) == pairs
     # a notebook's parameters are listed by name, not as one shell-quoted blob
     assert "figures_dir=../figures" in html and "-y '" not in html
     # a caption with reStructuredText errors renders as docutils' system messages
@@ -330,3 +367,13 @@ def test_adding_a_sensitivity_study_trains_only_its_alternatives(smoke_run, tmp_
     assert jobs["train"] == jobs["evaluate"] == decorrelated
     assert jobs["evaluate_setting"] == runs + (runs - decorrelated)  # code: z, and decov_on: mu
     assert jobs["sensitivity_metrics"] == 1 and "aggregate" not in jobs and "dataset" not in jobs
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_changing_the_figures_width_redraws_only_the_figures_jobs(smoke_run, tmp_path):
+    column = tmp_path / "column.yaml"
+    column.write_text("figures: {width: column}\n")
+    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(column))
+    figures = {"dataset_notebook": 2, "results_notebook": 2, "trajectories_notebook": 2}
+    assert planned_jobs(result) == {**figures, "all": 1}

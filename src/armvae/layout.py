@@ -2,6 +2,7 @@
 whatever environment runs Snakemake (with `--software-deployment-method conda`, one without numpy).
 """
 
+import re
 from pathlib import Path
 from typing import NamedTuple
 
@@ -45,7 +46,7 @@ FIGURES = {
     "trajectories": "fig1_trajectories_{variant}",
     "arm": "fig2_arm_{variant}",
     "correlations": "fig3_correlations_{variant}",
-    "sweeps": "fig4_sweeps_{variant}",
+    "sweeps": "fig4_sweeps_{variant}_{family}",  # a figure per family: family_slug
     "traversals": "fig5_traversals_{model}",
     "training_curves": "training_curves_{variant}",
     "metric_curves": "metric_curves_{variant}",
@@ -54,6 +55,12 @@ FIGURES = {
 }
 TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
 ANIMATIONS = {"traversal_animation": "traversal_{model}"}  # below figures/ too, each a .gif
+
+
+def family_slug(family: str) -> str:
+    """A family's name as it stands in a file name: lower case, each run of characters other
+    than letters and digits one hyphen ("beta-Decorr VAE" -> "beta-decorr-vae")."""
+    return re.sub(r"[^a-z0-9]+", "-", family.lower()).strip("-")
 
 
 def output_stem(folder: Path | str | None, name: str, **fields: object) -> str | None:

@@ -7,7 +7,7 @@ these functions only: importing the module changes nobody's matplotlib settings.
 import functools
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple, ParamSpec, TypeVar, cast
+from typing import TYPE_CHECKING, Any, NamedTuple, ParamSpec, TypeVar, cast
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -66,38 +66,74 @@ def styled(draw: Callable[P, R]) -> Callable[P, R]:
     return in_style
 
 
+# The width of a figure that a paper prints (1, 2, 3, 5), in inches, by the config's
+# figures.width: a column or a page of a two-column paper; its smallest text, in points, is
+# SMALLEST at either width
+WIDTHS = {"column": 3.5, "page": 7.0}
+SMALLEST = 7
+# of the PNGs: the report (snakemake --report) shows an image at its pixel size in a pane of a
+# 900-pixel-high window's height less 24, so that a figure 7 in tall (840 pixels) is shown whole
+DPI = 120
+AT_SIZE = "armvae-at-size"  # the gid of a figure drawn to its size: saved uncropped
+
+
+def at_size(fig: Figure) -> Figure:
+    """Mark ``fig`` to be saved at its size (a paper's width; or a grid laid out by hand, which
+    a crop would take seconds to measure), not cropped to what is drawn."""
+    fig.set_gid(AT_SIZE)
+    return fig
+
+
+def fitted(parts: Sequence[str], width: float, size: float = SMALLEST, sep: str = ", ") -> str:
+    """``parts`` joined by ``sep`` into as few lines as fit ``width`` inches at ``size`` points
+    (the style's characters are about 0.55 of a point size wide on average), a part never
+    broken and a line that breaks ending in the separator: a title that reads at a page's width
+    and at a column's."""
+    chars = width * 72 / (0.55 * size)
+    lines: list[str] = []
+    for part in parts:
+        if lines and len(lines[-1]) + len(sep) + len(part) <= chars:
+            lines[-1] += sep + part
+        else:
+            if lines:
+                lines[-1] += sep.rstrip()
+            lines.append(part)
+    return "\n".join(lines)
+
+
 @styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
 def save_figure(
     fig: Figure, stem: Path | str | None, formats: Sequence[str] = ("png", "pdf")
 ) -> list[Path]:
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed;
-    cropped to what is drawn, except a panel grid, which has its margins (and would take long).
+    cropped to what is drawn, except a figure drawn to its size (at_size), saved as it is.
     Nothing is saved where ``stem`` is None (a notebook run by hand: armvae.layout.output_stem).
     The files carry no date, so that the same figure is the same bytes."""
     if stem is None:
         return []
     paths = [Path(f"{stem}.{fmt}") for fmt in formats]
-    crop = None if fig.get_gid() == PANEL_GRID else "tight"
+    crop = None if fig.get_gid() == AT_SIZE else "tight"
     for path, fmt in zip(paths, formats, strict=True):
         undated = {"CreationDate": None} if fmt == "pdf" else None
         with replacing(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=150, bbox_inches=crop, metadata=undated)
+            fig.savefig(tmp, format=fmt, dpi=DPI, bbox_inches=crop, metadata=undated)
     return paths
 
 
 @styled
 def footnote(fig: Figure, text: str) -> None:
-    """A small note in the figure's bottom-right corner (which config made it)."""
-    fig.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=6)
+    """A note in the figure's bottom-right corner (which config made it), in the smallest text
+    a printed figure carries."""
+    fig.text(0.995, 0.005, text, ha="right", va="bottom", fontsize=SMALLEST)
 
 
 @styled
-def message(lines: Iterable[str]) -> Figure:
-    """A figure that only says why there is nothing to draw."""
-    fig, ax = plt.subplots(figsize=(6, 1.5))
+def message(lines: Iterable[str], width: float = 6.0) -> Figure:
+    """A figure that only says why there is nothing to draw, ``width`` inches wide."""
+    fig, ax = plt.subplots(figsize=(width, 1.5))
     ax.axis("off")
-    ax.text(0.5, 0.5, "\n".join(lines), ha="center", va="center")
-    return fig
+    ax.text(0.5, 0.5, "\n".join(lines), ha="center", va="center", fontsize=9, wrap=True)
+    return at_size(fig)
 
 
 def draw_path(ax: Axes, path: np.ndarray, size: float = 2.0) -> None:
@@ -109,54 +145,68 @@ def draw_path(ax: Axes, path: np.ndarray, size: float = 2.0) -> None:
 
 
 # Figure 1's panel grid, in inches: laid out by hand because a layout engine or a tight bounding
-# box measures every tick label of every panel, seconds for tens of panels
-CELL, COL_GAP, ROW_GAP, LEFT, RIGHT, TITLE, BOTTOM = 1.2, 0.2, 0.38, 0.95, 0.15, 0.45, 0.45
-PANEL_GRID = "armvae-panel-grid"  # the gid of a figure laid out by hand: saved uncropped
+# box measures every tick label of every panel, seconds for tens of panels. A 2D grid names its
+# first column's y axes and its last row's x axes; a 3D grid its last panel's alone, whose tick
+# labels reach into the margins at its right and below rather than into a neighbour
+ROW_GAP, TITLE_LINE, LEGEND = 0.24, 0.17, 0.25
+# by dims: the margins left, right and below, and the gap between columns (in 2D, the tick
+# labels at the ends of two neighbours' x axes keep apart)
+GRID_MARGINS = {2: (0.85, 0.08, 0.55, 0.14), 3: (0.45, 0.55, 0.75, 0.08)}
+ROW_LABEL_OFFSET = {2: -33, 3: -4}  # points left of a row's first panel: past its tick labels
 
 
-def panel_grids(blocks: list[tuple[str, int, int]], cols: int) -> tuple[Figure, list[np.ndarray]]:
-    """A figure of blocks, each (title, rows, dims): a title line over a rows x cols grid of
-    square panels, 3D where dims is 3, under a legend of the start and end markers. Returns the
-    figure and one (rows, cols) axes array per block."""
-    heights = [TITLE + rows * (CELL + ROW_GAP) + BOTTOM for _, rows, _ in blocks]
-    width, height = LEFT + cols * CELL + (cols - 1) * COL_GAP + RIGHT, sum(heights)
-    fig = plt.figure(figsize=(width, height))
-    fig.set_gid(PANEL_GRID)
-    grids, top = [], height
-    for (title, rows, dims), block_height in zip(blocks, heights, strict=True):
-        fig.text(0.5, (top - TITLE / 2) / height, title, ha="center", va="center", fontsize=9)
-        grid = fig.add_gridspec(
-            rows,
-            cols,
-            left=LEFT / width,
-            right=1 - RIGHT / width,
-            top=(top - TITLE) / height,
-            bottom=(top - block_height + BOTTOM) / height,
-            wspace=COL_GAP / CELL,
-            hspace=ROW_GAP / CELL,
-        )
-        projection = "3d" if dims == 3 else None
-        grids.append(
-            np.array(
-                [
-                    [fig.add_subplot(grid[r, c], projection=projection) for c in range(cols)]
-                    for r in range(rows)
-                ]
-            )
-        )
-        top -= block_height
+def panel_grid(
+    title: str, rows: int, cols: int, dims: int, width: float
+) -> tuple[Figure, np.ndarray]:
+    """A figure ``width`` inches wide of ``title`` over a legend of the start and end markers
+    over a rows x cols grid of square panels, 3D where dims is 3; and its (rows, cols) axes."""
+    left, right, bottom, gap = GRID_MARGINS[dims]
+    cell = (width - left - right - (cols - 1) * gap) / cols
+    heading = fitted(title.split(": "), width, 9, ": ")
+    top = TITLE_LINE * (heading.count("\n") + 1) + 0.1 + LEGEND
+    height = top + rows * (ROW_GAP + cell) + bottom
+    fig = at_size(plt.figure(figsize=(width, height)))
+    fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
+    grid = fig.add_gridspec(
+        rows,
+        cols,
+        left=left / width,
+        right=1 - right / width,
+        top=1 - (top + ROW_GAP) / height,
+        bottom=bottom / height,
+        wspace=gap / cell,
+        hspace=ROW_GAP / cell,
+    )
+    projection = "3d" if dims == 3 else None
+    axes = np.array(
+        [
+            [fig.add_subplot(grid[r, c], projection=projection) for c in range(cols)]
+            for r in range(rows)
+        ]
+    )
     handles = [
         Line2D([], [], marker="o", linestyle="", color=c, label=n)
         for n, c in (("start", START), ("end", END))
     ]
     fig.legend(
         handles=handles,
-        loc="upper left",
-        bbox_to_anchor=(0, 1 - TITLE / height),
-        fontsize=7,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 1 - (top - LEGEND) / height),
+        ncols=2,
+        fontsize=SMALLEST,
         frameon=False,
     )
-    return fig, grids
+    return fig, axes
+
+
+WORKSPACE_MARGIN = 1.05  # the workspace's axes reach this far beyond the arm's reach
+
+
+def workspace(link_lengths: Sequence[float]) -> tuple[float, float]:
+    """The range of every axis, in metres, that holds the arm's reach (l1 + l2) about its base,
+    with a small margin: one scale for every trajectory, data and decoded alike."""
+    reach = float(sum(link_lengths))
+    return -WORKSPACE_MARGIN * reach, WORKSPACE_MARGIN * reach
 
 
 def common_limits(paths: Iterable[np.ndarray]) -> tuple[float, float]:
@@ -170,92 +220,94 @@ def common_limits(paths: Iterable[np.ndarray]) -> tuple[float, float]:
 def metre_axes(
     ax: Axes, limits: tuple[float, float], dims: int, label_x: bool, label_y: bool
 ) -> None:
-    """Equal axes ``limits`` in metres, three ticks each; tick labels and axis names where asked
-    (a 3D panel labels all of its axes or none; z by its name alone, its ticks' labels being those
-    of x and y, which would reach into the next panel)."""
+    """Equal axes ``limits`` in metres (the workspace), ticked at 0 and the reach each way;
+    tick labels and axis names where asked (a 3D panel labels all three of its axes or none:
+    its tick labels reach into a neighbour, so that a grid labels one, where they have room)."""
+    reach = limits[1] / WORKSPACE_MARGIN
+    middle = "0" if dims == 2 else ""  # a 3D axis is short: its ends' labels alone keep apart
+    ticks = [-reach, 0, reach], [f"\N{MINUS SIGN}{reach:g}", middle, f"{reach:g}"]
     for name in "xyz"[:dims]:
         getattr(ax, f"set_{name}lim")(limits)
-        getattr(ax, f"{name}axis").set_major_locator(MaxNLocator(3))
-    ax.tick_params(labelsize=6, pad=0)
+        getattr(ax, f"set_{name}ticks")(*ticks)
+    ax.tick_params(labelsize=SMALLEST, pad=0)
     if dims == 3:
         ax3 = cast("Axes3D", ax)
-        ax3.set_box_aspect((1, 1, 1))
+        ax3.set_box_aspect((1, 1, 1), zoom=1.1)  # into the margin the 3D axes keep around it
         if label_x and label_y:
-            ax3.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", zticklabels=[])
+            ax3.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
             for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
-                axis.label.set_fontsize(6)
-                axis.labelpad = -6
-            ax3.zaxis.labelpad = -14  # beside the axis, where no tick label stands
+                axis.label.set_fontsize(SMALLEST)
+                axis.labelpad = -4
         else:
             ax3.set(xticklabels=[], yticklabels=[], zticklabels=[])
         return
     ax.set_aspect("equal")
-    ax.tick_params(labelleft=label_y, labelbottom=label_x)
+    # tick marks rather than grid lines, which would double the frame at the reach
+    ax.grid(False)
+    ax.tick_params(bottom=True, left=True, length=2, labelleft=label_y, labelbottom=label_x)
     if label_y:
-        ax.set_ylabel("y [m]", fontsize=6, labelpad=1)
+        ax.set_ylabel("y [m]", fontsize=SMALLEST, labelpad=1)
     if label_x:
-        ax.set_xlabel("x [m]", fontsize=6, labelpad=1)
+        ax.set_xlabel("x [m]", fontsize=SMALLEST, labelpad=1)
 
 
-def path_panel(
-    ax: Axes, path: np.ndarray, limits: tuple[float, float], first_column: bool, last_row: bool
-) -> None:
-    """One panel of a grid: ``path`` on equal axes ``limits``, tick labels and axis names on the
-    grid's outer panels only."""
-    draw_path(ax, path)
-    metre_axes(ax, limits, path.shape[-1], label_x=last_row, label_y=first_column)
-
-
-def row_label(ax: Axes, text: str) -> None:
-    """A row's label, left of its first panel."""
+def row_label(ax: Axes, text: str, dims: int) -> None:
+    """A row's label, left of its first panel (and of its tick labels, in 2D)."""
     ax.annotate(
         text,
         xy=(0, 0.5),
         xycoords="axes fraction",
-        xytext=(-32, 0),
+        xytext=(ROW_LABEL_OFFSET[dims], 0),
         textcoords="offset points",
         ha="right",
         va="center",
-        fontsize=7,
+        fontsize=SMALLEST,
     )
 
 
-EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a page's width
+EXAMPLES_PER_ROW = 5  # figure 1: so that ten examples a split read at a column's width
 
 
 @styled
 def trajectory_examples(
-    splits: dict[str, np.ndarray], channels: Sequence[str], examples: int, seed: int
+    splits: dict[str, np.ndarray],
+    channels: Sequence[str],
+    examples: int,
+    seed: int,
+    link_lengths: Sequence[float],
+    width: float = WIDTHS["page"],
 ) -> Figure:
     """Figure 1: ``examples`` random trajectories of each split (rows of five each), one panel
-    each, on one scale."""
+    each, on one scale, the arm's workspace, ``width`` inches wide."""
     rng = np.random.default_rng(seed)
     spatial = spatial_channels(channels)
+    dims = len(spatial)
     names = ", ".join(channels[i] for i in spatial)
     title = f"{examples} random trajectories per split: the end-effector path ({names})"
     columns = min(examples, EXAMPLES_PER_ROW)
     per_split = -(-examples // columns)  # rows of panels per split
-    fig, (axes,) = panel_grids([(title, len(splits) * per_split, len(spatial))], columns)
+    fig, axes = panel_grid(title, len(splits) * per_split, columns, dims, width)
     chosen = {
         split: np.sort(rng.choice(len(data), examples, replace=False))
         for split, data in splits.items()
     }
-    paths = {
-        split: [np.asarray(data[i])[:, spatial] for i in chosen[split]]
-        for split, data in splits.items()
-    }
-    limits = common_limits(p for split_paths in paths.values() for p in split_paths)
+    limits = workspace(link_lengths)
     for ax in axes.flat:
         ax.set_visible(False)  # until a trajectory is drawn in it
     for s, split in enumerate(splits):
-        for k, (index, path) in enumerate(zip(chosen[split], paths[split], strict=True)):
+        for k, index in enumerate(chosen[split]):
             r, c = s * per_split + k // columns, k % columns
             ax = axes[r, c]
             ax.set_visible(True)
-            path_panel(ax, path, limits, first_column=c == 0, last_row=r == len(axes) - 1)
-            ax.set_title(f"#{index}", fontsize=6, pad=2)
+            draw_path(ax, np.asarray(splits[split][index])[:, spatial])
+            if dims == 3:  # the last panel alone
+                label_x = label_y = (s, k) == (len(splits) - 1, examples - 1)
+            else:
+                label_x, label_y = r == len(axes) - 1, c == 0
+            metre_axes(ax, limits, dims, label_x, label_y)
+            ax.set_title(f"#{index}", fontsize=SMALLEST, pad=2)
         for r in range(s * per_split, (s + 1) * per_split):
-            row_label(axes[r, 0], split)
+            row_label(axes[r, 0], split, dims)
     return fig
 
 
@@ -306,21 +358,27 @@ def arm_pose(
     link_lengths: Sequence[float],
     channels: Sequence[str],
     title: str = "",
+    width: float = WIDTHS["page"],
 ) -> Figure:
     """Figure 2: the arm at joint angles ``q`` = (q1, q2, q3) as the variant with ``channels``
     observes its end effector (from above, x and y, for 2d; in 3D for 3d), and in the arm's
     vertical plane, where q2 (tilt of link 1) and q3 (elbow, relative to link 1) are drawn; q1
     (pan about z) is drawn from above. ``title`` (which variant and config) goes under the
-    pose's."""
+    pose's. ``width`` inches wide: the two views abreast at a page's width, one above the other
+    at a column's."""
     q1, q2, q3 = q
     l1, l2 = link_lengths
     reach = l1 + l2
     points = joint_positions(q1, q2, q3, link_lengths)
     names = ["base", "elbow", "end effector"]
-    fig = plt.figure(figsize=(7.0, 3.3), layout="constrained")
+    abreast = width >= WIDTHS["page"]
+    shape = (1, 2) if abreast else (2, 1)
+    fig = plt.figure(figsize=(width, 3.3 if abreast else 5.6))
+    # under a 3D view above the other, room for its axis names, which the layout misses
+    fig.set_layout_engine("constrained", h_pad=0.04 if abreast else 0.1)
     observed = ", ".join(c for c in channels if c in ("x", "y", "z"))
     if "z" in channels:
-        ax = fig.add_subplot(1, 2, 1, projection="3d")
+        ax = fig.add_subplot(*shape, 1, projection="3d")
         ax.plot(*points.T, color="0.2", linewidth=3)
         ax.scatter(*points.T, s=45, c=["0.2", "tab:blue", END], depthshade=False, zorder=3)
         floor = points * [1, 1, 0]  # the arm's shadow on the floor, where q1 is measured
@@ -342,11 +400,11 @@ def arm_pose(
             xlim=box[0], ylim=box[1], zlim=box[2], xlabel="x [m]", ylabel="y [m]", zlabel="z [m]"
         )
         ax.set_box_aspect([hi - lo for lo, hi in box])
-        ax.tick_params(labelsize=6)
+        ax.tick_params(labelsize=SMALLEST)
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.set_major_locator(MaxNLocator(4))
     else:
-        ax = fig.add_subplot(1, 2, 1)
+        ax = fig.add_subplot(*shape, 1)
         draw_links(ax, points[:, :2], names, [(0, -10), (0, 10), (0, 10)])
         ax.axhline(0, color="0.6", linewidth=0.8, linestyle=":")
         angle_arc(ax, (0, 0), 0.0, q1, 0.25 * reach, "q1")
@@ -363,7 +421,7 @@ def arm_pose(
     # the arm's vertical plane: signed distance from the z axis along the pan direction
     rho = np.array([0.0, l1 * np.cos(q2), l1 * np.cos(q2) + l2 * np.cos(q2 + q3)])
     plane = np.column_stack([rho, points[:, 2]])
-    ax = fig.add_subplot(1, 2, 2)
+    ax = fig.add_subplot(*shape, 2)
     ax.plot(
         *np.array([plane[1], plane[1] + 0.6 * l2 * np.array([np.cos(q2), np.sin(q2)])]).T,
         color="0.6",
@@ -382,9 +440,13 @@ def arm_pose(
         ylabel="z [m]",
     )
     ax.set_title("the arm's vertical plane: tilt q2, elbow q3", fontsize=8)
-    pose = f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad, l1 = {l1} m, l2 = {l2} m"
+    pose = fitted(
+        [f"3-DoF arm at q = ({q1:.2f}, {q2:.2f}, {q3:.2f}) rad", f"l1 = {l1} m", f"l2 = {l2} m"],
+        width,
+        9,
+    )
     fig.suptitle(f"{pose}\n{title}" if title else pose, fontsize=9)
-    return fig
+    return at_size(fig)
 
 
 @styled
@@ -394,26 +456,32 @@ def correlation_matrices(
     title: str = "",
     correlation: str = "pearson",
     active_threshold: float | None = None,
+    width: float = WIDTHS["page"],
 ) -> Figure:
     """Figure 3: |correlation| matrices (factors x latents), one panel per model, one colour
-    scale. ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model
-    uses (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
+    scale, ``width`` inches wide (three panels abreast at a page's width, two at a column's).
+    ``panels[label] = (matrix, active)``, ``active`` the indices of the latents the model uses
+    (None: unknown). Each panel's latents are ordered by the optimal matching, so that the
     pairs ``mean_corr`` averages lie on the diagonal; inactive latents' columns are hatched (their
     colours stay those of the colour bar) and their labels grey: Pearson's r, blind to scale, may
     be high for a latent the model does not use. ``correlation`` and ``active_threshold`` are
-    the evaluation's, named in the colour bar and the note."""
+    the evaluation's, named in the colour bar and the note. A line of a label wraps between its
+    parts (", "; " = " between the names of families that share a panel)."""
     if not panels:
-        return message([title, "no completed run: no correlation matrix to draw"])
-    columns = min(len(panels), 2)  # at most two abreast: the figure reads at a page's width
+        return message([title, "no completed run: no correlation matrix to draw"], width)
+    columns = min(len(panels), 3 if width >= WIDTHS["page"] else 2)
     rows = -(-len(panels) // columns)
+    side = (width - 0.8) / columns  # a panel's, in inches: the factors' names take the rest
+    titles = [wrapped_label(label, side) for label in panels]
+    lines = max(t.count("\n") + 1 for t in titles)
     fig, axes = plt.subplots(
         rows,
         columns,
-        figsize=(2.6 * columns + 1.0, 3.6 * rows + 0.3),
+        figsize=(width, rows * (side + 0.14 * lines + 0.35) + 1.2),
         squeeze=False,
         layout="constrained",
     )
-    for i, (label, (matrix, active)) in enumerate(panels.items()):
+    for i, (heading, (matrix, active)) in enumerate(zip(titles, panels.values(), strict=True)):
         ax = axes.flat[i]
         matrix = np.asarray(matrix)
         order = matched_order(matrix)
@@ -426,12 +494,13 @@ def correlation_matrices(
         ax.set_yticks(range(len(factor_names)), factor_names if i % columns == 0 else [])
         for spine in ax.spines.values():
             spine.set_visible(False)
-        ax.set_title(label, fontsize=7)
-        ax.set_xlabel("latent, in matched order", fontsize=7)
-        ax.tick_params(labelsize=6, length=0)
+        ax.set_title(heading, fontsize=SMALLEST)
+        if i + columns >= len(panels):  # the lowest panel of its column
+            ax.set_xlabel("latent, in matched order", fontsize=SMALLEST)
+        ax.tick_params(labelsize=SMALLEST, length=0)
         ax.tick_params(axis="x", labelrotation=90)
         if i % columns == 0:
-            ax.set_ylabel("factor (joint j, coefficient k)", fontsize=7)
+            ax.set_ylabel("factor (joint j, coefficient k)", fontsize=SMALLEST)
         inactive = set() if active is None else set(range(len(order))) - set(active)
         for column, (tick, j) in enumerate(zip(ax.get_xticklabels(), order, strict=True)):
             tick.set_color("0.6" if j in inactive else "black")
@@ -449,18 +518,27 @@ def correlation_matrices(
                 )
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
-    bar = fig.colorbar(image, ax=axes, shrink=0.6 / rows + 0.2)
-    bar.set_label(f"|r|, {CORRELATION_NAMES[correlation]}", fontsize=7)
-    bar.ax.tick_params(labelsize=6)
+    bar = fig.colorbar(image, ax=axes, location="bottom", shrink=min(0.6, 2.5 / width), aspect=25)
+    bar.set_label(f"|r|, {CORRELATION_NAMES[correlation]}", fontsize=SMALLEST)
+    bar.ax.tick_params(labelsize=SMALLEST)
     if any(active is not None and len(active) < len(m[0]) for m, active in panels.values()):
         below = "the active threshold" if active_threshold is None else f"{active_threshold:g}"
-        fig.supxlabel(
-            f"hatched columns, grey labels: inactive latents (Var(mu) at most {below})",
-            fontsize=6,
-        )
+        note = ["hatched columns, grey labels:", f"inactive latents (Var(mu) at most {below})"]
+        fig.supxlabel(fitted(note, width, SMALLEST, " "), fontsize=SMALLEST)
     if title:
         fig.suptitle(title, fontsize=8)
-    return fig
+    return at_size(fig)
+
+
+def wrapped_label(label: str, width: float) -> str:
+    """A panel's label, each line wrapped between its parts to ``width`` inches: between the
+    names of the families that share the panel (" = "), else at its commas."""
+    lines = label.splitlines()
+    return "\n".join(
+        fitted(line.split(sep), width, SMALLEST, sep)
+        for line in lines
+        for sep in [" = " if " = " in line else ", "]
+    )
 
 
 def _hyper_axis(ax: Axes, axis: str, values: Iterable[float]) -> None:
@@ -493,32 +571,16 @@ AXIS_LABELS = {
 # figure 4's baselines: colour and line style
 REFERENCE_STYLES: dict[str, tuple[str, LineStyleType]] = {
     "AE": ("0.2", ":"),
-    "VAE": ("tab:red", "--"),
+    "VAE": ("0.2", "--"),  # grey as the AE's: in figure 4 colour is a hyper-parameter's
 }
 HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
 BETA_MARKERS = "osD^vPX*"  # figure 4: beta's marker where a family varies gamma too
 
 
-# A row of figure 4: its family, the hyper-parameter on its x axis (None: the row of metric
-# pairs), the hyper-parameters the family varies, and its configurations
-SweepRow = tuple[str, str | None, list[str], pd.DataFrame]
-
-
-def sweep_rows(sweeps: dict[str, pd.DataFrame]) -> list[SweepRow]:
-    """Figure 4's rows: per family its metric pairs, then each hyper-parameter it varies."""
-    rows = []
-    for family, data in sweeps.items():
-        varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
-        rows += [(family, x, varying, data) for x in (None, *varying)]
-    return rows
-
-
-def sweep_panels(h: str | None, varying: list[str]) -> list[tuple[str, str, str | None]]:
-    """(x, y, hue) of each panel of a row: the metric pairs coloured by the family's last varying
-    hyper-parameter, or ``h`` against each target coloured by the other one."""
-    if h is None:
-        return [(x, y, varying[-1] if varying else None) for x, y in SWEEP_PAIRS]
-    return [(h, y, next((o for o in varying if o != h), None)) for y in HYPER_TARGETS]
+def sweep_panels(h: str | None) -> list[tuple[str, str]]:
+    """(x, y) of each panel of a row: the metric pairs, or the hyper-parameter ``h`` against
+    each target."""
+    return list(SWEEP_PAIRS) if h is None else [(h, y) for y in HYPER_TARGETS]
 
 
 def sweep_style(
@@ -539,6 +601,27 @@ def sweep_style(
     return data, style
 
 
+def sweep_limits(
+    families: Iterable[pd.DataFrame], baselines: dict[str, pd.Series]
+) -> dict[str, tuple[float, float]]:
+    """Each metric's axis range over every family's configurations and the baselines' lines,
+    with a tenth of it to spare each side: one range per metric in every family's figure 4, so
+    that the figures compare."""
+    families = list(families)
+    limits = {}
+    for metric in {*HYPER_TARGETS, *(m for pair in SWEEP_PAIRS for m in pair)}:
+        values = [f[metric] for f in families if metric in f]
+        if metric != "decorrelation":  # no baseline line: the AE's codes are free
+            values.append(pd.Series([row.get(metric) for row in baselines.values()], dtype=float))
+        finite = pd.concat(values).dropna() if values else pd.Series(dtype=float)
+        if finite.empty:
+            continue
+        low, high = float(finite.min()), float(finite.max())
+        spare = 0.1 * (high - low) or 0.05 * (abs(high) or 1.0)
+        limits[metric] = (low - spare, high + spare)
+    return limits
+
+
 def sweep_panel(
     ax: Axes,
     data: pd.DataFrame,
@@ -547,9 +630,10 @@ def sweep_panel(
     hue: str | None,
     varying: list[str],
     baselines: dict[str, pd.Series],
+    limits: dict[str, tuple[float, float]],
 ) -> None:
     """One panel of figure 4: a point per configuration, above the baselines' lines (which would
-    hide the points on them)."""
+    hide the points on them); a metric's axis over ``limits``, where given."""
     data, style = sweep_style(data, hue, varying)
     sns.scatterplot(data=data, x=x, y=y, ax=ax, s=22, legend=False, zorder=3, **style)
     for name, row in baselines.items():
@@ -558,73 +642,89 @@ def sweep_panel(
             ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
         if x not in ("beta", "gamma") and pd.notna(row.get(x)):
             ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
+    ax.margins(0.1)
     if x in ("beta", "gamma"):
         _hyper_axis(ax, "x", data[x])
-    ax.margins(0.1)
+    else:  # a metric: few enough ticks that a narrow range's labels keep apart
+        ax.xaxis.set_major_locator(MaxNLocator(4))
+        if x in limits:
+            ax.set_xlim(limits[x])
+    if y in limits:
+        ax.set_ylim(limits[y])
     ax.set_xlabel(AXIS_LABELS[x], fontsize=7)
     ax.set_ylabel(AXIS_LABELS[y], fontsize=7)
-    ax.tick_params(labelsize=6, labelleft=True, labelbottom=True)
+    ax.tick_params(labelsize=6)
 
 
 def sweep_legend(
-    ax: Axes, data: pd.DataFrame, varying: list[str], baselines: dict[str, pd.Series]
+    fig: Figure,
+    data: pd.DataFrame,
+    hue: str | None,
+    varying: list[str],
+    baselines: dict[str, pd.Series],
 ) -> None:
-    """A family's legend beside its first row: the colours of its rows, beta's markers, the
-    baselines' lines."""
+    """The figure's legend, under its panels: the colour of each value of ``hue``, beta's
+    markers (in grey: colour is ``hue``'s alone), the baselines' lines."""
     handles = []
-    for hue in reversed(varying):
+    if hue:
         values = sorted(data[hue].unique())
         palette = sns.color_palette(HUE_PALETTES[hue], len(values))
-        shapes = BETA_MARKERS if hue == "beta" and len(varying) == 2 else "o" * len(values)
         handles += [
-            Line2D([], [], linestyle="", marker=shapes[i], color=palette[i], label=f"{hue} {v:g}")
-            for i, v in enumerate(values)
+            Line2D([], [], linestyle="", marker="o", color=c, label=f"{hue} {v:g}")
+            for v, c in zip(values, palette, strict=True)
+        ]
+    if len(varying) == 2:
+        handles += [
+            Line2D([], [], linestyle="", marker=m, color="0.4", label=f"beta {v:g}")
+            for v, m in zip(sorted(data["beta"].unique()), BETA_MARKERS, strict=False)
         ]
     handles += [
         Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
         for n in baselines
     ]
-    ax.legend(
-        handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=6, frameon=False
+    fig.legend(
+        handles=handles,
+        loc="outside lower center",
+        ncols=min(len(handles), 7),
+        fontsize=6,
+        frameon=False,
     )
 
 
 @styled
 def sweep_scatter(
-    sweeps: dict[str, pd.DataFrame], title: str = "", baselines: dict[str, pd.Series] | None = None
+    family: str,
+    data: pd.DataFrame,
+    title: str = "",
+    baselines: dict[str, pd.Series] | None = None,
+    limits: dict[str, tuple[float, float]] | None = None,
 ) -> Figure:
-    """Figure 4: per family (``sweeps[family]`` its configurations) a row of its metrics against
-    each other (MAE vs mean corr, MAE vs KL, mean corr vs KL), then a row per hyper-parameter that
-    varies in the family (log axis) against KL, MAE and decorrelation: three panels abreast, so
-    that the figure reads at a page's width. Points are coloured by the family's other
-    hyper-parameter (the one not on the x axis); panels of the same metrics share their axes
-    across families; ``baselines`` (name -> a configuration's row: AE, VAE) are drawn as lines
-    where they have a value."""
-    if not sweeps:
-        return message([title, "no family with two or more completed configurations to draw"])
+    """Figure 4 of one family (``data``, its configurations): a row of its metrics against each
+    other (MAE vs mean corr, MAE vs KL, mean corr vs KL), then a row per hyper-parameter it varies
+    (log axis) against KL, MAE and decorrelation; three panels abreast, at a page's width and at
+    most as tall. Colour is one hyper-parameter in every panel (gamma where the family varies it,
+    else beta), and beta's marker where both vary; ``baselines`` (name -> a configuration's row:
+    AE, VAE) are lines where they have a value; ``limits`` (sweep_limits) spans the metrics' axes
+    alike in every family's figure."""
+    heading = f"{family}: {title}" if title else family
+    if len(data) < 2:
+        return message([heading, "fewer than two completed configurations: no sweep to draw"])
     baselines = baselines or {}
-    rows = sweep_rows(sweeps)
+    varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
+    hue = varying[-1] if varying else None
+    rows = [None, *varying]
     fig, axes = plt.subplots(
         len(rows),
         len(SWEEP_PAIRS),
-        figsize=(7.0, 1.95 * len(rows) + 0.4),
+        figsize=(7.0, 1.95 * len(rows) + 0.9),
         squeeze=False,
         layout="constrained",
     )
-    first: dict = {}  # the first row of each kind: the others share its axes
-    for ax_row, (family, h, varying, data) in zip(axes, rows, strict=True):
-        lead = first.setdefault(h, ax_row)
-        for ax, other, (x, y, hue) in zip(ax_row, lead, sweep_panels(h, varying), strict=True):
-            if ax is not other:
-                ax.sharey(other)
-                if h is None:  # a hyper-parameter's axis is its own: symlog where it has 0
-                    ax.sharex(other)
-            sweep_panel(ax, data, x, y, hue, varying, baselines)
-        if h is None:
-            ax_row[0].set_title(family, loc="left", fontsize=8, fontweight="bold")
-            sweep_legend(ax_row[-1], data, varying, baselines)
-    if title:
-        fig.suptitle(title, fontsize=9)
+    for ax_row, h in zip(axes, rows, strict=True):
+        for ax, (x, y) in zip(ax_row, sweep_panels(h), strict=True):
+            sweep_panel(ax, data, x, y, hue, varying, baselines, limits or {})
+    sweep_legend(fig, data, hue, varying, baselines)
+    fig.suptitle(heading, fontsize=9)
     return fig
 
 
@@ -645,48 +745,78 @@ def value_colours(values: np.ndarray) -> tuple[mpl.colors.ListedColormap, mpl.co
     return mpl.colors.ListedColormap(picked), mpl.colors.BoundaryNorm(edges, len(values))
 
 
+def traversal_grid(rows: int, cols: int, transposed: bool) -> list[list[tuple[int, int]]]:
+    """Where figure 5 puts each variant's latents: ``[variant][latent] = (row, col)`` of a
+    rows x cols grid, a row per variant, or (``transposed``) a column per variant."""
+    variants, latents = (cols, rows) if transposed else (rows, cols)
+    return [[(k, b) if transposed else (b, k) for k in range(latents)] for b in range(variants)]
+
+
+# Figure 5's grid, in inches, laid out by hand (a layout engine measures 3D axes for seconds):
+# the margins left (2D tick labels), right (3D ones), the gap between columns, the room above a
+# panel (its title) and below it (2D tick labels), and the colour bar and legend at the foot
+TRAVERSAL_MARGINS, TRAVERSAL_GAP = (0.6, 0.55), 0.3
+PANEL_TOP, PANEL_FOOT, TRAVERSAL_FOOT = 0.27, 0.32, 0.85
+
+
 @styled
 def traversals(
     blocks: dict[str, tuple[dict[int, np.ndarray], dict[int, float], np.ndarray]],
     values: Iterable[float],
+    link_lengths: Sequence[float],
+    title: str = "",
+    width: float = WIDTHS["page"],
 ) -> Figure:
-    """Figure 5: a row per variant, a panel per latent with its decoded end-effector paths at
-    every value v overlaid (coloured by v, start a circle, end a square) over the path of the
-    code z = 0 (dashed), on equal axes and one scale per row, so that the panels compare.
+    """Figure 5, ``width`` inches wide: a panel per variant and latent with its decoded
+    end-effector paths at every value v overlaid (coloured by v, start a circle, end a square)
+    over the path of the code z = 0 (dashed), on equal axes, each the arm's workspace: one scale
+    for every panel and every model, so that they compare. A row per variant at a page's width,
+    a column per variant at a column's.
 
-    ``blocks[title] = (paths, scores, origin)`` with ``paths[latent]`` (V, T, C) in metres,
+    ``blocks[variant] = (paths, scores, origin)`` with ``paths[latent]`` (V, T, C) in metres,
     ``scores[latent]`` that latent's traversal score and ``origin`` (T, C) the path of z = 0.
     """
     values = np.asarray(values, dtype=float)
     colours, norm = value_colours(values)
-    columns = max(len(paths) for paths, _, _ in blocks.values())
-    # laid out by hand, in figure fractions: a layout engine measures the 3D axes for seconds
-    row_height, legend = 2.5, 0.3
-    height = row_height * len(blocks) + legend
-    fig = plt.figure(figsize=(7.0, height))
-    fig.set_gid(PANEL_GRID)
-    for b, (title, (paths, scores, origin)) in enumerate(blocks.items()):
+    limits = workspace(link_lengths)
+    transposed = width < WIDTHS["page"]
+    latents = max(len(paths) for paths, _, _ in blocks.values())
+    rows, cols = (latents, len(blocks)) if transposed else (len(blocks), latents)
+    left, right = TRAVERSAL_MARGINS
+    cell = (width - left - right - (cols - 1) * TRAVERSAL_GAP) / cols
+    heading = fitted(title.split(", "), width, 9) if title else ""
+    top = 0.17 * (heading.count("\n") + 1) + 0.1 if title else 0.0
+    height = top + rows * (PANEL_TOP + cell + PANEL_FOOT) + TRAVERSAL_FOOT
+    fig = at_size(plt.figure(figsize=(width, height)))
+    if title:
+        fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
+    grid = fig.add_gridspec(
+        rows,
+        cols,
+        left=left / width,
+        right=1 - right / width,
+        top=1 - (top + PANEL_TOP) / height,
+        bottom=(TRAVERSAL_FOOT + PANEL_FOOT) / height,
+        wspace=TRAVERSAL_GAP / cell,
+        hspace=(PANEL_TOP + PANEL_FOOT) / cell,
+    )
+    places = traversal_grid(rows, cols, transposed)
+    drawn_3d = [
+        place
+        for (paths, _, origin), cells in zip(blocks.values(), places, strict=True)
+        if origin.shape[-1] == 3
+        for place in cells[: len(paths)]
+    ]
+    last_3d = max(drawn_3d, default=None)  # the bottom right 3D panel: the one labelled
+    for (variant, (paths, scores, origin)), cells in zip(blocks.items(), places, strict=True):
         dims = origin.shape[-1]
-        top = 1 - b * row_height / height
-        bottom = top - row_height / height
-        fig.text(0.5, top - 0.1 / height, title, ha="center", va="top", fontsize=8)
-        grid = fig.add_gridspec(
-            1,
-            columns,
-            left=0.08,
-            right=0.88,
-            top=top - 0.55 / height,
-            bottom=bottom + 0.45 / height,
-            wspace=0.3,
-        )
-        projection = "3d" if dims == 3 else None
-        axes = [fig.add_subplot(grid[0, i], projection=projection) for i in range(len(paths))]
-        limits = common_limits([origin, *(p for ps in paths.values() for p in ps)])
-        for i, (ax, (latent, latent_paths)) in enumerate(zip(axes, paths.items(), strict=True)):
-            ax.plot(*origin.T, color=ORIGIN, linestyle="--", linewidth=0.8)
+        clip: dict[str, Any] = {"axlim_clip": True} if dims == 3 else {}  # 2D clips anyway
+        for (latent, latent_paths), (r, c) in zip(paths.items(), cells, strict=False):
+            ax = fig.add_subplot(grid[r, c], projection="3d" if dims == 3 else None)
+            ax.plot(*origin.T, color=ORIGIN, linestyle="--", linewidth=0.8, **clip)
             for value, path in zip(values, latent_paths, strict=True):
                 colour = colours(norm(value))
-                ax.plot(*path.T, color=colour, linewidth=0.9)
+                ax.plot(*path.T, color=colour, linewidth=0.9, **clip)
                 for end, marker in ((path[:1], "o"), (path[-1:], "s")):  # edged: seen on a line
                     ax.plot(
                         *end.T,
@@ -696,15 +826,44 @@ def traversals(
                         markeredgecolor="0.2",
                         markeredgewidth=0.4,
                         zorder=3,
+                        **clip,
                     )
-            metre_axes(ax, limits, dims, label_x=True, label_y=i == 0 or dims == 3)
-            ax.set_title(f"latent {latent + 1}: s = {scores[latent]:.3f}", fontsize=7, pad=2)
-        bar_ax = fig.add_axes((0.91, bottom + 0.6 / height, 0.012, (row_height - 1.2) / height))
-        bar = fig.colorbar(
-            mpl.cm.ScalarMappable(norm, colours), cax=bar_ax, ticks=values, format="{x:.1f}"
-        )
-        bar.set_label("value v of the latent", fontsize=6)
-        bar.ax.tick_params(labelsize=6)
+            if dims == 3:
+                label_x = label_y = (r, c) == last_3d
+            else:
+                label_x, label_y = True, c == 0
+            metre_axes(ax, limits, dims, label_x, label_y)
+            ax.set_title(
+                f"{variant}, latent {latent + 1}\ns = {scores[latent]:.3f}",
+                fontsize=SMALLEST,
+                pad=2,
+            )
+    traversal_key(fig, colours, norm, values, height)
+    return fig
+
+
+def traversal_key(
+    fig: Figure,
+    colours: mpl.colors.ListedColormap,
+    norm: mpl.colors.BoundaryNorm,
+    values: np.ndarray,
+    height: float,
+) -> None:
+    """Figure 5's foot: the colour bar of the values v, over the legend of the markers and the
+    path of z = 0."""
+    width = fig.get_figwidth()
+    length = min(3.2, 0.7 * width)
+    bar_ax = fig.add_axes(((1 - length / width) / 2, 0.6 / height, length / width, 0.1 / height))
+    every = 1 if length / len(values) >= 0.3 else 2  # tick labels that keep apart
+    bar = fig.colorbar(
+        mpl.cm.ScalarMappable(norm, colours),
+        cax=bar_ax,
+        orientation="horizontal",
+        ticks=values[::every],
+        format="{x:.1f}",
+    )
+    bar.set_label("value v of the latent", fontsize=SMALLEST, labelpad=1)
+    bar.ax.tick_params(labelsize=SMALLEST)
     handles = [
         Line2D(
             [],
@@ -720,8 +879,7 @@ def traversals(
         for m, name in (("o", "start"), ("s", "end"))
     ]
     handles.append(Line2D([], [], color=ORIGIN, linestyle="--", linewidth=0.8, label="z = 0"))
-    fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=6, frameon=False)
-    return fig
+    fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=SMALLEST, frameon=False)
 
 
 # The animated traversal (a GIF per selected model): the arm at ARM_POSES time steps of each
