@@ -18,6 +18,7 @@ from cycler import cycler
 from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.gridspec import GridSpec
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 from matplotlib.ticker import LogFormatter, MaxNLocator, NullFormatter
@@ -155,28 +156,50 @@ GRID_MARGINS = {2: (0.85, 0.08, 0.55, 0.14), 3: (0.45, 0.55, 0.75, 0.08)}
 ROW_LABEL_OFFSET = {2: -33, 3: -4}  # points left of a row's first panel: past its tick labels
 
 
+def titled_grid(
+    width: float,
+    heading: str,
+    shape: tuple[int, int],
+    margins: tuple[float, float, float],
+    around: tuple[float, float],
+    foot: float,
+    reserve: float = 0.0,
+) -> tuple[Figure, GridSpec, float]:
+    """A figure ``width`` inches wide with ``heading`` at its top and ``reserve`` inches below
+    it (a legend's), over a (rows, cols) grid of square cells; in inches, ``margins`` left, right
+    and between columns, ``around`` each row above and below its cells, ``foot`` below the grid.
+    The figure, its grid, and the inches above the grid's first row."""
+    (rows, cols), (left, right, gap), (above, below) = shape, margins, around
+    cell = (width - left - right - (cols - 1) * gap) / cols
+    top = (TITLE_LINE * (heading.count("\n") + 1) + 0.1 if heading else 0.0) + reserve
+    height = top + rows * (above + cell + below) + foot
+    fig = at_size(plt.figure(figsize=(width, height)))
+    if heading:
+        fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
+    grid = fig.add_gridspec(
+        rows,
+        cols,
+        left=left / width,
+        right=1 - right / width,
+        top=1 - (top + above) / height,
+        bottom=(foot + below) / height,
+        wspace=gap / cell,
+        hspace=(above + below) / cell,
+    )
+    return fig, grid, top
+
+
 def panel_grid(
     title: str, rows: int, cols: int, dims: int, width: float
 ) -> tuple[Figure, np.ndarray]:
     """A figure ``width`` inches wide of ``title`` over a legend of the start and end markers
     over a rows x cols grid of square panels, 3D where dims is 3; and its (rows, cols) axes."""
     left, right, bottom, gap = GRID_MARGINS[dims]
-    cell = (width - left - right - (cols - 1) * gap) / cols
     heading = fitted(title.split(": "), width, 9, ": ")
-    top = TITLE_LINE * (heading.count("\n") + 1) + 0.1 + LEGEND
-    height = top + rows * (ROW_GAP + cell) + bottom
-    fig = at_size(plt.figure(figsize=(width, height)))
-    fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
-    grid = fig.add_gridspec(
-        rows,
-        cols,
-        left=left / width,
-        right=1 - right / width,
-        top=1 - (top + ROW_GAP) / height,
-        bottom=bottom / height,
-        wspace=gap / cell,
-        hspace=ROW_GAP / cell,
+    fig, grid, top = titled_grid(
+        width, heading, (rows, cols), (left, right, gap), (ROW_GAP, 0.0), bottom, LEGEND
     )
+    height = fig.get_figheight()
     projection = "3d" if dims == 3 else None
     axes = np.array(
         [
@@ -782,24 +805,12 @@ def traversals(
     transposed = width < WIDTHS["page"]
     latents = max(len(paths) for paths, _, _ in blocks.values())
     rows, cols = (latents, len(blocks)) if transposed else (len(blocks), latents)
-    left, right = TRAVERSAL_MARGINS
-    cell = (width - left - right - (cols - 1) * TRAVERSAL_GAP) / cols
     heading = fitted(title.split(", "), width, 9) if title else ""
-    top = 0.17 * (heading.count("\n") + 1) + 0.1 if title else 0.0
-    height = top + rows * (PANEL_TOP + cell + PANEL_FOOT) + TRAVERSAL_FOOT
-    fig = at_size(plt.figure(figsize=(width, height)))
-    if title:
-        fig.text(0.5, 1 - 0.08 / height, heading, ha="center", va="top", fontsize=9)
-    grid = fig.add_gridspec(
-        rows,
-        cols,
-        left=left / width,
-        right=1 - right / width,
-        top=1 - (top + PANEL_TOP) / height,
-        bottom=(TRAVERSAL_FOOT + PANEL_FOOT) / height,
-        wspace=TRAVERSAL_GAP / cell,
-        hspace=(PANEL_TOP + PANEL_FOOT) / cell,
+    margins = (*TRAVERSAL_MARGINS, TRAVERSAL_GAP)
+    fig, grid, _ = titled_grid(
+        width, heading, (rows, cols), margins, (PANEL_TOP, PANEL_FOOT), TRAVERSAL_FOOT
     )
+    height = fig.get_figheight()
     places = traversal_grid(rows, cols, transposed)
     drawn_3d = [
         place
