@@ -7,6 +7,7 @@ import re
 import shlex
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -353,13 +354,19 @@ def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run
     )
 
 
+def planned_over(smoke_run: Path, tmp_path: Path, overlay: str) -> dict:
+    """Rule -> job count of a dry run of the finished smoke study with ``overlay`` (YAML) on top."""
+    extra = tmp_path / "overlay.yaml"
+    extra.write_text(overlay)
+    return planned_jobs(
+        snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
+    )
+
+
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_adding_a_sensitivity_study_trains_only_its_alternatives(smoke_run, tmp_path):
-    extra = tmp_path / "extra.yaml"
-    extra.write_text("sensitivity: {decov_on: [mu], code: [z]}\n")
-    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(extra))
-    jobs = planned_jobs(result)
+    jobs = planned_over(smoke_run, tmp_path, "sensitivity: {decov_on: [mu], code: [z]}\n")
     runs = len(SMOKE_RUNS)
     # DeCov on mu trains only the runs where DeCov has weight; the others are re-scored as they are
     decorrelated = sum(1 for run in SMOKE_RUNS if run.gamma)
@@ -372,8 +379,6 @@ def test_adding_a_sensitivity_study_trains_only_its_alternatives(smoke_run, tmp_
 @pytest.mark.workflow
 @pytest.mark.slow
 def test_changing_the_figures_width_redraws_only_the_figures_jobs(smoke_run, tmp_path):
-    column = tmp_path / "column.yaml"
-    column.write_text("figures: {width: column}\n")
-    result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE), str(column))
+    jobs = planned_over(smoke_run, tmp_path, "figures: {width: column}\n")
     figures = {"dataset_notebook": 2, "results_notebook": 2, "trajectories_notebook": 2}
-    assert planned_jobs(result) == {**figures, "all": 1}
+    assert jobs == {**figures, "all": 1}
