@@ -9,8 +9,8 @@ Two costs, both in Snakemake 9's own process (docs/snakemake-scheduler.md):
   the timespan.
 - A rule with `benchmark:` is sampled by a thread of the snakemake process every 0.5 s for its
   first 15 s (then every 30 s), and each sample reads the job's /proc/<pid>/smaps_rollup
-  (psutil's memory_full_info), which costs tens of milliseconds for a process that has imported
-  PyTorch.
+  (psutil's memory_full_info), which for a process that has imported PyTorch costs far more than
+  the rest of the sample.
 
 This runs N jobs on 2 cores that each import PyTorch and sleep (as a job of this workflow starts),
 once under Snakemake's default, once under the profile, and once under the profile with a

@@ -187,8 +187,8 @@ def tree_probe(
 ) -> TreeProbe:
     """Fit one extra-trees regressor (depth 8) per factor and predict the test codes' factors.
 
-    scikit-learn checks an estimator's parameters on every fit; these are fixed here, and the
-    check costs a sixth of the fits' time (benchmarks/scoring_profile.py), so it is skipped."""
+    scikit-learn checks an estimator's parameters on every fit; these are fixed here, so the
+    check, a part of every fit's time that changes nothing, is skipped."""
     importance = np.zeros((train_codes.shape[1], train_factors.shape[1]))
     predictions = np.zeros((len(test_codes), train_factors.shape[1]))
     with sklearn.config_context(skip_parameter_validation=True):
