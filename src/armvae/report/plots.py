@@ -16,6 +16,7 @@ import pandas as pd
 import seaborn as sns
 from cycler import cycler
 from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.gridspec import GridSpec
@@ -119,6 +120,29 @@ def save_figure(
         with replacing(path) as tmp:
             fig.savefig(tmp, format=fmt, dpi=DPI, bbox_inches=crop, metadata=undated)
     return paths
+
+
+def foot_legend(
+    fig: Figure,
+    handles: Sequence[Artist],
+    labels: Sequence[str] | None = None,
+    ncols: int = 4,
+    title: str = "",
+) -> None:
+    """The legend of a figure's runs or markers under its panels, clear of them (constrained
+    layout keeps room for it), at most ``ncols`` to a row; ``labels`` default to the handles'."""
+    if labels is None:
+        labels = [str(h.get_label()) for h in handles]
+    fig.legend(
+        handles,
+        labels,
+        loc="outside lower center",
+        ncols=min(len(labels), ncols),
+        fontsize=6,
+        title=title or None,
+        title_fontsize=6,
+        frameon=False,
+    )
 
 
 @styled
@@ -705,13 +729,7 @@ def sweep_legend(
         Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
         for n in baselines
     ]
-    fig.legend(
-        handles=handles,
-        loc="outside lower center",
-        ncols=min(len(handles), 7),
-        fontsize=6,
-        frameon=False,
-    )
+    foot_legend(fig, handles, ncols=7)
 
 
 @styled
@@ -1085,15 +1103,7 @@ def training_curves(histories: dict[str, pd.DataFrame], title: str = "") -> Figu
         Line2D([], [], color="0.3", label="train (solid)"),
         Line2D([], [], color="0.3", linestyle="--", label="test (dashed)"),
     ]
-    fig.legend(
-        handles=handles,
-        loc="outside lower center",
-        ncols=min(len(handles), 4),
-        fontsize=6,
-        title=CURVE_LEGEND,
-        title_fontsize=6,
-        frameon=False,
-    )
+    foot_legend(fig, handles, title=CURVE_LEGEND)
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -1133,15 +1143,8 @@ def metric_curves(curves: dict[str, pd.DataFrame], title: str = "") -> Figure:
         ax.xaxis.label.set_size(7)
         ax.yaxis.label.set_size(7)
     axes[-1].yaxis.set_major_locator(MaxNLocator(integer=True))
-    fig.legend(
-        *axes[0].get_legend_handles_labels(),
-        loc="outside lower center",
-        ncols=min(len(curves), 3),
-        fontsize=6,
-        title=CURVE_LEGEND,
-        title_fontsize=6,
-        frameon=False,
-    )
+    handles, names = axes[0].get_legend_handles_labels()
+    foot_legend(fig, handles, names, ncols=3, title=CURVE_LEGEND)
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -1201,14 +1204,7 @@ def sensitivity_ratios(long: pd.DataFrame, title: str = "") -> Figure:
             Line2D([], [], linestyle="", marker="v", markerfacecolor="none", markeredgecolor="0.3")
         )
         names.append(f"below {RATIO_FLOOR:g} (collapsed KL), drawn at it")
-    fig.legend(
-        handles,
-        names,
-        loc="outside lower center",
-        ncols=min(len(names), 4),
-        fontsize=6,
-        frameon=False,
-    )
+    foot_legend(fig, handles, names)
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
@@ -1343,7 +1339,7 @@ def budget_curves(
         "trend at the paper's budget (95 % interval)",
         "the paper's budget",
     ]
-    fig.legend(handles, names, loc="outside lower center", ncols=3, fontsize=6, frameon=False)
+    foot_legend(fig, handles, names, ncols=3)
     if title:
         fig.suptitle(title, fontsize=8)
     return fig
