@@ -10,7 +10,7 @@ from PIL import Image
 
 from armvae.records.archive import Machine, Study, commit_of, compact_png, load_study, write_archive
 from armvae.report import budget, plots
-from armvae.study import model_name
+from armvae.study import model_name, training_choices
 
 BUDGETS = (1, 2, 3, 5, 7, 10)  # epochs of the planted study
 N_TRAIN = 700_000
@@ -140,11 +140,14 @@ def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):
     assert len(pd.read_csv(tmp_path / "budget_2d.csv")) == len(table)
 
 
-def archive(folder, name="planted", epochs=BUDGETS) -> Study:
+CHOICES = {"normalisation": "standardise", "reconstruction": "sum", "decov_on": "z"}
+
+
+def archive(folder, name="planted", epochs=BUDGETS, **choices) -> Study:
     config = {
         "name": name,
         "variants": ["2d"],
-        "training": {"epochs": epochs[-1]},
+        "training": {"epochs": epochs[-1], **CHOICES, **choices},
         "dataset": {"n_trajectories": 1_000_000, "train_fraction": 0.7},
     }
     study = Study(name, config, "abc", "2026-12-17T00:00:00+00:00", Machine("cpu", (), 2))
@@ -169,6 +172,20 @@ def test_an_archive_keeps_the_study_and_is_replaced_whole(tmp_path):
     assert list(curve[curve["model"] == "ae"]["seen"]) == [e * N_TRAIN for e in BUDGETS]
     with pytest.raises(FileNotFoundError, match="is not a study archive"):
         load_study(tmp_path)
+
+
+def test_a_curve_joins_only_the_studies_that_trained_alike(tmp_path):
+    """A study that weighs the reconstruction twice is not a point on the curve of one that does
+    not; an archive older than the weight trained at 1."""
+    weighted = archive(tmp_path / "weighted", reconstruction_weight=2)
+    archive(tmp_path / "predates")  # no reconstruction_weight in its config
+    plain = training_choices({"training": {**CHOICES, "reconstruction_weight": 1}})
+    assert budget.trained_alike(tmp_path / "predates", plain)
+    assert not budget.trained_alike(tmp_path / "weighted", plain)
+    assert budget.trained_alike(tmp_path / "weighted", training_choices(weighted.config))
+    assert budget.training_text(plain) == (
+        "normalisation standardise, reconstruction sum, decov_on z, reconstruction_weight 1"
+    )
 
 
 def test_an_archived_figure_keeps_its_size_in_fewer_bytes(tmp_path):

@@ -154,6 +154,19 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     }
 
 
+# The value of a training choice in the config of a study archived before the choice existed:
+# what every run trained with until then
+PREDATED = {"reconstruction_weight": 1.0}
+
+
+def training_choices(config: dict) -> dict[str, Any]:
+    """A study's own training choices (its baseline setting's), by which its runs of one
+    configuration trained like another study's: only such studies share a budget curve. A
+    choice that an archived config predates had its ``PREDATED`` value."""
+    training = config["training"]
+    return {c: training[c] if c in training else PREDATED[c] for c in TRAINING_CHOICES}
+
+
 def choices_of(training: dict, gamma: float | None) -> dict[str, Any]:
     """The training choices a run with DeCov weight ``gamma`` trains by (``effective_choice``)."""
     return {c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES}

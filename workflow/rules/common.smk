@@ -25,6 +25,7 @@ from armvae.study import (
     model_name,
     settings,
     swept_families,
+    training_choices,
     with_setting,
 )
 

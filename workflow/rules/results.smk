@@ -293,6 +293,7 @@ rule budget_notebook:
         archives=[from_notebook(a) for a in archived_studies()],
         study_metrics=lambda wildcards, input: from_notebook(input.metrics),
         study_name=config["name"],
+        training=training_choices(config),
         n_train=split_sizes(
             config["dataset"]["n_trajectories"], config["dataset"]["train_fraction"]
         )[0],

@@ -19,7 +19,7 @@ from scipy import stats
 
 from ..evaluate.metrics_table import REFERENCE_FAMILY
 from ..records.archive import load_metrics, load_study
-from ..study import BASELINE
+from ..study import BASELINE, training_choices
 from .paper import COMPARED, paper_configurations, paper_table1
 from .render import LABELS, cell, write_table
 
@@ -122,6 +122,20 @@ def archive_points(folder: Path | str) -> pd.DataFrame:
     """The points of an archived study (docs/results/<study>), from its own files."""
     study = load_study(folder)
     return points(load_metrics(folder), study.name, study.n_train)
+
+
+def trained_alike(folder: Path | str, training: dict) -> bool:
+    """Whether the study archived in ``folder`` trained with the ``training`` choices
+    (armvae.study.training_choices): a curve joins only studies that trained alike, or a weight
+    of the reconstruction would read as a budget's effect."""
+    return training_choices(load_study(folder).config) == training
+
+
+def training_text(training: dict) -> str:
+    """The training choices as a caption says them: ``..., reconstruction_weight 2``."""
+    return ", ".join(
+        f"{c} {v:g}" if isinstance(v, float | int) else f"{c} {v}" for c, v in training.items()
+    )
 
 
 def paper_values() -> pd.DataFrame:
