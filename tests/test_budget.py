@@ -1,6 +1,7 @@
 """The budget curves and the archives they read, on planted studies."""
 
 import json
+import subprocess
 
 import numpy as np
 import pandas as pd
@@ -199,6 +200,28 @@ def test_an_archived_figure_keeps_its_size_in_fewer_bytes(tmp_path):
 
 def test_the_commit_of_a_folder_outside_git_is_unknown(tmp_path):
     assert commit_of(tmp_path) == "unknown"
+
+
+def test_a_study_archived_anew_is_not_dirty_for_its_own_old_archive(tmp_path):
+    """Snakemake deletes the archive before the job that writes it anew: that is no change to
+    the checkout that made the study, any other change to a tracked file is."""
+
+    def git(*args):
+        subprocess.run(["git", "-C", str(tmp_path), *args], check=True, capture_output=True)
+
+    archived = tmp_path / "docs" / "results" / "default"
+    archived.mkdir(parents=True)
+    (archived / "metrics.csv").write_text("old\n")
+    (tmp_path / "code.py").write_text("x = 1\n")
+    git("init", "-q")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "planted")
+    (archived / "metrics.csv").unlink()
+    assert commit_of(tmp_path).endswith("-dirty")
+    clean = commit_of(tmp_path, ignoring=archived)
+    assert len(clean) == 40 and not clean.endswith("-dirty")
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert commit_of(tmp_path, ignoring=archived) == f"{clean}-dirty"
 
 
 def curve_and_table():

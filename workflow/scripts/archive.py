@@ -5,9 +5,8 @@ from armvae.workflow import logged
 
 with logged(snakemake.log[0]):
     config = snakemake.params.config
-    study = Study(
-        config["name"], config, commit_of(snakemake.params.checkout), now(), Machine.this()
-    )
+    commit = commit_of(snakemake.params.checkout, ignoring=snakemake.output[0])
+    study = Study(config["name"], config, commit, now(), Machine.this())
     metrics = [snakemake.input.metrics, *snakemake.input.sensitivity]
     write_archive(
         snakemake.output[0], study, snakemake.input.tables, snakemake.input.figures, metrics

@@ -48,18 +48,21 @@ class Machine:
         return cls(cpu, tuple(f for f in CPU_FLAGS if f in flags), os.cpu_count() or 1)
 
 
-def commit_of(folder: Path | str) -> str:
+def commit_of(folder: Path | str, ignoring: Path | str | None = None) -> str:
     """The git commit of the checkout that holds ``folder``, with ``-dirty`` where it has
-    uncommitted changes to tracked files; ``unknown`` outside a git checkout."""
+    uncommitted changes to tracked files other than those under ``ignoring`` (an archive being
+    replaced, which Snakemake deletes before the job that writes it); ``unknown`` outside a git
+    checkout."""
 
     def git(*args: str) -> str:
         return subprocess.run(
             ["git", "-C", str(folder), *args], capture_output=True, text=True, check=True
         ).stdout.strip()
 
+    apart = [] if ignoring is None else ["--", ".", f":(exclude){Path(ignoring).resolve()}"]
     try:
         commit = git("rev-parse", "HEAD")
-        dirty = git("status", "--porcelain", "--untracked-files=no")
+        dirty = git("status", "--porcelain", "--untracked-files=no", *apart)
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return f"{commit}-dirty" if dirty else commit
