@@ -60,7 +60,12 @@ def test_append_writes_the_header_once_then_one_row_per_record(tmp_path):
 
 def test_a_record_made_here_names_this_machine_and_checkout(monkeypatch):
     monkeypatch.setattr(measurements.Machine, "this", lambda: Machine("AMD EPYC", ("avx2",), 2))
-    monkeypatch.setattr(measurements, "commit_of", lambda folder: "abc1234-dirty")
+
+    def commit_of(folder, ignoring):
+        assert ignoring == measurements.CSV  # the records file is not what is measured
+        return "abc1234-dirty"
+
+    monkeypatch.setattr(measurements, "commit_of", commit_of)
     here = Measurement.here("speed", "python b.py", "wall time", 3, "s", "a note")
     assert (here.cpu, here.flags, here.cores, here.commit) == (
         "AMD EPYC",

@@ -53,11 +53,13 @@ class Measurement:
     def here(
         cls, benchmark: str, command: str, what: str, value: float, unit: str, note: str = ""
     ) -> "Measurement":
-        """A figure measured now, on this machine, in this checkout."""
+        """A figure measured now, on this machine, in this checkout (whose commit is clean
+        whatever the records file holds: an earlier figure of the same sitting is no change to
+        what is measured)."""
         machine = Machine.this()
         return cls(
             date=date.today().isoformat(),
-            commit=commit_of(ROOT),
+            commit=commit_of(ROOT, ignoring=CSV),
             cpu=machine.cpu,
             flags=" ".join(machine.flags) or "none",
             cores=str(machine.cores),
