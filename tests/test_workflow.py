@@ -256,6 +256,9 @@ def test_report_gathers_tables_and_figures(smoke_run):
     families = swept_families(SMOKE_CONFIG["families"])
     pairs = sorted((v, f) for v in VARIANTS for f in families)
     assert sorted((labels["variant"], labels["family"]) for labels in sweeps) == pairs
+    # figure 5 labelled by its model's families and (beta, gamma), not by its folder's name
+    models = {e["labels"]["model"] for e in entries.values() if e["name"].startswith("fig5_")}
+    assert models == {"VAE/beta-VAE/Decorr VAE (1, 0)", "beta-Decorr VAE (5, 1)"}
     # a notebook's parameters are listed by name, not as one shell-quoted blob
     assert "figures_dir=../figures" in html and "-y '" not in html
     # a caption with reStructuredText errors renders as docutils' system messages

@@ -142,14 +142,20 @@ rule trajectories_notebook:
             figure("traversals"),
             caption="../report/fig5.rst",
             category="Figure 5",
-            labels={"model": "{model}", "figure": "traversals"},
+            labels=lambda wildcards: {
+                "model": selected_label(wildcards.model),
+                "figure": "traversals",
+            },
         ),
         fig5_pdf=figure("traversals", "pdf"),
         animation=report(
             animation("traversal_animation"),
             caption="../report/traversal_animation.rst",
             category="Figure 5",
-            labels={"model": "{model}", "figure": "animated (GIF)"},
+            labels=lambda wildcards: {
+                "model": selected_label(wildcards.model),
+                "figure": "animated (GIF)",
+            },
         ),
     log:
         f"{RESULTS}/logs/notebooks/trajectories_{{model}}.log",
