@@ -306,6 +306,6 @@ rule budget_notebook:
         variant="{variant}",
         tables_dir=from_notebook(TABLES_DIR),
         figures_dir=from_notebook(FIGURES_DIR),
-        title=f"{{variant}}, config {config['name']} and the archived studies",
+        title=f"{{variant}}, config {config['name']}",
     script:
         NOTEBOOK_SCRIPT
