@@ -21,7 +21,8 @@ properties:
     minLength: 1
     description: >
       Folder (relative to the working directory) of the studies archived as data (rule archive
-      writes <archives>/<name>/); the budget curves join every study archived there.
+      writes <archives>/<name>/); the budget curves join every study archived there that
+      trained with the same training choices.
   variants:
     type: array
     minItems: 1
