@@ -220,8 +220,11 @@ def test_a_study_archived_anew_is_not_dirty_for_its_own_old_archive(tmp_path):
     assert commit_of(tmp_path).endswith("-dirty")
     clean = commit_of(tmp_path, ignoring=archived)
     assert len(clean) == 40 and not clean.endswith("-dirty")
+    assert commit_of(tmp_path, ignoring=tmp_path.parent / "elsewhere") == f"{clean}-dirty"
+    assert commit_of(archived.parent, ignoring=archived) == clean  # from a folder inside it
     (tmp_path / "code.py").write_text("x = 2\n")
     assert commit_of(tmp_path, ignoring=archived) == f"{clean}-dirty"
+    assert commit_of(archived.parent, ignoring=archived) == f"{clean}-dirty"
 
 
 def curve_and_table():

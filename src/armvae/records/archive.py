@@ -59,10 +59,13 @@ def commit_of(folder: Path | str, ignoring: Path | str | None = None) -> str:
             ["git", "-C", str(folder), *args], capture_output=True, text=True, check=True
         ).stdout.strip()
 
-    apart = [] if ignoring is None else ["--", ".", f":(exclude){Path(ignoring).resolve()}"]
     try:
         commit = git("rev-parse", "HEAD")
-        dirty = git("status", "--porcelain", "--untracked-files=no", *apart)
+        top = Path(git("rev-parse", "--show-toplevel"))
+        spec = []  # the whole checkout, less ``ignoring`` where it lies inside it
+        if ignoring is not None and Path(ignoring).resolve().is_relative_to(top):
+            spec = ["--", ":(top)", f":(top,exclude){Path(ignoring).resolve().relative_to(top)}"]
+        dirty = git("status", "--porcelain", "--untracked-files=no", *spec)
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return f"{commit}-dirty" if dirty else commit
