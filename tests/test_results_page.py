@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 from test_budget import archive
 
-from armvae.records.results_page import fill
+from armvae.report.results_page import fill
 
 DOCS = Path(__file__).parents[1] / "docs"
 

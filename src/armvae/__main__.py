@@ -14,7 +14,8 @@ import pandas as pd
 import yaml
 
 from . import status
-from .records import measurements, results_page
+from .records import measurements
+from .report import results_page
 from .report.leaderboard import formatted, leaderboard, notes, read_table
 
 

@@ -10,7 +10,7 @@ the study ran. ``fill`` rewrites every block from the archives; a test checks th
 import re
 from pathlib import Path
 
-from .archive import load_study
+from ..records.archive import load_study
 
 BLOCK = re.compile(r"(<!-- archive: (?P<source>\S+) -->\n)(?P<body>.*?)(<!-- end -->)", re.DOTALL)
 
@@ -43,5 +43,6 @@ def fill(page: str, archives: Path | str) -> str:
     """The page with every archive block rewritten from ``archives``."""
     archives = Path(archives)
     return BLOCK.sub(
-        lambda m: m.group(1) + block_text(m.group("source"), archives) + m.group(4), page
+        lambda m: m.group(1) + block_text(m.group("source"), archives) + m.group(4),
+        page,
     )
