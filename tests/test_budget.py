@@ -8,8 +8,17 @@ import pandas as pd
 import pytest
 from matplotlib.collections import PathCollection
 from PIL import Image
+from scipy import stats
 
-from armvae.records.archive import Machine, Study, commit_of, compact_png, load_study, write_archive
+from armvae.records.archive import (
+    Machine,
+    Study,
+    commit_of,
+    compact_png,
+    join_seeds,
+    load_study,
+    write_archive,
+)
 from armvae.report import budget, plots
 from armvae.study import model_name, training_choices
 
@@ -80,10 +89,11 @@ def test_a_power_law_that_reaches_the_paper_closes_and_a_flat_metric_does_not():
     mae = table.loc[("ae", "recon_mae")]
     assert mae["at_paper_budget"] == pytest.approx(0.022, rel=0.03)
     assert mae["low"] < 0.022 < mae["high"] and mae["fit_points"] == budget.FIT_POINTS
-    assert mae["verdict"] == "closes"
+    assert mae["all_fit_points"] == len(BUDGETS) and mae["seeds"] == 1
+    assert mae["verdict"] == "closes by 7e+07"
     corr = table.loc[("vae_beta1_gamma0", "mean_corr")]
     assert corr["at_paper_budget"] == pytest.approx(0.3, abs=0.02)
-    assert corr["verdict"] == "does not close"  # the paper's 0.39, far outside
+    assert corr["verdict"] == "does not close by 7e+07"  # the paper's 0.39, far outside
     # the probe reading is compared with the paper's one mean correlation too
     assert table.loc[("vae_beta1_gamma0", "probe_corr"), "paper"] == 0.39
     # a metric the paper does not report, and one a configuration lacks
@@ -98,15 +108,87 @@ def test_with_too_few_budgets_there_is_no_trend_and_no_verdict():
     assert "–" in budget.formatted(table.reset_index()).to_string()
 
 
-def test_the_verdict_rule():
-    fitted = budget.Trend(slope=-1.0, at_paper=1.0, low=0.5, high=1.5, points=5)
-    assert budget.verdict(1.2, 3.0, fitted) == "closes"
-    assert budget.verdict(2.0, 3.0, fitted) == "does not close"
-    assert budget.verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
-    assert budget.verdict(np.nan, 1.4, fitted) == "no paper value"
-    # the measured values already span the paper's: a smaller budget reaches it
-    assert budget.verdict(2.0, 1.0, fitted, first=3.0) == "reached"
-    assert budget.verdict(2.0, 1.0, None, first=3.0) == "reached"
+def test_the_trend_verdict_rule():
+    fitted = budget.Trend(slope=-1.0, at_paper=1.0, low=0.5, high=1.5, points=5, seeds=1)
+    assert budget.trend_verdict(1.2, 3.0, fitted) == "closes by 7e+07"
+    assert budget.trend_verdict(2.0, 3.0, fitted) == "does not close by 7e+07"
+    assert budget.trend_verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
+    assert budget.trend_verdict(1.2, 3.0, None) == "not resolved"
+
+
+SEEN = np.array([7e5, 1.4e6, 2.1e6, 3.5e6, 4.9e6, 7e6])
+
+
+def test_a_value_already_past_the_papers_in_the_budgets_direction_has_passed():
+    """A VAE's MAE below the paper's at every budget and falling: more budget takes it further,
+    so no trend can "close" or "not close" it."""
+    mae = 0.09 * (SEEN / SEEN[0]) ** -0.1
+    said = budget.verdict(0.097, SEEN, mae, "recon_mae", np.nan, {w: None for w in budget.WINDOWS})
+    assert said == "passed at 7e+05"
+    # one that crosses the paper's on the way passes where it stays beyond
+    crossing = 0.12 * (SEEN / SEEN[0]) ** -0.2
+    assert budget.measured_verdict(0.097, SEEN, crossing, "recon_mae", np.nan) == "passed at 2e+06"
+    # still on the paper's far side, moving towards it: not passed
+    assert budget.measured_verdict(0.05, SEEN, crossing, "recon_mae", np.nan) is None
+
+
+def test_a_flat_metric_has_no_direction_and_noise_passes_nothing():
+    flat = 0.41 * np.array([1.01, 0.99, 1.0, 1.01, 0.99, 1.002])
+    assert budget.direction(SEEN, flat, "probe_corr") == 0
+    assert budget.measured_verdict(0.49, SEEN, flat, "probe_corr", np.nan) is None
+
+
+def test_a_value_within_two_seed_spreads_of_the_papers_is_matched():
+    kl = 28.5 * np.ones(len(SEEN))
+    spread = 0.035  # of the log KL
+    assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread) == "matched at 7e+06"
+    assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread / 2) is None
+
+
+def test_two_windows_that_disagree_make_a_verdict_fragile():
+    """The five largest budgets carry the MAE to the paper's; every budget, with a first point
+    far below the others' law, does not."""
+    mae = 0.022 * (SEEN / budget.PAPER_BUDGET) ** -0.3 * np.array([1, 1.01, 0.99, 1.01, 0.99, 1.0])
+    mae[0] = 0.03
+    group = pd.DataFrame({"seed": 0, "seen": SEEN, "recon_mae": mae})
+    fitted = {w: budget.seed_trend(group, "recon_mae", w, np.nan) for w in budget.WINDOWS}
+    said = budget.verdict(0.022, SEEN, mae, "recon_mae", np.nan, fitted)
+    assert said == ("fragile: closes by 7e+07 (5 largest budgets), not resolved (every budget)")
+
+
+def test_a_correlation_trend_stays_below_one():
+    """A correlation rising fast in log budget: a line on its own scale would pass 1 at the
+    paper's budget, one on Fisher's z does not."""
+    corr = np.array([0.80, 0.86, 0.89, 0.92, 0.935, 0.95])
+    straight = np.polyval(np.polyfit(np.log10(SEEN), corr, 1), np.log10(budget.PAPER_BUDGET))
+    assert straight > 1
+    fitted = budget.combine([budget.fit(SEEN, corr, "probe_corr", "all")], "probe_corr")
+    assert 0.95 < fitted.at_paper < 1 and fitted.high < 1
+    assert budget.fit(SEEN, np.full(6, 3.0), "active_units", "all") is None  # a count: no trend
+
+
+def test_seeds_widen_the_interval_and_one_seed_is_held_to_the_seed_spread():
+    one = budget.Fit(centre=0.0, half=0.01, slope=-0.3, points=5)
+    alone = budget.combine([one], "recon_mae", floor=0.05)
+    assert np.log(alone.high) == pytest.approx(2 * 0.05) and alone.seeds == 1
+    assert np.log(budget.combine([one], "recon_mae").high) == pytest.approx(0.01)
+    seeds = [budget.Fit(c, 0.01, -0.3, 5) for c in (-0.1, 0.0, 0.1)]
+    three = budget.combine(seeds, "recon_mae", floor=0.05)
+    between = stats.t.ppf(0.975, 2) * 0.1
+    assert np.log(three.high) == pytest.approx(np.sqrt(0.01**2 + between**2))
+    assert three.at_paper == pytest.approx(1.0) and three.seeds == 3
+
+
+def test_studies_at_one_budget_keep_a_column_each():
+    long = budget.points(planted_metrics(), "long", N_TRAIN)
+    short = budget.points(planted_metrics(epochs=(1, 20)), "short", N_TRAIN // 20)
+    short["recon_mae"] *= 3
+    table = budget.budget_table(pd.concat([long, short]), "2d").set_index(["model", "metric"])
+    ae = table.loc[("ae", "recon_mae")]
+    assert ae["7e+05 (long)"] == pytest.approx(planted_metrics()["recon_mae"].iloc[0])
+    short_ae = planted_metrics(epochs=(1, 20)).query("model == 'ae' and epoch == 20")
+    assert ae["7e+05 (short)"] == pytest.approx(3 * short_ae["recon_mae"].iloc[0])
+    assert "7e+05" not in table.columns and "7e+06" in table.columns
 
 
 def test_points_far_below_the_papers_budget_give_no_trend():
@@ -137,7 +219,7 @@ def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):
     text = budget.formatted(table)
     assert [c for c in text.columns if c[0].isdigit()] == [f"{e * N_TRAIN:.3g}" for e in BUDGETS]
     markdown = (tmp_path / "budget_2d.md").read_text()
-    assert markdown.startswith("caption") and "| closes |" in markdown
+    assert markdown.startswith("caption") and "| closes by 7e+07 |" in markdown
     assert len(pd.read_csv(tmp_path / "budget_2d.csv")) == len(table)
 
 
@@ -169,7 +251,7 @@ def test_an_archive_keeps_the_study_and_is_replaced_whole(tmp_path):
     assert load_study(folder) == study and load_study(folder).n_train == N_TRAIN
     record = json.loads((folder / "study.json").read_text())
     assert record["machine"] == {"cpu": "cpu", "flags": [], "cores": 2}
-    curve = budget.archive_points(folder)
+    curve = budget.archive_points([folder])
     assert list(curve[curve["model"] == "ae"]["seen"]) == [e * N_TRAIN for e in BUDGETS]
     with pytest.raises(FileNotFoundError, match="is not a study archive"):
         load_study(tmp_path)
@@ -187,6 +269,37 @@ def test_a_curve_joins_only_the_studies_that_trained_alike(tmp_path):
     assert budget.training_text(plain) == (
         "normalisation standardise, reconstruction sum, decov_on z, reconstruction_weight 1"
     )
+
+
+def test_a_studys_archives_at_other_seeds_join_under_its_name(tmp_path):
+    base = archive(tmp_path / "weighted", name="weighted", seeds=[0])
+    other = tmp_path / "weighted-seed1"
+    config = base.config | {"name": "weighted-seed1", "results": "elsewhere"}
+    config["training"] = base.config["training"] | {"seeds": [1]}
+    seed1 = Study("weighted-seed1", config, "abc", base.date, base.machine)
+    metrics = planted_metrics().assign(seed=1)
+    metrics["recon_mae"] *= 1.1
+    (tmp_path / "results" / "metrics.csv").write_text(metrics.to_csv(index=False))
+    write_archive(other, seed1, [], [], [tmp_path / "results" / "metrics.csv"])
+    apart = archive(tmp_path / "apart", name="apart", seeds=[0], reconstruction_weight=2)
+    joined = join_seeds([other, tmp_path / "weighted", tmp_path / "apart"])
+    assert joined == {"apart": [tmp_path / "apart"], "weighted": [tmp_path / "weighted", other]}
+    assert apart.name == "apart"
+    curve = budget.archive_points([tmp_path / "weighted", other])
+    assert set(curve["study"]) == {"weighted"} and set(curve["seed"]) == {0, 1}
+    table = budget.budget_table(curve, "2d").set_index(["model", "metric"])
+    assert table.loc[("ae", "recon_mae"), "seeds"] == 2
+    assert table.loc[("ae", "recon_mae"), "7e+06"] == pytest.approx(
+        curve[(curve["model"] == "ae") & (curve["epoch"] == 10)]["recon_mae"].mean()
+    )
+    twice = Study(
+        "weighted-again", config | {"name": "weighted-again"}, "abc", base.date, base.machine
+    )
+    write_archive(
+        tmp_path / "weighted-again", twice, [], [], [tmp_path / "results" / "metrics.csv"]
+    )
+    with pytest.raises(ValueError, match="share a seed"):
+        join_seeds([other, tmp_path / "weighted-again"])
 
 
 def test_an_archived_figure_keeps_its_size_in_fewer_bytes(tmp_path):

@@ -17,6 +17,7 @@ from armvae.layout import (
     RunFiles,
     family_slug,
 )
+from armvae.report.budget import SPREAD_STUDY
 from armvae.study import (
     BASELINE,
     MODEL_PATTERN,
@@ -297,6 +298,16 @@ def archived_studies():
     folder = Path(ARCHIVES)
     found = folder.glob(f"*/{STUDY_FILE}") if folder.is_dir() else []
     return sorted(str(p.parent) for p in found if p.parent.name != config["name"])
+
+
+def spread_metrics():
+    """The metrics whose seeds size the budget curves' intervals where a configuration has one
+    seed (armvae.report.budget.SPREAD_STUDY): this study's own where it is that study, else its
+    archive's; none where it is not archived."""
+    if config["name"] == SPREAD_STUDY:
+        return [METRICS_TABLE]
+    archived = Path(ARCHIVES) / SPREAD_STUDY / ARCHIVED_METRICS
+    return [str(archived)] if archived.exists() else []
 
 
 def archived_outputs():

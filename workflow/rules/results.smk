@@ -271,6 +271,7 @@ rule budget_notebook:
     input:
         metrics=METRICS_TABLE,
         archives=[f"{a}/{f}" for a in archived_studies() for f in (STUDY_FILE, ARCHIVED_METRICS)],
+        spread=spread_metrics(),
         notebook=f"{NOTEBOOKS}/budget.ipynb",
     output:
         notebook=executed_notebook("budget_{variant}"),
@@ -298,6 +299,9 @@ rule budget_notebook:
     params:
         archives=[from_notebook(a) for a in archived_studies()],
         study_metrics=lambda wildcards, input: from_notebook(input.metrics),
+        spread_metrics=lambda wildcards, input: (
+            from_notebook(input.spread[0]) if input.spread else None
+        ),
         study_name=config["name"],
         training=training_choices(config),
         n_train=split_sizes(

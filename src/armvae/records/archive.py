@@ -140,5 +140,42 @@ def load_metrics(folder: Path | str) -> pd.DataFrame:
     return pd.read_csv(Path(folder) / ARCHIVED_METRICS)
 
 
+# What a study's archives at other seeds may differ in: its name, its results folder, its seeds
+SEED_KEYS = (("name",), ("results",), ("training", "seeds"))
+
+
+def seedless(config: dict) -> dict:
+    """The config less what its study's archives at other seeds differ in (``SEED_KEYS``)."""
+    rest = json.loads(json.dumps(config))
+    for *path, key in SEED_KEYS:
+        node = rest
+        for part in path:
+            node = node.get(part, {})
+        node.pop(key, None)
+    return rest
+
+
+def join_seeds(folders: Iterable[Path | str]) -> dict[str, list[Path]]:
+    """Archived studies grouped into studies: archives whose configs differ only in their
+    seeds (``seedless``) are one study, named after the first of them by name
+    (``budget-weighted`` for it and ``budget-weighted-seed1``); its archives, in that order.
+    Two archives of one study that share a seed are refused: they would count it twice."""
+    studies: dict[str, list[Path]] = {}
+    keys: dict[str, str] = {}
+    loaded = sorted(((Path(f), load_study(f)) for f in folders), key=lambda p: p[1].name)
+    for folder, study in loaded:
+        key = json.dumps(seedless(study.config), sort_keys=True)
+        name = keys.setdefault(key, study.name)
+        studies.setdefault(name, []).append(folder)
+    for name, members in studies.items():
+        seeds = [s for f in members for s in load_study(f).config["training"].get("seeds", [0])]
+        if len(seeds) != len(set(seeds)):
+            raise ValueError(
+                f"the archives {', '.join(map(str, members))} of study {name} share a seed "
+                f"(seeds {seeds}): each seed must be archived once"
+            )
+    return studies
+
+
 def now() -> str:
     return datetime.now(UTC).isoformat(timespec="seconds")

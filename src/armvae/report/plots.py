@@ -1255,8 +1255,9 @@ def trajectory_panels(
 def budget_curves(
     curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float, title: str = ""
 ) -> Figure:
-    """The budget curves: per metric (a panel), each configuration's value (a colour) against
-    the trajectories seen (log axis), a marker per study; the trend's value at the paper's budget
+    """The budget curves: per metric (a panel), each configuration's value (a colour, the mean
+    over seeds) against the trajectories seen (log axis), a line and a marker per study; the
+    trend's value at the paper's budget
     with its 95 % interval, and the paper's value as a dashed line in the configuration's colour.
     Only the configurations with a trend are drawn (armvae.report.budget.trend: those trained
     near enough to the paper's budget); the table holds the others."""
@@ -1282,12 +1283,14 @@ def budget_curves(
             label = label_of.get(model)
             if label is None or group[metric].isna().all():
                 continue
-            group = group.sort_values("seen")
             colour = palette[label]
-            ax.plot(group["seen"], group[metric], color=colour, linewidth=0.8, zorder=2)
             for study, marker in zip(studies, MARKERS, strict=False):
-                mine = group[group["study"] == study]
-                ax.scatter(mine["seen"], mine[metric], color=colour, marker=marker, s=10, zorder=3)
+                # a line per study (its mean over seeds): studies at one budget stay apart
+                mine = group[group["study"] == study].groupby("seen")[metric].mean().dropna()
+                if mine.empty:
+                    continue
+                ax.plot(mine.index, mine, color=colour, linewidth=0.8, zorder=2)
+                ax.scatter(mine.index, mine, color=colour, marker=marker, s=10, zorder=3)
             row = table[(table["model"] == model) & (table["metric"] == metric)].iloc[0]
             if pd.notna(row["at_paper_budget"]):
                 x = paper_budget * offsets[label]
