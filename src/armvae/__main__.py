@@ -1,6 +1,7 @@
 """Command line: ``python -m armvae leaderboard results/metrics.csv --by mean_corr``;
 ``python -m armvae measurements render`` (docs/benchmarks.md's tables from docs/measurements.csv);
 ``python -m armvae results-page`` (docs/results.md's tables from the study archives);
+``python -m armvae predict`` (docs/predictions/weight-2.csv from the archives, before its runs);
 ``python -m armvae status [--configfile configs/budget.yaml]`` (how far a study is).
 """
 
@@ -15,7 +16,7 @@ import yaml
 
 from . import status
 from .records import measurements
-from .report import results_page
+from .report import prediction, results_page
 from .report.leaderboard import formatted, leaderboard, notes, read_table
 
 
@@ -71,6 +72,10 @@ def main(argv: list[str] | None = None) -> int:
     page.add_argument("--page", type=Path, default=Path("docs/results.md"), help="the page")
     page.add_argument("--archives", type=Path, default=Path("docs/results"), help="the archives")
     page.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
+    predict = commands.add_parser("predict", help="the weight-2 prediction from the archives")
+    predict.add_argument("--out", type=Path, default=prediction.PREDICTION, help="the file")
+    predict.add_argument("--archives", type=Path, default=Path("docs/results"), help="archives")
+    predict.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
     state = commands.add_parser("status", help="how far a study is: runs done, running, left")
     state.add_argument("--configfile", nargs="*", default=[], help="the study's scale file(s)")
     state.add_argument("--cores", type=int, default=2, help="the cores it runs on (for the time)")
@@ -90,6 +95,16 @@ def main(argv: list[str] | None = None) -> int:
         try:
             new = results_page.fill(args.page.read_text(), args.archives)
             return rewrite_page(args.page, new, args.archives, "results-page", args.check)
+        except (FileNotFoundError, ValueError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+    if args.command == "predict":
+        try:
+            new = prediction.prediction_csv(args.archives)
+            if not (args.out.exists() or args.check):
+                args.out.parent.mkdir(parents=True, exist_ok=True)
+                args.out.write_text("")
+            return rewrite_page(args.out, new, args.archives, "predict", args.check)
         except (FileNotFoundError, ValueError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2

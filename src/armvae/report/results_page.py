@@ -4,15 +4,21 @@
 A block ``<!-- archive: budget/tables/budget_2d.md -->`` ... ``<!-- end -->`` holds that archive
 file's text; ``<!-- archive: budget -->`` ... ``<!-- end -->`` holds one line saying where and when
 the study ran. ``fill`` rewrites every block from the archives; a test checks that the page is as
-``fill`` would leave it.
+``fill`` would leave it. A block ``<!-- prediction: weight-2 -->`` ... ``<!-- end -->`` holds the
+committed prediction ``docs/predictions/weight-2.csv`` judged on the archive of the study that
+tests it (armvae.report.prediction).
 """
 
 import re
 from pathlib import Path
 
 from ..records.archive import load_study
+from .prediction import prediction_text
 
-BLOCK = re.compile(r"(<!-- archive: (?P<source>\S+) -->\n)(?P<body>.*?)(<!-- end -->)", re.DOTALL)
+BLOCK = re.compile(
+    r"(<!-- (?P<kind>archive|prediction): (?P<source>\S+) -->\n)(?P<body>.*?)(<!-- end -->)",
+    re.DOTALL,
+)
 
 
 def provenance(folder: Path) -> str:
@@ -28,8 +34,11 @@ def provenance(folder: Path) -> str:
     )
 
 
-def block_text(source: str, archives: Path) -> str:
-    """What the block of ``source`` holds: an archived file's text, or a study's provenance."""
+def block_text(kind: str, source: str, archives: Path) -> str:
+    """What the block of ``source`` holds: an archived file's text, a study's provenance, or a
+    prediction judged (kept in ``predictions/`` beside the archives)."""
+    if kind == "prediction":
+        return prediction_text(archives, archives.parent / "predictions" / f"{source}.csv")
     path = archives / source
     if "/" not in source:
         return provenance(path)
@@ -43,6 +52,8 @@ def fill(page: str, archives: Path | str) -> str:
     """The page with every archive block rewritten from ``archives``."""
     archives = Path(archives)
     return BLOCK.sub(
-        lambda m: m.group(1) + block_text(m.group("source"), archives) + m.group(4),
+        lambda m: (
+            m.group(1) + block_text(m.group("kind"), m.group("source"), archives) + m.group(5)
+        ),
         page,
     )
