@@ -1,6 +1,7 @@
 """Command line: ``python -m armvae leaderboard results/metrics.csv --by mean_corr``;
 ``python -m armvae measurements render`` (docs/benchmarks.md's tables from docs/measurements.csv);
 ``python -m armvae results-page`` (docs/results.md's tables from the study archives);
+``python -m armvae render-archives`` (every archive's tables and budget figures from its data);
 ``python -m armvae predict`` (docs/predictions/weight-2.csv from the archives, before its runs);
 ``python -m armvae status [--configfile configs/budget.yaml]`` (how far a study is).
 """
@@ -16,7 +17,7 @@ import yaml
 
 from . import status
 from .records import measurements
-from .report import prediction, results_page
+from .report import archived, prediction, results_page
 from .report.leaderboard import formatted, leaderboard, notes, read_table
 
 
@@ -72,6 +73,11 @@ def main(argv: list[str] | None = None) -> int:
     page.add_argument("--page", type=Path, default=Path("docs/results.md"), help="the page")
     page.add_argument("--archives", type=Path, default=Path("docs/results"), help="the archives")
     page.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
+    render = commands.add_parser(
+        "render-archives", help="every archive's tables and budget figures from its own data"
+    )
+    render.add_argument("--archives", type=Path, default=Path("docs/results"), help="archives")
+    render.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
     predict = commands.add_parser("predict", help="the weight-2 prediction from the archives")
     predict.add_argument("--out", type=Path, default=prediction.PREDICTION, help="the file")
     predict.add_argument("--archives", type=Path, default=Path("docs/results"), help="archives")
@@ -98,6 +104,18 @@ def main(argv: list[str] | None = None) -> int:
         except (FileNotFoundError, ValueError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
+    if args.command == "render-archives":
+        try:
+            changed = archived.render_archives(args.archives, args.check)
+        except (FileNotFoundError, ValueError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        verb = "out of step with its data" if args.check else "rendered anew"
+        for table in changed:
+            print(f"{table}: {verb}")
+        if args.check and changed:
+            print("run: python -m armvae render-archives")
+        return 1 if args.check and changed else 0
     if args.command == "predict":
         try:
             new = prediction.prediction_csv(args.archives)

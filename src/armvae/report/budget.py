@@ -315,7 +315,7 @@ def budget_table(
     curve: pd.DataFrame, variant: str, spreads: dict[str, float] | None = None
 ) -> pd.DataFrame:
     """Per configuration and metric: the mean over seeds at each budget of each study (a column
-    per budget, one per study where several reach it), the largest budget's, the seeds, the
+    per budget, one per study where several reach it), the largest budget's and its seeds, the
     trend at the paper's budget on both fit windows with their intervals, the paper's value and
     the verdict. ``spreads`` (on the fit scales, armvae.report.budget.spreads_of) size the
     intervals and the "matched" verdict of configurations trained with one seed."""
@@ -330,7 +330,6 @@ def budget_table(
     ]
     rows = []
     for model, group in curve.groupby("model", sort=False):
-        seeds = group["seed"].nunique()
         for metric in CURVE_METRICS:
             if group[metric].isna().all():
                 continue
@@ -361,7 +360,7 @@ def budget_table(
                 },
                 "largest_budget": largest,
                 "largest": float(at_largest[metric].mean()),
-                "seeds": seeds,
+                "seeds": at_largest["seed"].nunique(),  # behind the largest budget's value
             }
             for window in WINDOWS:
                 trend = fitted[window]

@@ -100,6 +100,15 @@ def summary_text(table: pd.DataFrame) -> pd.DataFrame:
     return text
 
 
+def caption(variant: str, config_name: str) -> str:
+    """The sensitivity table's caption."""
+    return (
+        f"Sensitivity of Table 1 to the paper's unstated choices ({variant} variant, config "
+        f"{config_name}): per setting, the geometric mean over the paper's configurations of "
+        "run / paper, and the mean distance |log(run / paper)|."
+    )
+
+
 def write_sensitivity(long: pd.DataFrame, stem: Path | str, caption: str) -> pd.DataFrame:
     """The long table as ``stem.csv`` and its summary as ``stem.md`` and ``stem.html`` (shown in
     the report); returns the summary."""
