@@ -90,10 +90,10 @@ def test_a_power_law_that_reaches_the_paper_closes_and_a_flat_metric_does_not():
     assert mae["at_paper_budget"] == pytest.approx(0.022, rel=0.03)
     assert mae["low"] < 0.022 < mae["high"] and mae["fit_points"] == budget.FIT_POINTS
     assert mae["all_fit_points"] == len(BUDGETS) and mae["seeds"] == 1
-    assert mae["verdict"] == "closes by 7e+07"
+    assert mae["verdict"] == "closes by 7e7"
     corr = table.loc[("vae_beta1_gamma0", "mean_corr")]
     assert corr["at_paper_budget"] == pytest.approx(0.3, abs=0.02)
-    assert corr["verdict"] == "does not close by 7e+07"  # the paper's 0.39, far outside
+    assert corr["verdict"] == "does not close by 7e7"  # the paper's 0.39, far outside
     # the probe reading is compared with the paper's one mean correlation too
     assert table.loc[("vae_beta1_gamma0", "probe_corr"), "paper"] == 0.39
     # a metric the paper does not report, and one a configuration lacks
@@ -110,8 +110,8 @@ def test_with_too_few_budgets_there_is_no_trend_and_no_verdict():
 
 def test_the_trend_verdict_rule():
     fitted = budget.Trend(slope=-1.0, at_paper=1.0, low=0.5, high=1.5, points=5, seeds=1)
-    assert budget.trend_verdict(1.2, 3.0, fitted) == "closes by 7e+07"
-    assert budget.trend_verdict(2.0, 3.0, fitted) == "does not close by 7e+07"
+    assert budget.trend_verdict(1.2, 3.0, fitted) == "closes by 7e7"
+    assert budget.trend_verdict(2.0, 3.0, fitted) == "does not close by 7e7"
     assert budget.trend_verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
     assert budget.trend_verdict(1.2, 3.0, None) == "not resolved"
 
@@ -124,10 +124,10 @@ def test_a_value_already_past_the_papers_in_the_budgets_direction_has_passed():
     so no trend can "close" or "not close" it."""
     mae = 0.09 * (SEEN / SEEN[0]) ** -0.1
     said = budget.verdict(0.097, SEEN, mae, "recon_mae", np.nan, {w: None for w in budget.WINDOWS})
-    assert said == "passed at 7e+05"
+    assert said == "passed at 7e5"
     # one that crosses the paper's on the way passes where it stays beyond
     crossing = 0.12 * (SEEN / SEEN[0]) ** -0.2
-    assert budget.measured_verdict(0.097, SEEN, crossing, "recon_mae", np.nan) == "passed at 2e+06"
+    assert budget.measured_verdict(0.097, SEEN, crossing, "recon_mae", np.nan) == "passed at 2.1e6"
     # still on the paper's far side, moving towards it: not passed
     assert budget.measured_verdict(0.05, SEEN, crossing, "recon_mae", np.nan) is None
 
@@ -141,7 +141,7 @@ def test_a_flat_metric_has_no_direction_and_noise_passes_nothing():
 def test_a_value_within_two_seed_spreads_of_the_papers_is_matched():
     kl = 28.5 * np.ones(len(SEEN))
     spread = 0.035  # of the log KL
-    assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread) == "matched at 7e+06"
+    assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread) == "matched at 7e6"
     assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread / 2) is None
 
 
@@ -153,7 +153,7 @@ def test_two_windows_that_disagree_make_a_verdict_fragile():
     group = pd.DataFrame({"seed": 0, "seen": SEEN, "recon_mae": mae})
     fitted = {w: budget.seed_trend(group, "recon_mae", w, np.nan) for w in budget.WINDOWS}
     said = budget.verdict(0.022, SEEN, mae, "recon_mae", np.nan, fitted)
-    assert said == ("fragile: closes by 7e+07 (5 largest budgets), not resolved (every budget)")
+    assert said == ("fragile: closes by 7e7 (5 largest budgets), not resolved (every budget)")
 
 
 def test_a_correlation_trend_stays_below_one():
@@ -185,10 +185,10 @@ def test_studies_at_one_budget_keep_a_column_each():
     short["recon_mae"] *= 3
     table = budget.budget_table(pd.concat([long, short]), "2d").set_index(["model", "metric"])
     ae = table.loc[("ae", "recon_mae")]
-    assert ae["7e+05 (long)"] == pytest.approx(planted_metrics()["recon_mae"].iloc[0])
+    assert ae["7e5 (long)"] == pytest.approx(planted_metrics()["recon_mae"].iloc[0])
     short_ae = planted_metrics(epochs=(1, 20)).query("model == 'ae' and epoch == 20")
-    assert ae["7e+05 (short)"] == pytest.approx(3 * short_ae["recon_mae"].iloc[0])
-    assert "7e+05" not in table.columns and "7e+06" in table.columns
+    assert ae["7e5 (short)"] == pytest.approx(3 * short_ae["recon_mae"].iloc[0])
+    assert "7e5" not in table.columns and "7e6" in table.columns
 
 
 def test_points_far_below_the_papers_budget_give_no_trend():
@@ -217,9 +217,11 @@ def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):
     table = table_of(planted_metrics()).reset_index()
     budget.write_budget_table(table, tmp_path / "budget_2d", "caption")
     text = budget.formatted(table)
-    assert [c for c in text.columns if c[0].isdigit()] == [f"{e * N_TRAIN:.3g}" for e in BUDGETS]
+    assert [c for c in text.columns if c[0].isdigit()] == [
+        budget.budget_text(e * N_TRAIN) for e in BUDGETS
+    ]
     markdown = (tmp_path / "budget_2d.md").read_text()
-    assert markdown.startswith("caption") and "| closes by 7e+07 |" in markdown
+    assert markdown.startswith("caption") and "| closes by 7e7 |" in markdown
     assert len(pd.read_csv(tmp_path / "budget_2d.csv")) == len(table)
 
 
@@ -289,7 +291,7 @@ def test_a_studys_archives_at_other_seeds_join_under_its_name(tmp_path):
     assert set(curve["study"]) == {"weighted"} and set(curve["seed"]) == {0, 1}
     table = budget.budget_table(curve, "2d").set_index(["model", "metric"])
     assert table.loc[("ae", "recon_mae"), "seeds"] == 2
-    assert table.loc[("ae", "recon_mae"), "7e+06"] == pytest.approx(
+    assert table.loc[("ae", "recon_mae"), "7e6"] == pytest.approx(
         curve[(curve["model"] == "ae") & (curve["epoch"] == 10)]["recon_mae"].mean()
     )
     twice = Study(

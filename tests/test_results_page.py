@@ -1,11 +1,12 @@
 """docs/results.md: its tables are the archives' own, never typed."""
 
+import re
 from pathlib import Path
 
 import pytest
 from test_budget import archive
 
-from armvae.report.results_page import fill
+from armvae.report.results_page import fill, outside_facts
 
 DOCS = Path(__file__).parents[1] / "docs"
 
@@ -33,3 +34,45 @@ def test_a_block_naming_a_file_no_archive_holds_is_refused_by_name(tmp_path):
 def test_the_results_page_is_filled_from_the_archives_in_the_repository():
     page = (DOCS / "results.md").read_text()
     assert fill(page, DOCS / "results") == page, "run: python -m armvae results-page"
+
+
+ROOT = Path(__file__).parents[1]
+# A configuration's label holds numbers that are no measurement: (5, 0), (0.1, 5)
+LABEL = re.compile(r"\(\d[\d.]*, \d[\d.]*\)")
+MEASURED = re.compile(r"\d\.\d|\d ?%|\de\d")  # a decimal, a percentage, a budget
+
+
+def typed_numbers(text: str) -> list[str]:
+    """The numbers of ``text`` that no fact filled in."""
+    return MEASURED.findall(LABEL.sub(" ", outside_facts(text)))
+
+
+def section(page: str, start: str, end: str) -> str:
+    return page[page.index(start) : page.index(end)]
+
+
+def test_a_fact_is_filled_from_the_archives_and_refused_by_name_when_unknown():
+    page = "AE <!-- fact budget default 2d ae recon_mae largest -->0.5<!-- /fact --> at 7e6\n"
+    filled = fill(page, DOCS / "results")
+    value = re.search(r"-->([^<]*)<!-- /fact", filled).group(1)
+    assert value != "0.5" and float(value) == pytest.approx(0.0627, rel=0.01)
+    with pytest.raises(FileNotFoundError, match="names the study nowhere"):
+        fill("<!-- fact budget nowhere 2d ae recon_mae largest --><!-- /fact -->", DOCS / "results")
+    with pytest.raises(ValueError, match="field 'median'"):
+        fill("<!-- fact budget default 2d ae recon_mae median --><!-- /fact -->", DOCS / "results")
+    with pytest.raises(ValueError, match="kind 'guess'"):
+        fill("<!-- fact guess 1 --><!-- /fact -->", DOCS / "results")
+
+
+def test_a_number_typed_by_hand_is_found():
+    assert typed_numbers("VAE (1, 0) at <!-- fact x -->0.5<!-- /fact -->, beta 5") == []
+    assert typed_numbers("VAE (1, 0) reaches 0.5 at 7e6, within 5 %") == ["0.5", "7e6", "5 %"]
+
+
+def test_the_findings_hold_no_number_typed_by_hand():
+    answer = section(
+        (DOCS / "results.md").read_text(), "## The answer so far", "## The default study"
+    )
+    readme = section((ROOT / "README.md").read_text(), "What it found so far", "The whole study")
+    assert typed_numbers(answer) == [] and typed_numbers(readme) == []
+    assert fill(readme, DOCS / "results") == readme, "run: python -m armvae results-page"

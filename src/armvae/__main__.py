@@ -72,6 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     page = commands.add_parser("results-page", help="docs/results.md's tables from the archives")
     page.add_argument("--page", type=Path, default=Path("docs/results.md"), help="the page")
     page.add_argument("--archives", type=Path, default=Path("docs/results"), help="the archives")
+    page.add_argument("--readme", type=Path, default=Path("README.md"), help="its findings too")
     page.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
     render = commands.add_parser(
         "render-archives", help="every archive's tables and budget figures from its own data"
@@ -99,8 +100,11 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.command == "results-page":
         try:
-            new = results_page.fill(args.page.read_text(), args.archives)
-            return rewrite_page(args.page, new, args.archives, "results-page", args.check)
+            stale = 0
+            for path in (args.page, args.readme):
+                new = results_page.fill(path.read_text(), args.archives)
+                stale |= rewrite_page(path, new, args.archives, "results-page", args.check)
+            return stale
         except (FileNotFoundError, ValueError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2

@@ -53,8 +53,7 @@ def render_tables(folder: Path, archives: list[Path], out: Path, figures: bool =
     written to ``out`` (``tables/``, ``figures/``) as the study's own rules write them."""
     name, members = study_of(folder, archives)
     config = load_study(folder).config
-    metrics = joined_metrics(members, name)
-    runs = metrics[metrics["final"].astype(bool)].reset_index(drop=True)
+    runs = study_runs(folder, archives)
     tables = out / "tables"
     tables.mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(exist_ok=True)
@@ -73,18 +72,33 @@ def render_tables(folder: Path, archives: list[Path], out: Path, figures: bool =
             )
 
 
-def render_budget(
-    folder: Path, archives: list[Path], variant: str, out: Path, figure: bool
-) -> None:
-    """The budget table and (with ``figure``) figure of one variant: every archive that trained
-    alike, joined."""
+def budget_of(
+    folder: Path, archives: list[Path], variant: str
+) -> tuple[pd.DataFrame, pd.DataFrame, str]:
+    """The budget curve and table of one variant as the archive's study sees them (every
+    archive that trained alike, joined), and the names of the studies joined."""
     training = training_choices(load_study(folder).config)
     alike = [a for a in archives if budget.trained_alike(a, training)]
     curve = budget.archive_points(alike)
     studies = ", ".join(dict.fromkeys(curve["study"]))
     spread = [a for a in archives if load_study(a).name == budget.SPREAD_STUDY]
     spreads = budget.spreads_of(load_metrics(spread[0])) if spread else {}
-    table = budget.budget_table(curve, variant, spreads)
+    return curve, budget.budget_table(curve, variant, spreads), studies
+
+
+def study_runs(folder: Path, archives: list[Path]) -> pd.DataFrame:
+    """The final models of the archive's study, over its archives at every seed."""
+    name, members = study_of(folder, archives)
+    metrics = joined_metrics(members, name)
+    return metrics[metrics["final"].astype(bool)].reset_index(drop=True)
+
+
+def render_budget(
+    folder: Path, archives: list[Path], variant: str, out: Path, figure: bool
+) -> None:
+    """The budget table and (with ``figure``) figure of one variant."""
+    curve, table, studies = budget_of(folder, archives, variant)
+    training = training_choices(load_study(folder).config)
     caption = budget.caption(variant, studies, training)
     budget.write_budget_table(table, out / "tables" / f"budget_{variant}", caption)
     if not figure:

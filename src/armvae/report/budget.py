@@ -72,6 +72,12 @@ def points(metrics: pd.DataFrame, study: str, n_train: int) -> pd.DataFrame:
     return out.reset_index(drop=True)
 
 
+def budget_text(value: float) -> str:
+    """A budget of trajectories seen as the verdicts and the prose say it: ``7e6``, ``2.1e6``."""
+    mantissa, exponent = f"{value:.1e}".split("e")
+    return f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
+
+
 def usable(values: np.ndarray, forward: Callable) -> np.ndarray:
     """Which values a scale can take: positive for the log, inside (-1, 1) for Fisher z."""
     inside = values > 0 if forward is np.log else np.abs(values) < 1
@@ -219,14 +225,14 @@ def measured_verdict(
     last = values[seen == largest]
     off = np.abs(forward(last) - forward(np.array([paper])))
     if np.isfinite(spread) and (off <= RESOLVE * spread).all():
-        return f"matched at {largest:.0e}"
+        return f"matched at {budget_text(largest)}"
     way = direction(seen, values, metric)
     if way == 0:
         return None
     beyond = way * (values - paper) >= 0
     budgets = np.sort(np.unique(seen))
     passed = [b for b in budgets if beyond[seen >= b].all()]
-    return f"passed at {passed[0]:.0e}" if passed else None
+    return f"passed at {budget_text(passed[0])}" if passed else None
 
 
 def trend_verdict(paper: float, measured: float, fitted: Trend | None) -> str:
@@ -236,7 +242,7 @@ def trend_verdict(paper: float, measured: float, fitted: Trend | None) -> str:
     holds both, or without a trend."""
     if fitted is None:
         return "not resolved"
-    at = f"{PAPER_BUDGET:.0e}"
+    at = budget_text(PAPER_BUDGET)
     if not fitted.low <= paper <= fitted.high:
         return f"does not close by {at}"
     return "not resolved" if fitted.low <= measured <= fitted.high else f"closes by {at}"
@@ -307,8 +313,8 @@ def paper_values() -> pd.DataFrame:
 
 
 def column_of(seen: float, study: str, shared: set[float]) -> str:
-    """A budget's column: ``7e+05``, or ``7e+05 (budget)`` where several studies reach it."""
-    return f"{seen:.3g} ({study})" if seen in shared else f"{seen:.3g}"
+    """A budget's column: ``7e5``, or ``7e5 (budget)`` where several studies reach it."""
+    return f"{budget_text(seen)} ({study})" if seen in shared else budget_text(seen)
 
 
 def budget_table(
@@ -401,7 +407,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     for budget in budgets:
         out[budget] = [text(v) for v in table[budget]]
     out["Seeds"] = table["seeds"].astype(int).astype(str)
-    at = f"{PAPER_BUDGET:.0e}"
+    at = budget_text(PAPER_BUDGET)
     out[f"at {at}, {WINDOW_TEXT['largest']} (95 %)"] = interval("")
     out[f"at {at}, {WINDOW_TEXT['all']} (95 %)"] = interval("all_")
     out["Paper"] = [text(v) for v in table["paper"]]
@@ -415,7 +421,8 @@ def caption(variant: str, studies: str, training: dict) -> str:
         f"Budget curves ({variant} variant; studies {studies}): each paper configuration's "
         "metrics at every budget (trajectories seen; mean over seeds, a column per study where "
         "several reach a budget), the trend extrapolated to the paper's "
-        f"{PAPER_BUDGET:.0e} with its 95 % interval on two fit windows, the paper's value and the "
+        f"{budget_text(PAPER_BUDGET)} with its 95 % interval on two fit windows, the paper's "
+        "value and the "
         f"verdict (docs/method.md section 7). Every study trained with {training_text(training)}."
     )
 

@@ -6,19 +6,23 @@ file's text; ``<!-- archive: budget -->`` ... ``<!-- end -->`` holds one line sa
 the study ran. ``fill`` rewrites every block from the archives; a test checks that the page is as
 ``fill`` would leave it. A block ``<!-- prediction: weight-2 -->`` ... ``<!-- end -->`` holds the
 committed prediction ``docs/predictions/weight-2.csv`` judged on the archive of the study that
-tests it (armvae.report.prediction).
+tests it (armvae.report.prediction). A number in the prose is a fact,
+``<!-- fact KIND ARGS -->...<!-- /fact -->`` (armvae.report.facts), filled in the same way; the
+README's findings are filled alike.
 """
 
 import re
 from pathlib import Path
 
 from ..records.archive import load_study
+from .facts import Facts
 from .prediction import prediction_text
 
 BLOCK = re.compile(
     r"(<!-- (?P<kind>archive|prediction): (?P<source>\S+) -->\n)(?P<body>.*?)(<!-- end -->)",
     re.DOTALL,
 )
+FACT = re.compile(r"(<!-- fact (?P<key>[^>]*?) -->)(?P<body>[^<\n]*)(<!-- /fact -->)")
 
 
 def provenance(folder: Path) -> str:
@@ -49,11 +53,18 @@ def block_text(kind: str, source: str, archives: Path) -> str:
 
 
 def fill(page: str, archives: Path | str) -> str:
-    """The page with every archive block rewritten from ``archives``."""
+    """The page with every archive block and every fact rewritten from ``archives``."""
     archives = Path(archives)
-    return BLOCK.sub(
+    page = BLOCK.sub(
         lambda m: (
             m.group(1) + block_text(m.group("kind"), m.group("source"), archives) + m.group(5)
         ),
         page,
     )
+    facts = Facts(archives)
+    return FACT.sub(lambda m: m.group(1) + facts(m.group("key")) + m.group(4), page)
+
+
+def outside_facts(text: str) -> str:
+    """The text with every fact's span taken out: what was typed by hand."""
+    return FACT.sub(" ", text)

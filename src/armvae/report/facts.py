@@ -1,0 +1,176 @@
+"""Numbers in prose, filled in from the archives (docs/results/<study>/) the way the tables are, so
+that no number a finding states is typed: ``<!-- fact KIND ARGS... -->0.063<!-- /fact -->`` holds
+what ``fact(KIND, ARGS)`` says, rewritten by ``python -m armvae results-page``.
+
+The kinds (arguments split as a shell splits them, so that a claim's name can be quoted):
+
+- ``budget STUDY VARIANT MODEL METRIC FIELD``: the budget table of an archive
+  (armvae.report.budget); FIELD ``largest`` (the value at the largest budget, mean over
+  seeds), ``budget`` (that budget), ``seeds``, ``trend`` and ``trend_all`` (the value at the
+  paper's budget with its interval, on the five largest budgets and on every budget),
+  ``verdict``;
+- ``paper STUDY VARIANT MODEL METRIC FIELD``: the paper's Table 1 beside an archived study's final
+  models (armvae.report.paper); FIELD ``run`` (mean ± sd over seeds), ``ratio``, ``paper``,
+  ``seeds``;
+- ``ratio STUDY VARIANT MODEL MODEL METRIC``: the first model's metric over the second's, in an
+  archived study's final models (mean over seeds), or in the paper's Table 1 (STUDY ``paper``);
+- ``claim STUDY VARIANT CLAIM FIELD``: a claim judged on an archived study (armvae.report.claims);
+  FIELD ``verdict``, ``margin``, ``spread``, ``measured``;
+- ``prediction MODEL METRIC FIELD``: the committed prediction judged (armvae.report.prediction);
+  FIELD ``predicted`` (with its hit interval), ``measured``, ``outcome``; ``prediction hits`` says
+  how many of the predictions hit ("not yet run" before the study that tests them).
+"""
+
+import shlex
+from collections.abc import Callable
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import archived, prediction
+from .budget import budget_text
+from .claims import claims
+from .paper import COMPARED, comparison, paper_table1
+
+
+def number(value: float) -> str:
+    """Three significant digits, as the tables print them."""
+    return "–" if pd.isna(value) else f"{value:.3g}"
+
+
+def interval(value: float, low: float, high: float) -> str:
+    return "–" if pd.isna(value) else f"{value:.3g} [{low:.3g}, {high:.3g}]"
+
+
+class Facts:
+    """Every fact a page can name, computed from the archives under ``root`` (each table once)."""
+
+    def __init__(self, root: Path | str) -> None:
+        self.root = Path(root)
+        self.archives = archived.archives_in(self.root)
+
+    def folder(self, study: str) -> Path:
+        folder = self.root / study
+        if folder not in self.archives:
+            raise FileNotFoundError(f"a fact names the study {study}, which no archive holds")
+        return folder
+
+    @cache  # noqa: B019 -- one Facts per page fill
+    def budget(self, study: str, variant: str) -> pd.DataFrame:
+        table = archived.budget_of(self.folder(study), self.archives, variant)[1]
+        return table.set_index(["model", "metric"])
+
+    @cache  # noqa: B019
+    def runs(self, study: str) -> pd.DataFrame:
+        return archived.study_runs(self.folder(study), self.archives)
+
+    def row(self, table: pd.DataFrame, key: tuple | str, what: str) -> pd.Series:
+        if key not in table.index:
+            raise ValueError(f"a fact names {what} {key}, which its table does not hold")
+        return table.loc[key]
+
+    def fact_budget(self, study: str, variant: str, model: str, metric: str, field: str) -> str:
+        row = self.row(self.budget(study, variant), (model, metric), "the budget row")
+        fields: dict[str, Callable[[], str]] = {
+            "largest": lambda: number(row["largest"]),
+            "budget": lambda: budget_text(row["largest_budget"]),
+            "seeds": lambda: str(int(row["seeds"])),
+            "trend": lambda: interval(row["at_paper_budget"], row["low"], row["high"]),
+            "trend_all": lambda: interval(
+                row["all_at_paper_budget"], row["all_low"], row["all_high"]
+            ),
+            "verdict": lambda: str(row["verdict"]),
+        }
+        return pick(fields, field)
+
+    def fact_paper(self, study: str, variant: str, model: str, metric: str, field: str) -> str:
+        table = comparison(self.runs(study), variant)
+        table = table.assign(run_model=paper_table1()["run_model"]).drop_duplicates("run_model")
+        row = self.row(table.set_index("run_model"), model, "the paper's row")
+        fields: dict[str, Callable[[], str]] = {
+            "run": lambda: plus_minus(row[f"{metric}_run"], row[f"{metric}_run_std"]),
+            "ratio": lambda: f"{row[f'{metric}_ratio']:.2f}",
+            "paper": lambda: number(row[f"{metric}_paper"]),
+            "seeds": lambda: str(int(row["seeds"])),
+        }
+        return pick(fields, field)
+
+    def fact_ratio(self, study: str, variant: str, first: str, second: str, metric: str) -> str:
+        if study == "paper":
+            paper = paper_table1().drop_duplicates("run_model").set_index("run_model")
+            values = paper[COMPARED[metric]]
+        else:
+            runs = self.runs(study)
+            values = runs[runs["variant"] == variant].groupby("model")[metric].mean()
+        for model in (first, second):
+            if model not in values.index:
+                raise ValueError(f"a fact names the model {model}, which {study} lacks")
+        return f"{values[first] / values[second]:.2f}"
+
+    def fact_claim(self, study: str, variant: str, claim: str, field: str) -> str:
+        table = claims(self.runs(study), variant).set_index("claim")
+        row = self.row(table, claim, "the claim")
+        fields: dict[str, Callable[[], str]] = {
+            "verdict": lambda: str(row["verdict"]),
+            "margin": lambda: number(row["margin"]),
+            "spread": lambda: number(row["spread"]),
+            "measured": lambda: str(row["measured"]),
+        }
+        return pick(fields, field)
+
+    @cache  # noqa: B019
+    def judged(self) -> pd.DataFrame:
+        path = self.root.parent / "predictions" / f"{prediction.PREDICTION.stem}.csv"
+        folder = self.root / prediction.PREDICTED_STUDY
+        measured = None
+        if folder in self.archives:
+            measured = prediction.final_rows(archived.load_metrics(folder))
+        return prediction.judge(prediction.read_prediction(path), measured)
+
+    def fact_prediction(self, *args: str) -> str:
+        table = self.judged()
+        if args == ("hits",):
+            judged = table[table["outcome"].isin(["hit", "miss"])]
+            if judged.empty:
+                return "not yet run"
+            return f"{(judged['outcome'] == 'hit').sum()} of {len(judged)} predictions hit"
+        model, metric, field = args
+        row = self.row(table.set_index(["model", "metric"]), (model, metric), "the prediction")
+        fields: dict[str, Callable[[], str]] = {
+            "predicted": lambda: interval(row["predicted"], row["low"], row["high"]),
+            "measured": lambda: number(row["measured"]),
+            "outcome": lambda: str(row["outcome"]),
+        }
+        return pick(fields, field)
+
+    def __call__(self, key: str) -> str:
+        kind, *args = shlex.split(key)
+        method = getattr(self, f"fact_{kind}", None)
+        if method is None:
+            raise ValueError(f"a fact of kind {kind!r}: expected one of {', '.join(KINDS)}")
+        try:
+            return method(*args)
+        except TypeError as err:
+            raise ValueError(f"the fact {key!r} has the wrong number of arguments") from err
+
+
+KINDS = ("budget", "paper", "ratio", "claim", "prediction")
+
+
+def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
+    if field not in fields:
+        raise ValueError(f"a fact's field {field!r}: expected one of {', '.join(fields)}")
+    return fields[field]()
+
+
+def plus_minus(value: float, spread: float) -> str:
+    """Mean ± sd where there is a spread."""
+    if pd.isna(value):
+        return "not run"
+    return (
+        number(value)
+        if pd.isna(spread) or np.isclose(spread, 0)
+        else (f"{value:.3g} ± {spread:.2g}")
+    )
