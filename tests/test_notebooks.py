@@ -151,7 +151,7 @@ def test_the_budget_notebook_run_by_hand_from_the_root_joins_the_archives(tmp_pa
     )
     code = execute(ROOT / "notebooks" / "budget.ipynb", tmp_path / "budget.ipynb", project)
     # the archived budget study's last budget beside the default study's own
-    assert all(b in json.dumps(code) for b in ("<th>1.12e+05</th>", "<th>7e+06</th>"))
+    assert all(b in json.dumps(code) for b in ("<th>1.12e5</th>", "<th>7e6</th>"))
 
 
 @pytest.mark.workflow

@@ -73,8 +73,9 @@ def points(metrics: pd.DataFrame, study: str, n_train: int) -> pd.DataFrame:
 
 
 def budget_text(value: float) -> str:
-    """A budget of trajectories seen as the verdicts and the prose say it: ``7e6``, ``2.1e6``."""
-    mantissa, exponent = f"{value:.1e}".split("e")
+    """A budget of trajectories seen as the verdicts and the prose say it: ``7e6``, ``2.1e6``,
+    ``1.12e5`` (three significant digits, no padding)."""
+    mantissa, exponent = f"{value:.2e}".split("e")
     return f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
 
 
