@@ -179,6 +179,17 @@ def test_seeds_widen_the_interval_and_one_seed_is_held_to_the_seed_spread():
     assert three.at_paper == pytest.approx(1.0) and three.seeds == 3
 
 
+def test_a_run_two_studies_trained_alike_is_one_point():
+    """The same config and seed give the same numbers: a study that trains the AE again beside
+    new configurations adds no second AE point to the trend."""
+    first = budget.points(planted_metrics(), "first", N_TRAIN)
+    again = first[first["epoch"] == BUDGETS[-1]].assign(study="again")
+    curve = budget.join_points([first, again])
+    assert len(curve) == len(first) and set(curve["study"]) == {"first"}
+    other = again.assign(recon_mae=again["recon_mae"] * 1.5)  # another run at that budget
+    assert len(budget.join_points([first, other])) == len(first) + len(other)
+
+
 def test_studies_at_one_budget_keep_a_column_each():
     long = budget.points(planted_metrics(), "long", N_TRAIN)
     short = budget.points(planted_metrics(epochs=(1, 20)), "short", N_TRAIN // 20)

@@ -274,12 +274,25 @@ def verdict(
 def archive_points(folders: Sequence[Path | str]) -> pd.DataFrame:
     """The points of archived studies (docs/results/<study>), each from its own files, the
     archives of one study at other seeds joined under its name."""
-    parts = [
-        points(load_metrics(folder), name, load_study(folder).n_train)
-        for name, seeds in join_seeds(folders).items()
-        for folder in seeds
-    ]
-    return pd.concat(parts, ignore_index=True) if parts else points_frame()
+    return join_points(
+        [
+            points(load_metrics(folder), name, load_study(folder).n_train)
+            for name, seeds in join_seeds(folders).items()
+            for folder in seeds
+        ]
+    )
+
+
+def join_points(parts: Sequence[pd.DataFrame]) -> pd.DataFrame:
+    """Several studies' points as one curve, a run that two studies trained alike counted once
+    (the same model, seed and budget with every metric the same: the same config and seed give
+    the same numbers, so the second is a rerun, not a second measurement), in the first's name."""
+    parts = [p for p in parts if len(p)]
+    if not parts:
+        return points_frame()
+    curve = pd.concat(parts, ignore_index=True)
+    same = ["variant", "model", "seed", "seen", *CURVE_METRICS]
+    return curve[~curve[same].duplicated()].reset_index(drop=True)
 
 
 def points_frame() -> pd.DataFrame:
