@@ -28,7 +28,7 @@ from ..records.archive import join_seeds, load_metrics, load_study
 from ..study import BASELINE, training_choices
 from .claims import RESOLVE
 from .paper import COMPARED, paper_configurations, paper_table1
-from .render import LABELS, cell, write_table
+from .render import LABELS, cell, interval_text, write_table
 
 PAPER_BUDGET = 700_000 * 100  # the paper: 700,000 training trajectories, 100 epochs
 CURVE_METRICS = (
@@ -56,13 +56,20 @@ LEVEL = 0.95  # of the prediction interval
 SPREAD_STUDY = "default"  # the archive whose seeds give the spread where a study has one seed
 
 
+def trained(metrics: pd.DataFrame, final: bool = False) -> pd.DataFrame:
+    """A metrics table's completed trained models in the baseline setting (no reference
+    encoder), every kept epoch or (``final``) the final models only."""
+    rows = metrics[(metrics["status"] == "completed") & (metrics["families"] != REFERENCE_FAMILY)]
+    if "setting" in rows:
+        rows = rows[rows["setting"] == BASELINE]
+    return rows[rows["final"].astype(bool)] if final else rows
+
+
 def points(metrics: pd.DataFrame, study: str, n_train: int) -> pd.DataFrame:
     """A study's scored models at the paper's configurations (baseline setting, completed): one
     row per model, seed and epoch, with the trajectories seen (``epoch x n_train``) and the
     study's name."""
-    rows = metrics[(metrics["status"] == "completed") & (metrics["families"] != REFERENCE_FAMILY)]
-    if "setting" in rows:
-        rows = rows[rows["setting"] == BASELINE]
+    rows = trained(metrics)
     rows = rows[rows["model"].isin(set(paper_table1()["run_model"]))]
     out = rows[["variant", "model", "beta", "gamma", "seed", "epoch"]].copy()
     out["study"] = study
@@ -94,14 +101,8 @@ def seed_spread(metrics: pd.DataFrame, metric: str, forward: Callable = np.log) 
     """The largest standard deviation over seeds of ``forward(metric)`` among the 2d
     configurations trained with several seeds (final models, baseline setting); NaN if none
     was."""
-    rows = metrics[
-        (metrics["variant"] == "2d")
-        & (metrics["status"] == "completed")
-        & metrics["final"].astype(bool)
-        & (metrics["families"] != REFERENCE_FAMILY)
-    ]
-    if "setting" in rows:
-        rows = rows[rows["setting"] == BASELINE]
+    rows = trained(metrics, final=True)
+    rows = rows[rows["variant"] == "2d"]
     values = rows[metric].to_numpy(float)
     keep = usable(values, forward)
     scaled = pd.Series(forward(values[keep]), index=rows.index[keep])
@@ -413,7 +414,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
             table[f"{prefix}high"],
             strict=True,
         )
-        return ["–" if pd.isna(v) else f"{v:.3g} [{lo:.3g}, {hi:.3g}]" for v, lo, hi in values]
+        return [interval_text(v, lo, hi) for v, lo, hi in values]
 
     out = pd.DataFrame(
         {"Configuration": table["label"], "Metric": [LABELS[m] for m in table["metric"]]}

@@ -33,15 +33,12 @@ from . import archived, prediction
 from .budget import budget_text
 from .claims import claims
 from .paper import COMPARED, comparison, paper_table1
+from .render import cell, interval_text
 
 
 def number(value: float) -> str:
     """Three significant digits, as the tables print them."""
-    return "–" if pd.isna(value) else f"{value:.3g}"
-
-
-def interval(value: float, low: float, high: float) -> str:
-    return "–" if pd.isna(value) else f"{value:.3g} [{low:.3g}, {high:.3g}]"
+    return cell(value, np.nan, False, False, ".3g")
 
 
 class Facts:
@@ -77,8 +74,8 @@ class Facts:
             "largest": lambda: number(row["largest"]),
             "budget": lambda: budget_text(row["largest_budget"]),
             "seeds": lambda: str(int(row["seeds"])),
-            "trend": lambda: interval(row["at_paper_budget"], row["low"], row["high"]),
-            "trend_all": lambda: interval(
+            "trend": lambda: interval_text(row["at_paper_budget"], row["low"], row["high"]),
+            "trend_all": lambda: interval_text(
                 row["all_at_paper_budget"], row["all_low"], row["all_high"]
             ),
             "verdict": lambda: str(row["verdict"]),
@@ -122,12 +119,7 @@ class Facts:
 
     @cache  # noqa: B019
     def judged(self) -> pd.DataFrame:
-        path = self.root.parent / "predictions" / f"{prediction.PREDICTION.stem}.csv"
-        folder = self.root / prediction.PREDICTED_STUDY
-        measured = None
-        if folder in self.archives:
-            measured = prediction.final_rows(archived.load_metrics(folder))
-        return prediction.judge(prediction.read_prediction(path), measured)
+        return prediction.judged(self.root)
 
     def fact_prediction(self, *args: str) -> str:
         table = self.judged()
@@ -139,7 +131,7 @@ class Facts:
         model, metric, field = args
         row = self.row(table.set_index(["model", "metric"]), (model, metric), "the prediction")
         fields: dict[str, Callable[[], str]] = {
-            "predicted": lambda: interval(row["predicted"], row["low"], row["high"]),
+            "predicted": lambda: interval_text(row["predicted"], row["low"], row["high"]),
             "measured": lambda: number(row["measured"]),
             "outcome": lambda: str(row["outcome"]),
         }
@@ -166,11 +158,5 @@ def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
 
 
 def plus_minus(value: float, spread: float) -> str:
-    """Mean ± sd where there is a spread."""
-    if pd.isna(value):
-        return "not run"
-    return (
-        number(value)
-        if pd.isna(spread) or np.isclose(spread, 0)
-        else (f"{value:.3g} ± {spread:.2g}")
-    )
+    """Mean ± sd over seeds (the mean alone with one seed), as the tables print it."""
+    return "not run" if pd.isna(value) else cell(value, spread, False, False, ".3g")

@@ -22,16 +22,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..evaluate.metrics_table import REFERENCE_FAMILY
 from ..records.archive import load_metrics
-from ..study import BASELINE, model_name
-from .budget import paper_values, seed_spread
+from ..study import model_name
+from .budget import SPREAD_STUDY, paper_values, seed_spread, trained
 from .claims import RESOLVE
-from .render import LABELS, markdown_table
+from .render import LABELS, cell, interval_text, markdown_table
 
 PREDICTION = Path("docs/predictions/weight-2.csv")  # the committed prediction
 ANCHORS = "budget-weighted"  # the study the reading was found on
-SPREAD = "default"  # the study whose seeds give the seed spread
 PREDICTED_STUDY = "budget-weighted-predicted"  # the study that tests it
 VARIANT = "2d"  # the paper's data; every budget-scale study trains it
 PREDICTED = ("recon_mae", "kl_latent", "mean_corr", "probe_corr")
@@ -59,14 +57,8 @@ class Basis:
 def final_rows(metrics: pd.DataFrame, variant: str = VARIANT) -> pd.DataFrame:
     """The completed final models of ``variant``'s trained configurations (baseline setting),
     the mean over seeds per model."""
-    rows = metrics[
-        (metrics["variant"] == variant)
-        & (metrics["status"] == "completed")
-        & metrics["final"].astype(bool)
-        & (metrics["families"] != REFERENCE_FAMILY)
-    ]
-    if "setting" in rows:
-        rows = rows[rows["setting"] == BASELINE]
+    rows = trained(metrics, final=True)
+    rows = rows[rows["variant"] == variant]
     return rows.groupby("model", sort=False)[list(PREDICTED)].mean()
 
 
@@ -156,7 +148,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
     """The judged prediction as strings."""
 
     def text(value: float) -> str:
-        return "–" if pd.isna(value) else f"{value:.3g}"
+        return cell(value, np.nan, False, False, ".3g")
 
     return pd.DataFrame(
         {
@@ -165,7 +157,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
             "Paper": [text(v) for v in table["paper"]],
             "Ratio run / paper": [f"{r:.3g}" for r in table["ratio"]],
             "Predicted [hit interval]": [
-                f"{p:.3g} [{lo:.3g}, {hi:.3g}]"
+                interval_text(p, lo, hi)
                 for p, lo, hi in zip(table["predicted"], table["low"], table["high"], strict=True)
             ],
             "Measured": [text(v) for v in table["measured"]],
@@ -177,7 +169,7 @@ def formatted(table: pd.DataFrame) -> pd.DataFrame:
 HEADER = f"""\
 # A prediction committed before its runs (armvae.report.prediction, docs/method.md section 7): the
 # weight-2 reading's values for the paper's configurations no budget-scale study had trained, from
-# the archives {ANCHORS} (the anchors: final models at the largest budget) and {SPREAD} (the
+# the archives {ANCHORS} (the anchors: final models at the largest budget) and {SPREAD_STUDY} (the
 # seed spread). A measured value v is a hit where |ln(v / predicted)| <= tolerance, that is
 # where low <= v <= high.
 # Tested by the study {PREDICTED_STUDY}; rewrite it only with python -m armvae predict.
@@ -187,7 +179,7 @@ HEADER = f"""\
 def prediction_csv(archives: Path | str) -> str:
     """The prediction as the committed file's text, computed from the archives."""
     archives = Path(archives)
-    table = predict(load_metrics(archives / ANCHORS), load_metrics(archives / SPREAD))
+    table = predict(load_metrics(archives / ANCHORS), load_metrics(archives / SPREAD_STUDY))
     return HEADER + table.to_csv(index=False, float_format="%.6g")
 
 
@@ -198,9 +190,15 @@ def read_prediction(path: Path | str) -> pd.DataFrame:
     return pd.read_csv(path, comment="#")
 
 
-def prediction_text(archives: Path | str, path: Path | str) -> str:
-    """The results page's block: the committed prediction judged on the predicted study's
-    archive where it exists."""
-    folder = Path(archives) / PREDICTED_STUDY
+def judged(archives: Path | str, name: str = PREDICTION.stem) -> pd.DataFrame:
+    """The prediction ``name``, committed in ``predictions/`` beside the archives, judged on the
+    archive of the study that tests it where that exists."""
+    archives = Path(archives)
+    folder = archives / PREDICTED_STUDY
     measured = final_rows(load_metrics(folder)) if folder.exists() else None
-    return markdown_table(formatted(judge(read_prediction(path), measured)))
+    return judge(read_prediction(archives.parent / "predictions" / f"{name}.csv"), measured)
+
+
+def prediction_text(archives: Path | str, name: str) -> str:
+    """The results page's block: the judged prediction as a table."""
+    return markdown_table(formatted(judged(archives, name)))

@@ -48,6 +48,11 @@ def cell(value: float, spread: float, bold: bool, latex: bool, digits: str = ".3
     return (f"\\textbf{{{text}}}" if latex else f"**{text}**") if bold else text
 
 
+def interval_text(value: float, low: float, high: float) -> str:
+    """A value with its interval, ``0.0275 [0.0209, 0.0362]``, "–" where there is none."""
+    return missing(False) if pd.isna(value) else f"{value:.3g} [{low:.3g}, {high:.3g}]"
+
+
 def number(x: float, latex: bool) -> str:
     """A hyper-parameter as short as it goes (``5``, ``0.1``)."""
     return missing(latex) if pd.isna(x) else f"{x:g}"

@@ -42,7 +42,7 @@ def block_text(kind: str, source: str, archives: Path) -> str:
     """What the block of ``source`` holds: an archived file's text, a study's provenance, or a
     prediction judged (kept in ``predictions/`` beside the archives)."""
     if kind == "prediction":
-        return prediction_text(archives, archives.parent / "predictions" / f"{source}.csv")
+        return prediction_text(archives, source)
     path = archives / source
     if "/" not in source:
         return provenance(path)
