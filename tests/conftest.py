@@ -13,14 +13,14 @@ from armvae.data.dataset import DatasetSpec, generate, load
 from armvae.evaluate.scoring import evaluate
 from armvae.files import write_json
 from armvae.layout import RunFiles
-from armvae.study import Run
+from armvae.study import Run, paper_point
 from armvae.train.loop import train
 
 # A small run that trains in seconds: every test that trains builds its runs from this
 SMALL_RUN = Run(
     variant="3d",
-    beta=1.0,
-    gamma=1.0,
+    objective="vae",
+    hyper=(1.0, 1.0),  # beta, gamma
     seed=7,
     epochs=2,
     batch_size=64,
@@ -65,9 +65,14 @@ def config(default_config) -> dict:
 
 @pytest.fixture(scope="session")
 def make_run():
-    """Build a small training run, changing the fields given: ``make_run(beta=None)``."""
+    """Build a small training run, changing the fields given, the paper's beta and gamma among
+    them: ``make_run(beta=None)`` is the AE."""
 
     def build(**changes) -> Run:
+        if "beta" in changes or "gamma" in changes:
+            beta = changes.pop("beta", SMALL_RUN.beta)
+            point = paper_point(beta, changes.pop("gamma", SMALL_RUN.gamma))
+            changes |= {"objective": point.objective, "hyper": point.values}
         return dataclasses.replace(SMALL_RUN, **changes)
 
     return build

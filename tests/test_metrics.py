@@ -8,7 +8,7 @@ import torch
 
 from armvae.data.dataset import DatasetSpec, trajectories
 from armvae.evaluate import metrics
-from armvae.model.autoencoder import kl_standard_normal
+from armvae.families.base import kl_standard_normal
 
 N, K = 3000, 15
 

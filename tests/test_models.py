@@ -4,15 +4,16 @@ import pytest
 import torch
 from torch.distributions import Normal, kl_divergence
 
-from armvae.model.autoencoder import (
-    Objective,
-    TrajectoryAutoencoder,
-    decov,
-    kl_standard_normal,
-    loss_terms,
-)
+from armvae.families import VAE
+from armvae.families.base import decov, kl_standard_normal
+from armvae.model.autoencoder import Loss, TrajectoryAutoencoder, loss_terms
 
 torch.manual_seed(0)
+
+
+def vae(beta: float, gamma: float, **choices) -> Loss:
+    """The paper's loss at (beta, gamma)."""
+    return Loss(VAE, (beta, gamma), **choices)
 
 
 def test_kl_matches_torch_distributions():
@@ -78,7 +79,7 @@ def test_ae_has_no_sampling_and_no_kl():
     first, second = model(x), model(x)
     assert first.logvar is None and torch.equal(first.z, first.mu)
     torch.testing.assert_close(first.reconstruction, second.reconstruction, rtol=0, atol=0)
-    terms = loss_terms(x, first, Objective(beta=1.0, gamma=0.0))
+    terms = loss_terms(x, first, vae(1.0, 0.0))
     assert terms["kl"] == 0 and terms["total"] == terms["recon"]
 
 
@@ -102,7 +103,7 @@ def test_loss_is_summed_over_elements_and_averaged_over_the_batch():
     x = torch.zeros(4, 10)
     out = TrajectoryAutoencoder(10, latent_dim=2, hidden=(8,), variational=False)(x)
     out = out._replace(reconstruction=torch.ones(4, 10))
-    terms = loss_terms(x, out, Objective(beta=0.0, gamma=2.0))
+    terms = loss_terms(x, out, vae(0.0, 2.0))
     assert terms["recon"] == 10.0
     torch.testing.assert_close(terms["total"], 10.0 + 2.0 * terms["decov"])
 
@@ -111,9 +112,7 @@ def test_a_mean_reconstruction_divides_the_sum_by_the_values_per_trajectory_and_
     torch.manual_seed(0)
     x = torch.randn(32, 10)
     out = TrajectoryAutoencoder(10, latent_dim=2, hidden=(8,))(x)
-    summed, mean = (
-        loss_terms(x, out, Objective(1.0, 3.0, reconstruction=r)) for r in ("sum", "mean")
-    )
+    summed, mean = (loss_terms(x, out, vae(1.0, 3.0, reconstruction=r)) for r in ("sum", "mean"))
     torch.testing.assert_close(mean["recon"], summed["recon"] / 10)
     assert mean["kl"] == summed["kl"] and mean["decov"] == summed["decov"]
     torch.testing.assert_close(mean["total"], mean["recon"] + mean["kl"] + 3.0 * mean["decov"])
@@ -123,7 +122,7 @@ def test_decov_on_mu_is_the_covariance_penalty_of_the_means_not_of_the_samples()
     torch.manual_seed(0)
     x = torch.randn(256, 10)
     out = TrajectoryAutoencoder(10, latent_dim=4, hidden=(8,))(x)
-    on_z, on_mu = (loss_terms(x, out, Objective(1.0, 1.0, decov_on=c)) for c in ("z", "mu"))
+    on_z, on_mu = (loss_terms(x, out, vae(1.0, 1.0, decov_on=c)) for c in ("z", "mu"))
     assert on_z["decov"] == decov(out.z) and on_mu["decov"] == decov(out.mu)
     assert on_mu["decov"] != on_z["decov"]
     assert on_mu["recon"] == on_z["recon"] and on_mu["kl"] == on_z["kl"]
@@ -133,15 +132,17 @@ def test_the_reconstruction_weight_scales_the_reconstruction_term_alone():
     torch.manual_seed(0)
     x = torch.randn(32, 10)
     out = TrajectoryAutoencoder(10, latent_dim=4, hidden=(8,))(x)
-    one, two = (loss_terms(x, out, Objective(5.0, 3.0, reconstruction_weight=w)) for w in (1, 2))
+    one, two = (loss_terms(x, out, vae(5.0, 3.0, reconstruction_weight=w)) for w in (1, 2))
     assert one["recon"] == two["recon"] and one["kl"] == two["kl"]  # reported unweighted
     torch.testing.assert_close(two["total"] - one["total"], one["recon"])
 
 
-def test_an_objective_refuses_a_choice_it_does_not_know():
+def test_a_loss_refuses_a_choice_it_does_not_know():
     with pytest.raises(ValueError, match="reconstruction 'max'"):
-        Objective(reconstruction="max")
+        Loss(reconstruction="max")
     with pytest.raises(ValueError, match="decov_on 'sigma'"):
-        Objective(decov_on="sigma")
+        Loss(decov_on="sigma")
     with pytest.raises(ValueError, match="reconstruction_weight 0"):
-        Objective(reconstruction_weight=0)
+        Loss(reconstruction_weight=0)
+    with pytest.raises(ValueError, match="expected 2 values"):
+        Loss(VAE, (1.0,))

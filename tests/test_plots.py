@@ -310,7 +310,7 @@ def test_figure_4_draws_a_point_per_configuration_in_a_row_per_hyper_parameter()
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert legend == ["gamma 0.1", "gamma 1", "beta 1", "beta 5", "AE", "VAE"]
     markers = {line.get_marker() for line in fig.legends[0].get_lines()[2:4]}
-    assert markers == set(plots.BETA_MARKERS[:2])  # beta's marker where gamma varies too
+    assert markers == set(plots.MARKERS[:2])  # beta's marker where gamma varies too
     assert fig.get_suptitle() == "beta-Decorr VAE: 3d"
     inches = fig.get_size_inches()  # a page, whatever the family, and whole in the report
     assert max(inches) <= 7.0 and shown_whole(tuple(round(i * plots.DPI) for i in inches))
@@ -327,7 +327,9 @@ def test_figure_4_colours_every_panel_by_one_hyper_parameter():
     ):
         data = sweep(betas, gammas, "f")
         fig = plots.sweep_scatter("family", data, baselines=BASELINES)
-        palette = sns.color_palette(plots.HUE_PALETTES[hue], data[hue].nunique())
+        palette = sns.color_palette(
+            plots.HUE_PALETTES.get(hue, plots.HUE_PALETTE), data[hue].nunique()
+        )
         values = sorted(data[hue].unique())
         expected = [mpl.colors.to_rgba(palette[values.index(v)]) for v in data[hue]]
         for ax in fig.axes:

@@ -16,6 +16,7 @@ from armvae.study import (
     expand_runs,
     model_families,
     model_name,
+    paper_point,
     settings,
     with_setting,
 )
@@ -31,9 +32,9 @@ def test_default_grid_trains_each_shared_pair_once(default_config):
     models = model_families(default_config["families"])
     # AE + VAE (1,0) + 4 more beta-VAE + 7 more Decorr VAE + 5 x 7 beta-Decorr VAE
     assert len(models) == 1 + 1 + 4 + 7 + 35
-    assert models[(1.0, 0.0)] == ("VAE", "beta-VAE", "Decorr VAE")
-    assert models[(None, None)] == ("AE",)
-    assert models[(100.0, 10.0)] == ("beta-Decorr VAE",)
+    assert models[paper_point(1.0, 0.0)] == ("VAE", "beta-VAE", "Decorr VAE")
+    assert models[paper_point(None, None)] == ("AE",)
+    assert models[paper_point(100.0, 10.0)] == ("beta-Decorr VAE",)
 
 
 def test_runs_cover_variants_and_seeds(config):
@@ -183,7 +184,7 @@ def own_imports(path: Path) -> set[str]:
 
 # What each part of the library may import besides itself: earlier stages, the shared modules at
 # the top (SHARED) and the trained run (model); never a later stage
-SHARED = ("config", "layout", "study", "files")
+SHARED = ("config", "layout", "study", "files", "families")
 MAY_IMPORT = {
     "data": set(),
     "model": {"data"},

@@ -13,8 +13,9 @@ import torch
 from helpers import assert_same_weights, run_in_process
 
 from armvae.data.dataset import flat_normalised, load
+from armvae.families import VAE
 from armvae.layout import TERMS, RunFiles
-from armvae.model.autoencoder import Objective, TrajectoryAutoencoder
+from armvae.model.autoencoder import Loss, TrajectoryAutoencoder
 from armvae.model.checkpoint import load_trained
 from armvae.train.loop import make_optimizer, make_step, train, train_epoch
 from armvae.train.optim import FusedAdam
@@ -78,7 +79,7 @@ def test_bf16_loss_terms_are_within_one_percent_of_fp32(data_dir, beta, gamma):
     x = torch.from_numpy(flat_normalised(data, "train", data.normalisation("standardise")))
     torch.manual_seed(0)
     model = TrajectoryAutoencoder(600)
-    loss = Objective(beta, gamma)
+    loss = Loss(VAE, (beta, gamma))
     step = make_step(model, make_optimizer(model, 1e-3), loss)
     train_epoch(model, step, x[:2048], 256, torch.randperm(2048))
     batch, terms = x[2048:2560], {}
@@ -109,7 +110,7 @@ def test_fused_adam_updates_exactly_as_torch_optim_adam_and_resumes(data_dir):
             torch.manual_seed(i)
             out = model(x[i * 128 : (i + 1) * 128])
             optimizer.zero_grad()
-            loss_terms_ = fp32_terms(x[i * 128 : (i + 1) * 128], out, Objective(1.0, 1.0))
+            loss_terms_ = fp32_terms(x[i * 128 : (i + 1) * 128], out, Loss(VAE, (1.0, 1.0)))
             loss_terms_[0].backward()
             optimizer.step()
         for p, q, r in zip(*(m.parameters() for m in models), strict=True):

@@ -7,6 +7,7 @@ split empty or smaller than a batch. Standard library only, like everything the 
 
 import copy
 import math
+import re
 from collections.abc import Iterator
 
 from .layout import family_slug
@@ -31,18 +32,26 @@ def split_sizes(n_trajectories: int, train_fraction: float) -> tuple[int, int]:
     return n_train, n_trajectories - n_train
 
 
-def _leaves(value: object, schema: dict, key: str) -> Iterator[tuple[str, object, dict]]:
-    """(key, value, schema) of every scalar of the config, with the schema that describes it;
-    parts whose shape the schema does not expect are left to the schema's own validation."""
+def _leaves(
+    value: object, schema: dict, key: str, root: dict
+) -> Iterator[tuple[str, object, dict]]:
+    """(key, value, schema) of every scalar of the config, with the schema that describes it
+    (a ``$ref`` to the root's ``$defs`` followed); parts whose shape the schema does not expect
+    are left to the schema's own validation."""
+    if "$ref" in schema:
+        schema = root["$defs"][schema["$ref"].removeprefix("#/$defs/")]
     if isinstance(value, dict):
         for name, item in value.items():
-            sub = schema.get("properties", {}).get(name, schema.get("additionalProperties"))
+            sub = schema.get("properties", {}).get(name) or next(
+                (s for p, s in schema.get("patternProperties", {}).items() if re.search(p, name)),
+                schema.get("additionalProperties"),
+            )
             if isinstance(sub, dict):
-                yield from _leaves(item, sub, f"{key}.{name}" if key else str(name))
+                yield from _leaves(item, sub, f"{key}.{name}" if key else str(name), root)
     elif isinstance(value, list):
         if isinstance(schema.get("items"), dict):
             for i, item in enumerate(value):
-                yield from _leaves(item, schema["items"], f"{key}[{i}]")
+                yield from _leaves(item, schema["items"], f"{key}[{i}]", root)
     else:
         yield key, value, schema
 
@@ -59,7 +68,7 @@ def value_problems(config: dict, schema: dict) -> list[str]:
     """What is wrong with single values: numbers written as text, non-finite numbers, fractions
     where a whole number is expected."""
     problems = []
-    for key, value, spec in _leaves(config, schema, ""):
+    for key, value, spec in _leaves(config, schema, "", schema):
         wanted = spec.get("type")
         if wanted in ("number", "integer") and isinstance(value, str) and _number_text(value):
             problems.append(

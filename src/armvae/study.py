@@ -1,15 +1,17 @@
 """The study as data: the grid of families (docs/method.md §5) expanded once into training runs.
 
 A ``Run`` is one (variant, model, seed) with every value its weights depend on. The AE is always
-a run; every (beta, gamma) of every family is a VAE run, and a pair that several families share is
-one run that belongs to all of them (family membership decides what a run is compared with, not
-what it trains, so it is not part of the run).
+a run; every point of every family's grid is a run of that family's objective, and a point that
+several families share is one run that belongs to all of them (family membership decides what a
+run is compared with, not what it trains, so it is not part of the run).
 """
 
 import dataclasses
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
+from .families import AE, FAMILIES, VAE, family, grid_points, objective
+from .families.base import NEUTRAL, Objective, number_name
 from .layout import RUN_FOLDER
 
 # The training choices the paper leaves open (docs/method.md §9): part of every run (the other
@@ -19,23 +21,36 @@ BASELINE = "baseline"  # the setting of the config's own choices
 
 # The model folder names that ``Run.model`` writes: the workflow's wildcard constraint
 MODEL_PATTERN = (
-    rf"(?:ae|vae_beta[^/_]+_gamma[^/_]+)(?:_(?:{'|'.join(TRAINING_CHOICES)})-[a-z0-9.+-]+)?"
+    rf"(?:{'|'.join(dict.fromkeys(f.objective.pattern for f in FAMILIES))})"
+    rf"(?:_(?:{'|'.join(TRAINING_CHOICES)})-[a-z0-9.+-]+)?"
 )
 
 
-def number_name(x: float) -> str:
-    """A hyper-parameter in a folder name: short (``5``, ``0.1``, ``1e-05``), and exact where the
-    short form would round (``0.10000001``), so that distinct values never share a folder."""
-    short = f"{x:g}"
-    return short if float(short) == x else repr(float(x))
+class Point(NamedTuple):
+    """One configuration: an objective (by its prefix) at values of its hyper-parameters."""
+
+    objective: str
+    values: tuple[float, ...] = ()
+
+    @property
+    def name(self) -> str:
+        return objective(self.objective).run_name(self.values)
+
+
+AE_POINT = Point(AE.prefix)
+
+
+def paper_point(beta: float | None, gamma: float | None) -> Point:
+    """The AE (``None, None``) or the paper's VAE objective at (beta, gamma)."""
+    if beta is None:
+        return AE_POINT
+    assert gamma is not None, "a VAE has a gamma"
+    return Point(VAE.prefix, (float(beta), float(gamma)))
 
 
 def model_name(beta: float | None, gamma: float | None) -> str:
-    """Folder name of a model: ``ae``, or ``vae_beta5_gamma0.1``."""
-    if beta is None:
-        return "ae"
-    assert gamma is not None, "a VAE has a gamma"
-    return f"vae_beta{number_name(beta)}_gamma{number_name(gamma)}"
+    """Folder name of one of the paper's models: ``ae``, or ``vae_beta5_gamma0.1``."""
+    return paper_point(beta, gamma).name
 
 
 @dataclass(frozen=True)
@@ -44,8 +59,8 @@ class Run:
     another run or a later stage re-trains nothing."""
 
     variant: str
-    beta: float | None  # None for the AE
-    gamma: float | None
+    objective: str  # its family's objective, by prefix (armvae.families)
+    hyper: tuple[float, ...]  # the values of the objective's hyper-parameters, in its order
     seed: int
     epochs: int
     batch_size: int
@@ -56,8 +71,8 @@ class Run:
     precision: str  # "auto", "bf16" or "fp32" (armvae.train.precision.resolve_precision)
     normalisation: str  # what the model reads (armvae.data.dataset.NORMALISATIONS)
     reconstruction: str  # the reconstruction term over T*D values: "sum" or "mean"
-    decov_on: str  # the code DeCov decorrelates: "z" or "mu" (model.autoencoder.Objective)
-    reconstruction_weight: float  # the reconstruction term's weight against beta KL + gamma DeCov
+    decov_on: str  # the code DeCov decorrelates: "z" or "mu"
+    reconstruction_weight: float  # the reconstruction term's weight against the other terms
     snapshots: tuple[int, ...]  # epochs before the last whose weights are kept (to be scored)
     setting: str = BASELINE  # the sensitivity study's training setting it belongs to (Setting)
 
@@ -65,12 +80,34 @@ class Run:
     def model(self) -> str:
         """The model's folder name: its configuration, and a sensitivity setting's name unless it
         is the baseline (``vae_beta5_gamma0_normalisation-minmax``)."""
-        name = model_name(self.beta, self.gamma)
+        name = self.point.name
         return name if self.setting == BASELINE else f"{name}_{self.setting}"
 
     @property
+    def point(self) -> Point:
+        return Point(self.objective, self.hyper)
+
+    @property
+    def loss(self) -> Objective:
+        return objective(self.objective)
+
+    def hyper_columns(self) -> dict[str, float | None]:
+        """Its hyper-parameters by name, the paper's beta and gamma always (None where the
+        objective has none): the identity columns of its metrics rows."""
+        named = {h.name: v for h, v in zip(self.loss.hyper, self.hyper, strict=True)}
+        return {"beta": None, "gamma": None} | named
+
+    @property
+    def beta(self) -> float | None:
+        return self.hyper_columns()["beta"]
+
+    @property
+    def gamma(self) -> float | None:
+        return self.hyper_columns()["gamma"]
+
+    @property
     def variational(self) -> bool:
-        return self.beta is not None
+        return self.loss.variational
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -86,6 +123,7 @@ class Run:
         return {
             "model": self.model,
             **asdict(self),
+            "hyper": list(self.hyper),
             "hidden": list(self.hidden),
             "snapshots": list(self.snapshots),
         }
@@ -94,27 +132,30 @@ class Run:
     def from_params(cls, params: dict) -> "Run":
         """The run of a ``params`` mapping, checking that its model name agrees with it."""
         fields = {k: v for k, v in params.items() if k != "model"}
-        run = cls(
-            **{**fields, "hidden": tuple(fields["hidden"]), "snapshots": tuple(fields["snapshots"])}
-        )
+        tuples = {k: tuple(fields[k]) for k in ("hyper", "hidden", "snapshots")}
+        run = cls(**{**fields, **tuples})
         if params.get("model", run.model) != run.model:
             raise ValueError(f"params name model {params['model']!r} but describe {run.model!r}")
         return run
 
 
-def model_families(families: dict) -> dict[tuple, tuple[str, ...]]:
-    """(beta, gamma) -> the families it belongs to, the AE first as (None, None) -> ("AE",)."""
-    members: dict[tuple, list[str]] = {(None, None): ["AE"]}
-    for family, grid in families.items():
-        for beta in grid["beta"]:
-            for gamma in grid["gamma"]:
-                members.setdefault((float(beta), float(gamma)), []).append(family)
-    return {pair: tuple(names) for pair, names in members.items()}
+def model_families(families: dict) -> dict[Point, tuple[str, ...]]:
+    """Each configuration -> the families it belongs to, the AE first (as the family "AE")."""
+    members: dict[Point, list[str]] = {AE_POINT: ["AE"]}
+    for name, grid in families.items():
+        loss = family(name).objective
+        for values in grid_points(loss, grid):
+            members.setdefault(Point(loss.prefix, values), []).append(name)
+    return {point: tuple(names) for point, names in members.items()}
 
 
 def swept_families(families: dict) -> list[str]:
     """The families of more than one configuration: each is drawn in a figure 4 of its own."""
-    return [name for name, grid in families.items() if len(grid["beta"]) * len(grid["gamma"]) > 1]
+    return [
+        name
+        for name, grid in families.items()
+        if len(grid_points(family(name).objective, grid)) > 1
+    ]
 
 
 def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
@@ -135,16 +176,16 @@ def expand_runs(config: dict) -> dict[Run, tuple[str, ...]]:
     baseline = {
         Run(
             variant,
-            beta,
-            gamma,
+            point.objective,
+            point.values,
             seed,
             **shared,
-            **choices_of(training, gamma),
-            snapshots=snapshots_of((beta, gamma), config),
+            **choices_of(training, point),
+            snapshots=snapshots_of(point, config),
         ): families
         for variant in config["variants"]
-        for (beta, gamma), families in model_families(config["families"]).items()
-        for seed in seeds_of((beta, gamma), training, extra_models)
+        for point, families in model_families(config["families"]).items()
+        for seed in seeds_of(point, training, extra_models)
     }
     return baseline | {
         with_setting(run, s): f
@@ -167,22 +208,21 @@ def training_choices(config: dict) -> dict[str, Any]:
     return {c: training[c] if c in training else PREDATED[c] for c in TRAINING_CHOICES}
 
 
-def choices_of(training: dict, gamma: float | None) -> dict[str, Any]:
-    """The training choices a run with DeCov weight ``gamma`` trains by (``effective_choice``)."""
-    return {c: effective_choice(c, training[c], gamma) for c in TRAINING_CHOICES}
+def choices_of(training: dict, point: Point) -> dict[str, Any]:
+    """The training choices a configuration trains by (``effective_choice``)."""
+    return {c: effective_choice(c, training[c], point) for c in TRAINING_CHOICES}
 
 
-def effective_choice(choice: str, value: Any, gamma: float | None) -> Any:
-    """The value of a training choice that a run with DeCov weight ``gamma`` trains by. Where
-    DeCov has no weight (the AE, gamma 0) ``decov_on`` cannot change the weights, so those runs
-    keep the method's ``z`` whatever the config says (their history's DeCov column, only a
-    diagnostic there, is that of z); the AE's loss is its reconstruction alone, so it keeps
-    ``reconstruction_weight`` 1. A change of either re-trains only the runs it changes."""
-    if choice == "decov_on" and not gamma:
-        return "z"
-    if choice == "reconstruction_weight":
-        return 1.0 if gamma is None else float(value)
-    return value
+def effective_choice(choice: str, value: Any, point: Point) -> Any:
+    """The value of a training choice that a configuration trains by: the config's where its
+    objective reads the choice (``Objective.trains_by``), else the method's own (``NEUTRAL``):
+    ``decov_on`` where DeCov has no weight (the AE, gamma 0, the field's families; their
+    history's DeCov column, only a diagnostic there, is that of z), and the AE's
+    ``reconstruction_weight``, its loss being its reconstruction alone. A change of either
+    re-trains only the runs it changes."""
+    if choice in NEUTRAL and not objective(point.objective).trains_by(choice, point.values):
+        return NEUTRAL[choice]
+    return float(value) if choice == "reconstruction_weight" else value
 
 
 @dataclass(frozen=True)
@@ -211,7 +251,8 @@ class Setting:
         it cannot change); such a run is re-scored under the setting's name instead."""
         if self.choice is None or self.value is None or not self.trains:
             return False
-        return effective_choice(self.choice, self.value, run.gamma) != getattr(run, self.choice)
+        changed = effective_choice(self.choice, self.value, run.point)
+        return changed != getattr(run, self.choice)
 
 
 def settings(config: dict) -> list[Setting]:
@@ -226,32 +267,32 @@ def with_setting(run: Run, setting: Setting) -> Run:
     if not setting.retrains(run):
         return run
     assert setting.choice is not None  # a setting that re-trains varies a choice
-    value = effective_choice(setting.choice, setting.value, run.gamma)
+    value = effective_choice(setting.choice, setting.value, run.point)
     changes: dict[str, Any] = {setting.choice: value, "setting": setting.name}
     return dataclasses.replace(run, **changes)
 
 
-def snapshots_of(pair: tuple, config: dict) -> tuple[int, ...]:
+def snapshots_of(point: Point, config: dict) -> tuple[int, ...]:
     """The epochs whose weights a configuration's runs keep: ``training.snapshots.epochs`` for
     every model, or (``models: selected``) for those of ``figures.selected`` only."""
     snapshots = config["training"]["snapshots"]
-    chosen = snapshots["models"] == "all" or pair in {
-        (float(b), float(g)) for b, g in config["figures"]["selected"]
+    chosen = snapshots["models"] == "all" or point in {
+        paper_point(b, g) for b, g in config["figures"]["selected"]
     }
     return tuple(sorted(snapshots["epochs"])) if chosen else ()
 
 
-def extra_seed_models(training: dict) -> set[tuple]:
-    """The (beta, gamma) pairs that ``training.extra_seeds`` names, the AE as (None, None)."""
+def extra_seed_models(training: dict) -> set[Point]:
+    """The configurations that ``training.extra_seeds`` names: "ae" or a [beta, gamma] pair."""
     return {
-        (None, None) if m == "ae" else (float(m[0]), float(m[1]))
+        AE_POINT if m == "ae" else paper_point(m[0], m[1])
         for m in training["extra_seeds"]["models"]
     }
 
 
-def seeds_of(pair: tuple, training: dict, extra_models: set[tuple]) -> list[int]:
+def seeds_of(point: Point, training: dict, extra_models: set[Point]) -> list[int]:
     """The seeds a configuration is trained with: ``training.seeds``, and for the configurations
     that ``training.extra_seeds`` names (``extra_models``: those Table 1 and the claims rest on) its
     seeds too."""
-    extra = training["extra_seeds"]["seeds"] if pair in extra_models else []
+    extra = training["extra_seeds"]["seeds"] if point in extra_models else []
     return list(dict.fromkeys([*training["seeds"], *extra]))

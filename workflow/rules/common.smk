@@ -23,7 +23,7 @@ from armvae.study import (
     MODEL_PATTERN,
     expand_runs,
     extra_seed_models,
-    model_name,
+    paper_point,
     settings,
     swept_families,
     training_choices,
@@ -124,8 +124,8 @@ def grid_run(wildcards):
     key = (wildcards.variant, wildcards.model, int(wildcards.seed))
     if key not in RUNS:
         raise ValueError(
-            f"{run_dir(*key)} is not a run of config {config['name']!r}: add its beta/gamma to "
-            f"a family under 'families' (or its seed to training.seeds) in the config"
+            f"{run_dir(*key)} is not a run of config {config['name']!r}: add its "
+            f"configuration to a family under 'families' (or its seed to training.seeds) in the config"
         )
     return RUNS[key]
 
@@ -243,7 +243,7 @@ def sweep_figures():
     return files
 
 
-SELECTED = [model_name(float(b), float(g)) for b, g in config["figures"]["selected"]]
+SELECTED = [paper_point(b, g).name for b, g in config["figures"]["selected"]]
 
 
 def refuse_outside_grid(key, models):
@@ -259,7 +259,7 @@ def refuse_outside_grid(key, models):
 refuse_outside_grid("figures.selected", SELECTED)
 refuse_outside_grid(
     "training.extra_seeds.models",
-    [model_name(*pair) for pair in extra_seed_models(config["training"])],
+    [point.name for point in extra_seed_models(config["training"])],
 )
 
 
@@ -285,7 +285,8 @@ def selected_files(model, name):
 
 def selected_label(model):
     run = RUNS[(config["variants"][0], model, FIRST_SEED)]
-    return model if run.beta is None else f"{'/'.join(GRID[run])} ({run.beta:g}, {run.gamma:g})"
+    values = ", ".join(f"{v:g}" for v in run.hyper)
+    return f"{'/'.join(GRID[run])} ({values})" if values else model
 
 
 # --- the archives (armvae.archive): finished studies kept in the repository, joined by the
@@ -334,7 +335,7 @@ def final_outputs():
         *[table1(v, ext) for v in variants for ext in ("md", "html")],
         *[
             paper_table(n, v, e)
-            for n in ("paper", "claims", "kl_matched")
+            for n in ("paper", "claims", "kl_matched", "families")
             for v in variants
             for e in ("md", "html")
         ],

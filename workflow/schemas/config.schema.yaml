@@ -4,6 +4,9 @@ description: >
   Validated in the Snakefile before any job starts; every key is required and no other is allowed,
   so a typo fails loudly instead of being ignored.
 type: object
+$defs:
+  grid: # one hyper-parameter's values in a family's sweep
+    {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
 additionalProperties: false
 required: [name, results, archives, variants, dataset, model, training, families, evaluation,
            sensitivity, references, figures]
@@ -146,15 +149,60 @@ properties:
     type: object
     minProperties: 1
     description: >
-      VAE families: name -> the beta and gamma lists whose product is the family's sweep.
-      The AE baseline is always trained besides.
-    additionalProperties:
-      type: object
-      additionalProperties: false
-      required: [beta, gamma]
-      properties:
-        beta: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
-        gamma: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
+      Model families: a name of the catalogue (armvae.families; tests/test_families.py checks
+      these entries against it), or such a name and a label of its own in parentheses
+      ("beta-Decorr VAE (beta 100)"), -> a list per hyper-parameter, whose product is the
+      family's sweep. The AE baseline is always trained besides.
+    additionalProperties: false
+    patternProperties:
+      '^VAE( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [beta, gamma]
+        properties:
+          beta: {$ref: "#/$defs/grid"}
+          gamma: {$ref: "#/$defs/grid"}
+      '^beta-VAE( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [beta, gamma]
+        properties:
+          beta: {$ref: "#/$defs/grid"}
+          gamma: {$ref: "#/$defs/grid"}
+      '^Decorr VAE( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [beta, gamma]
+        properties:
+          beta: {$ref: "#/$defs/grid"}
+          gamma: {$ref: "#/$defs/grid"}
+      '^beta-Decorr VAE( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [beta, gamma]
+        properties:
+          beta: {$ref: "#/$defs/grid"}
+          gamma: {$ref: "#/$defs/grid"}
+      '^beta-TCVAE( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [beta]
+        properties:
+          beta: {$ref: "#/$defs/grid"}
+      '^DIP-VAE-I( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [lambda_od, lambda_d_factor]
+        properties:
+          lambda_od: {$ref: "#/$defs/grid"}
+          lambda_d_factor: {$ref: "#/$defs/grid"}
+      '^DIP-VAE-II( \(.+\))?$':
+        type: object
+        additionalProperties: false
+        required: [lambda_od, lambda_d_factor]
+        properties:
+          lambda_od: {$ref: "#/$defs/grid"}
+          lambda_d_factor: {$ref: "#/$defs/grid"}
   evaluation:
     type: object
     additionalProperties: false

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from ..families import HYPER_NAMES
 from ..files import read_json
 
 # Who a row is: the run, the families it belongs to, the sensitivity setting it was trained or
@@ -29,6 +30,9 @@ IDENTITY = (
     "epoch",
     "final",
 )
+# The hyper-parameters of the field's families beside the paper's beta and gamma: columns only of
+# a table that has a run of such a family, after the identity
+FIELD_HYPER = tuple(h for h in HYPER_NAMES if h not in IDENTITY)
 # A configuration: the rows that differ only in their seed, summarised together
 CONFIGURATION = ("variant", "model", "families", "beta", "gamma")
 # Metrics with one value per factor or latent: in metrics.json, not in the CSV
@@ -66,11 +70,13 @@ def decode_families(cell: str) -> list[str]:
 
 
 def runs_frame(rows: list[dict]) -> pd.DataFrame:
-    """Every run's metrics as one frame: the identity columns first (families encoded), then every
-    metric in the order the rows name them."""
+    """Every run's metrics as one frame: the identity columns first (families encoded), the
+    field's hyper-parameters where it has such runs, then every metric in the order the rows
+    name them."""
     frame = pd.DataFrame(rows)
     frame["families"] = frame["families"].map(encode_families)
-    return frame[[*IDENTITY, *(c for c in frame.columns if c not in IDENTITY)]]
+    head = [*IDENTITY, *(c for c in FIELD_HYPER if c in frame.columns)]
+    return frame[[*head, *(c for c in frame.columns if c not in head)]]
 
 
 def scalars(frame: pd.DataFrame) -> pd.DataFrame:
@@ -85,7 +91,8 @@ def scalar_table(rows: list[dict]) -> pd.DataFrame:
 
 def metric_columns(frame: pd.DataFrame) -> list[str]:
     """The scalar metrics of a frame, in its column order."""
-    return [c for c in frame.columns if c not in IDENTITY and c not in PER_LATENT]
+    other = {*IDENTITY, *FIELD_HYPER, *PER_LATENT}
+    return [c for c in frame.columns if c not in other]
 
 
 def load_runs(path: Path | str) -> pd.DataFrame:

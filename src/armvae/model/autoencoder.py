@@ -1,8 +1,8 @@
 """The MLP autoencoders of docs/method.md §4 and their loss.
 
-One class covers the family: ``variational=False`` is the AE (one deterministic latent head, no
-sampling, no KL); ``variational=True`` is the VAE whose loss weights beta and gamma make it a
-VAE, beta-VAE, Decorr VAE or beta-Decorr VAE.
+One class covers every family: ``variational=False`` is the AE (one deterministic latent head, no
+sampling, no KL); ``variational=True`` the VAE, whose family's objective (armvae.families) gives
+the terms its loss adds to the reconstruction error.
 """
 
 import itertools
@@ -13,6 +13,10 @@ from typing import NamedTuple
 import torch
 from torch import nn
 from torch.nn import functional as F
+
+from ..families import AE
+from ..families.base import Code, Objective, decov, kl_standard_normal
+from ..layout import TERMS
 
 ENCODER_HIDDEN = (512, 256, 128, 128)
 
@@ -78,31 +82,19 @@ class TrajectoryAutoencoder(nn.Module):
         return Output(self.decode(z), mu, logvar, z)
 
 
-def kl_standard_normal(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
-    """KL(N(mu, sigma^2) || N(0, I)) per sample, summed over latent dimensions."""
-    return 0.5 * (mu.square() + logvar.exp() - 1.0 - logvar).sum(dim=-1)
-
-
-def decov(z: torch.Tensor) -> torch.Tensor:
-    """DeCov: half the squared off-diagonal Frobenius norm of the (1/N) covariance of z."""
-    centred = z - z.mean(dim=0)
-    cov = centred.T @ centred / len(z)
-    return 0.5 * (cov.square().sum() - cov.diagonal().square().sum())
-
-
 RECONSTRUCTIONS = ("sum", "mean")  # the squared error over a trajectory's T*D values
 DECOV_CODES = ("z", "mu")  # the code that DeCov decorrelates
 
 
 @dataclass(frozen=True)
-class Objective:
-    """The loss w recon + beta KL + gamma DeCov, with the choices the paper leaves open
-    (docs/method.md §9): the reconstruction error summed over a trajectory's T*D values or their
-    mean (which weighs the KL T*D times more), its weight ``w`` against the other terms, and DeCov
-    on the sample ``z`` or on ``mu``."""
+class Loss:
+    """A run's loss: w recon plus its objective's weighted terms at the run's hyper-parameters,
+    with the choices the paper leaves open (docs/method.md §9): the reconstruction error summed
+    over a trajectory's T*D values or their mean (which weighs the other terms T*D times more),
+    its weight ``w``, and the code DeCov reads, the sample ``z`` or ``mu``."""
 
-    beta: float = 0.0
-    gamma: float = 0.0
+    objective: Objective = AE
+    hyper: tuple[float, ...] = ()
     reconstruction: str = "sum"
     decov_on: str = "z"
     reconstruction_weight: float = 1.0
@@ -114,20 +106,38 @@ class Objective:
             raise ValueError(f"decov_on {self.decov_on!r}: expected {DECOV_CODES}")
         if not self.reconstruction_weight > 0:
             raise ValueError(f"reconstruction_weight {self.reconstruction_weight!r}: expected > 0")
+        names = [h.name for h in self.objective.hyper]
+        if len(self.hyper) != len(names):
+            raise ValueError(
+                f"{self.objective.label}: expected {len(names)} values {names}, got {self.hyper}"
+            )
+
+    @property
+    def terms(self) -> tuple[str, ...]:
+        """The names of ``loss_terms``, in order: ``TERMS``, then the objective's own."""
+        return (*TERMS, *self.objective.extra_terms)
 
 
-def loss_terms(x: torch.Tensor, out: Output, objective: Objective) -> dict[str, torch.Tensor]:
-    """w recon (squared error summed or averaged over T*D, mean over the batch) + beta KL + gamma
-    DeCov, keyed by ``layout.TERMS``; ``recon`` itself is reported without its weight."""
-    reduction = objective.reconstruction
+def loss_terms(x: torch.Tensor, out: Output, loss: Loss) -> dict[str, torch.Tensor]:
+    """Every term of ``loss.terms``: ``total`` is w recon (squared error summed or averaged over
+    T*D, mean over the batch) plus each term of the objective times its weight, summed in the
+    objective's order; ``recon`` itself is reported without its weight."""
+    reduction = loss.reconstruction
     recon = F.mse_loss(out.reconstruction, x, reduction=reduction)
     if reduction == "sum":
         recon = recon / len(x)
-    kl = (
-        kl_standard_normal(out.mu, out.logvar).mean()
-        if out.logvar is not None
-        else recon.new_zeros(())
-    )
-    dc = decov(out.z if objective.decov_on == "z" else out.mu)
-    total = objective.reconstruction_weight * recon + objective.beta * kl + objective.gamma * dc
-    return {"total": total, "recon": recon, "kl": kl, "decov": dc}
+    code = Code(out.mu, out.logvar, out.z)
+    terms = {
+        "recon": recon,
+        "kl": (
+            kl_standard_normal(out.mu, out.logvar).mean()
+            if out.logvar is not None
+            else recon.new_zeros(())
+        ),
+        "decov": decov(out.z if loss.decov_on == "z" else out.mu),
+        **loss.objective.penalties(code),
+    }
+    total = loss.reconstruction_weight * recon
+    for term, weight in loss.objective.weights(loss.hyper):
+        total = total + weight * terms[term]
+    return {"total": total, **terms}

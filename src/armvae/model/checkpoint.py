@@ -174,7 +174,7 @@ class Trained:
     def label(self) -> str:
         """Who the run is, for titles: ``2d VAE beta 5, gamma 5, seed 0``."""
         run = self.run
-        model = "AE" if run.beta is None else f"VAE beta {run.beta:g}, gamma {run.gamma:g}"
+        model = run.loss.describe(run.hyper)
         setting = "" if run.setting == "baseline" else f", {run.setting}"
         return f"{run.variant} {model}, seed {run.seed}{setting}"
 

@@ -29,6 +29,7 @@ from mpl_toolkits.mplot3d.art3d import Line3D
 from ..data.dataset import spatial_channels
 from ..data.kinematics import joint_positions
 from ..evaluate.metrics import matched_order
+from ..families import HYPER_NAMES
 from ..files import replacing
 from ..layout import TERMS
 from .budget import CURVE_METRICS as BUDGET_METRICS
@@ -612,16 +613,17 @@ AXIS_LABELS = {
     "mean_corr_active": "mean corr., active (|r|)",
     "active_units": "active units",
     "decorrelation": "decorrelation (DeCov of the codes)",
-    "beta": "beta",
-    "gamma": "gamma",
+    **{h: h for h in HYPER_NAMES},  # a family's hyper-parameters (armvae.families)
 }
 # figure 4's baselines: colour and line style
 REFERENCE_STYLES: dict[str, tuple[str, LineStyleType]] = {
     "AE": ("0.2", ":"),
     "VAE": ("0.2", "--"),  # grey as the AE's: in figure 4 colour is a hyper-parameter's
 }
-HUE_PALETTES = {"beta": "flare", "gamma": "viridis"}  # figure 4: colour by a hyper-parameter
-BETA_MARKERS = "osD^vPX*"  # figure 4: beta's marker where a family varies gamma too
+# figure 4: colour by a hyper-parameter (the paper's gamma, else the flare of beta)
+HUE_PALETTES = {"gamma": "viridis"}
+HUE_PALETTE = "flare"
+MARKERS = "osD^vPX*"  # figure 4: the first hyper-parameter's marker where two vary
 
 
 def sweep_panels(h: str | None) -> list[tuple[str, str]]:
@@ -634,17 +636,19 @@ def sweep_style(
     data: pd.DataFrame, hue: str | None, varying: list[str]
 ) -> tuple[pd.DataFrame, dict]:
     """The configurations with the columns their points are styled by, and scatterplot's style
-    arguments: a categorical colour per value of ``hue`` (log-spaced values), and where both
-    hyper-parameters vary beta's marker, which tells the points of one gamma apart."""
+    arguments: a categorical colour per value of ``hue`` (log-spaced values), and where two
+    hyper-parameters vary the first one's marker (the paper's beta), which tells the points of
+    one ``hue`` apart."""
     style: dict = {}
     if hue:
         order = [f"{v:g}" for v in sorted(data[hue].unique())]
         data = data.assign(**{hue + " ": data[hue].map("{:g}".format)})
-        style = {"hue": hue + " ", "hue_order": order, "palette": HUE_PALETTES[hue]}
+        palette = HUE_PALETTES.get(hue, HUE_PALETTE)
+        style = {"hue": hue + " ", "hue_order": order, "palette": palette}
     if len(varying) == 2:
-        betas = sorted(data["beta"].unique())
-        data = data.assign(beta_marker=data["beta"].map(betas.index))
-        style |= {"style": "beta_marker", "markers": dict(enumerate(BETA_MARKERS))}
+        values = sorted(data[varying[0]].unique())
+        data = data.assign(marker=data[varying[0]].map(values.index))
+        style |= {"style": "marker", "markers": dict(enumerate(MARKERS))}
     return data, style
 
 
@@ -687,10 +691,10 @@ def sweep_panel(
         tint, dash = REFERENCE_STYLES[name]
         if y != "decorrelation" and pd.notna(row.get(y)):  # the AE's codes are free
             ax.axhline(row[y], color=tint, linestyle=dash, linewidth=0.9)
-        if x not in ("beta", "gamma") and pd.notna(row.get(x)):
+        if x not in HYPER_NAMES and pd.notna(row.get(x)):
             ax.axvline(row[x], color=tint, linestyle=dash, linewidth=0.9)
     ax.margins(0.1)
-    if x in ("beta", "gamma"):
+    if x in HYPER_NAMES:
         _hyper_axis(ax, "x", data[x])
     else:  # a metric: few enough ticks that a narrow range's labels keep apart
         ax.xaxis.set_major_locator(MaxNLocator(4))
@@ -710,20 +714,21 @@ def sweep_legend(
     varying: list[str],
     baselines: dict[str, pd.Series],
 ) -> None:
-    """The figure's legend, under its panels: the colour of each value of ``hue``, beta's
-    markers (in grey: colour is ``hue``'s alone), the baselines' lines."""
+    """The figure's legend, under its panels: the colour of each value of ``hue``, the first
+    hyper-parameter's markers (in grey: colour is ``hue``'s alone), the baselines' lines."""
     handles = []
     if hue:
         values = sorted(data[hue].unique())
-        palette = sns.color_palette(HUE_PALETTES[hue], len(values))
+        palette = sns.color_palette(HUE_PALETTES.get(hue, HUE_PALETTE), len(values))
         handles += [
             Line2D([], [], linestyle="", marker="o", color=c, label=f"{hue} {v:g}")
             for v, c in zip(values, palette, strict=True)
         ]
     if len(varying) == 2:
+        first = varying[0]
         handles += [
-            Line2D([], [], linestyle="", marker=m, color="0.4", label=f"beta {v:g}")
-            for v, m in zip(sorted(data["beta"].unique()), BETA_MARKERS, strict=False)
+            Line2D([], [], linestyle="", marker=m, color="0.4", label=f"{first} {v:g}")
+            for v, m in zip(sorted(data[first].unique()), MARKERS, strict=False)
         ]
     handles += [
         Line2D([], [], color=REFERENCE_STYLES[n][0], linestyle=REFERENCE_STYLES[n][1], label=n)
@@ -751,7 +756,7 @@ def sweep_scatter(
     if len(data) < 2:
         return message([heading, "fewer than two completed configurations: no sweep to draw"])
     baselines = baselines or {}
-    varying = [h for h in ("beta", "gamma") if data[h].nunique() > 1]
+    varying = [h for h in HYPER_NAMES if h in data and data[h].nunique() > 1]
     hue = varying[-1] if varying else None
     rows = [None, *varying]
     fig, axes = plt.subplots(

@@ -9,10 +9,12 @@ import pandas as pd
 
 from ..evaluate.metrics_table import (
     CONFIGURATION,
+    FIELD_HYPER,
     REFERENCE_FAMILY,
     decode_families,
     metric_columns,
 )
+from ..families import family
 
 BASELINES = ("AE", "VAE")  # the families Table 1 and figure 4 show as yardsticks
 # The selection criteria: metric -> which end is best
@@ -25,9 +27,11 @@ def completed(table: pd.DataFrame) -> pd.DataFrame:
 
 def by_configuration(table: pd.DataFrame, keys: tuple[str, ...] = CONFIGURATION) -> pd.DataFrame:
     """Completed runs summarised over seeds: ``<metric>`` (mean), ``<metric>_std``, ``seeds``;
-    a row per configuration, or per value of ``keys`` (a configuration in each setting)."""
+    a row per configuration, or per value of ``keys`` (a configuration in each setting), with
+    the field's hyper-parameters where the table has them."""
     runs = completed(table)
     metrics = metric_columns(runs)
+    keys = (*keys, *(h for h in FIELD_HYPER if h in runs.columns))
     grouped = runs.groupby(list(keys), dropna=False, sort=False)
     summary = grouped[metrics].mean()
     spread = grouped[metrics].std(ddof=1).add_suffix("_std")
@@ -39,6 +43,12 @@ def family_names(table: pd.DataFrame) -> list[str]:
     encoders' rows are not a family of the study)."""
     names = (f for cell in table["families"] for f in decode_families(cell))
     return [f for f in dict.fromkeys(names) if f != REFERENCE_FAMILY]
+
+
+def paper_families(table: pd.DataFrame) -> list[str]:
+    """The families of the table that are the paper's (armvae.families), without the baselines:
+    Table 1's; the field's families are compared with them in the families table."""
+    return [f for f in family_names(table) if f not in BASELINES and family(f).paper]
 
 
 def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:

@@ -8,7 +8,7 @@ import pandas as pd
 
 from ..evaluate.metrics_table import REFERENCE_FAMILY, REFERENCES
 from .render import LABELS, cell, latex_table, markdown_table, number, write_table
-from .summary import BASELINES, CRITERIA, best, by_configuration, family_names, members
+from .summary import BASELINES, CRITERIA, best, by_configuration, members, paper_families
 
 TABLE_METRICS = ("recon_mae", "kl_latent", "mean_corr")  # the criteria's columns
 # Shown beside them, never a criterion: the mean correlation's other reading (each factor's |r|
@@ -40,7 +40,7 @@ def reference_picks(summary: pd.DataFrame) -> list[tuple[str, str, pd.Series | N
 def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
     """Table 1 of one variant: the baselines, then each family's best under each criterion."""
     summary = by_configuration(table[table["variant"] == variant])
-    families = [f for f in family_names(table) if f not in BASELINES]
+    families = paper_families(table)
     picks = [("baseline", f, best(summary, f, "mean_corr")) for f in BASELINES]
     picks += [
         (SELECTIONS[criterion], f, best(summary, f, criterion))

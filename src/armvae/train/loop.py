@@ -20,8 +20,8 @@ from tqdm import tqdm
 
 from ..data.dataset import Dataset, chunked, flat_normalised
 from ..files import replacing, write_json
-from ..layout import TERMS, RunFiles
-from ..model.autoencoder import Objective, TrajectoryAutoencoder
+from ..layout import RunFiles
+from ..model.autoencoder import Loss, TrajectoryAutoencoder
 from ..model.checkpoint import (
     Weights,
     cpu_copy,
@@ -37,7 +37,6 @@ from .optim import FusedAdam
 from .precision import autocast, fp32_terms, pick_device, resolve_precision
 
 Step = Callable[[torch.Tensor], torch.Tensor]  # one optimisation step: a batch -> its loss terms
-HISTORY_COLUMNS = ("epoch", *(f"{s}_{t}" for s in ("train", "test") for t in TERMS), "seconds")
 
 
 def make_optimizer(model: torch.nn.Module, learning_rate: float) -> FusedAdam:
@@ -54,23 +53,24 @@ def model_kwargs(run: Run, input_dim: int) -> dict:
     }
 
 
-def objective(run: Run) -> Objective:
-    """The run's loss; the AE trains on reconstruction alone (beta = gamma = 0)."""
-    if run.beta is None or run.gamma is None:
-        return Objective(reconstruction=run.reconstruction, decov_on=run.decov_on)
-    return Objective(
-        run.beta, run.gamma, run.reconstruction, run.decov_on, run.reconstruction_weight
-    )
+def loss_of(run: Run) -> Loss:
+    """The run's loss: its family's objective at its hyper-parameters and training choices."""
+    return Loss(run.loss, run.hyper, run.reconstruction, run.decov_on, run.reconstruction_weight)
+
+
+def history_columns(loss: Loss) -> list[str]:
+    """history.csv's columns: the epoch, each loss term on train and test, cumulative seconds."""
+    return ["epoch", *(f"{s}_{t}" for s in ("train", "test") for t in loss.terms), "seconds"]
 
 
 def make_step(
     model: TrajectoryAutoencoder,
     optimizer: FusedAdam,
-    loss: Objective,
+    loss: Loss,
     compile: bool = False,
     precision: str = "fp32",
 ) -> Step:
-    """One optimisation step on a batch, returning its loss terms (in ``TERMS`` order).
+    """One optimisation step on a batch, returning its loss terms (in ``loss.terms`` order).
 
     In ``precision`` bf16 the forward pass runs under autocast (its matrix products in bf16); the
     weights, their gradients and the optimizer stay fp32, and the loss is reduced in fp32.
@@ -106,20 +106,20 @@ def train_epoch(
     BatchNorm never sees a tiny batch); returns the mean of each loss term."""
     model.train()
     n_batches = len(x) // batch_size
-    sums = torch.zeros(len(TERMS), device=x.device)
+    sums = torch.zeros((), device=x.device)  # the terms' sums, once the first batch is added
     for i in range(n_batches):
-        sums += step(torch.index_select(x, 0, order[i * batch_size : (i + 1) * batch_size]))
+        sums = sums + step(torch.index_select(x, 0, order[i * batch_size : (i + 1) * batch_size]))
     return sums / n_batches
 
 
 @torch.no_grad()
 def evaluate_loss(
-    model: torch.nn.Module, x: torch.Tensor, loss: Objective, precision: str = "fp32"
+    model: torch.nn.Module, x: torch.Tensor, loss: Loss, precision: str = "fp32"
 ) -> torch.Tensor:
     """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled,
     in the precision the model trains in."""
     model.eval()
-    sums = torch.zeros(len(TERMS), device=x.device)
+    sums = torch.zeros(len(loss.terms), device=x.device)
     for batch in chunked(x):
         with autocast(x.device, precision):
             out = model(batch)
@@ -146,7 +146,7 @@ class Setup:
 
     model: TrajectoryAutoencoder
     optimizer: FusedAdam
-    loss: Objective
+    loss: Loss
     precision: str  # resolved: "bf16" or "fp32"
     step: Step
     order_rng: torch.Generator
@@ -154,7 +154,7 @@ class Setup:
 
 def set_up(run: Run, input_dim: int, device: torch.device) -> Setup:
     """The run's model and optimizer, seeded: the same run gets the same weights and draws."""
-    loss = objective(run)
+    loss = loss_of(run)
     torch.manual_seed(run.seed)  # initial weights and the reparameterisation noise
     order_rng = torch.Generator().manual_seed(run.seed)  # the batch order of every epoch
     model = TrajectoryAutoencoder(**model_kwargs(run, input_dim)).to(device)
@@ -191,15 +191,11 @@ def resumed(path: Path, identity: dict, setup: Setup, folder: str) -> Record:
 
 
 def history_row(
-    epoch: int, train_terms: torch.Tensor, test_terms: torch.Tensor, seconds: float
+    epoch: int, loss: Loss, train_terms: torch.Tensor, test_terms: torch.Tensor, seconds: float
 ) -> dict:
-    """One epoch's line of history.csv: every loss term on train and test, cumulative seconds."""
-    return {
-        "epoch": epoch,
-        **{f"train_{t}": v for t, v in zip(TERMS, train_terms.tolist(), strict=True)},
-        **{f"test_{t}": v for t, v in zip(TERMS, test_terms.tolist(), strict=True)},
-        "seconds": seconds,
-    }
+    """One epoch's line of history.csv (``history_columns``)."""
+    values = [epoch, *train_terms.tolist(), *test_terms.tolist(), seconds]
+    return dict(zip(history_columns(loss), values, strict=True))
 
 
 def train_epochs(
@@ -233,7 +229,7 @@ def train_epochs(
         test_terms = evaluate_loss(setup.model, x_test, setup.loss, setup.precision)
         seconds = time.perf_counter() - start
         record.seconds += seconds
-        row = history_row(epoch, train_terms, test_terms, record.seconds)
+        row = history_row(epoch, setup.loss, train_terms, test_terms, record.seconds)
         if not all(math.isfinite(v) for v in row.values()):
             record.status, record.diverged_epoch = "diverged", epoch
             print(f"diverged at epoch {epoch}: non-finite loss {row}")
@@ -256,7 +252,7 @@ def train_epochs(
             record.snapshots,
         )
         # after the checkpoint that holds it: a history.csv is never ahead of what can resume
-        write_history(record.history, files.history)  # so that a long run can be watched
+        write_history(record.history, files.history, setup.loss)  # a long run can be watched
     bar.close()
 
 
@@ -345,23 +341,25 @@ def _train(
     summary = summary_of(run, record, config_name, device, setup.precision, threads, per_epoch)
     kwargs = model_kwargs(run, x_train.shape[1])
     checkpoint = model_record(summary, kwargs, weights, record.snapshots, data.meta, normalisation)
-    write_outputs(files, checkpoint, record.history, summary)
+    write_outputs(files, checkpoint, record.history, summary, setup.loss)
     files.resume.unlink(missing_ok=True)
     return summary
 
 
-def write_history(history: list[dict], path: Path) -> None:
+def write_history(history: list[dict], path: Path, loss: Loss) -> None:
     """history.csv, a row per epoch so far, replaced whole: a reader never sees half a row."""
     with replacing(path) as tmp, open(tmp, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=HISTORY_COLUMNS, lineterminator="\n")
+        writer = csv.DictWriter(f, fieldnames=history_columns(loss), lineterminator="\n")
         writer.writeheader()
         writer.writerows(history)
 
 
-def write_outputs(files: RunFiles, checkpoint: dict, history: list[dict], summary: dict) -> None:
+def write_outputs(
+    files: RunFiles, checkpoint: dict, history: list[dict], summary: dict, loss: Loss
+) -> None:
     """Write the history and summary, then the model, each under a temporary name until it is
     complete: ``model.pt``, renamed last, says that the run's outputs are all there."""
     with replacing(files.model) as model_tmp:
         save_checkpoint(checkpoint, model_tmp)
-        write_history(history, files.history)
+        write_history(history, files.history, loss)
         write_json(summary, files.summary)

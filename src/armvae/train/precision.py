@@ -3,8 +3,7 @@ fast, else fp32; the loss is reduced in fp32 either way."""
 
 import torch
 
-from ..layout import TERMS
-from ..model.autoencoder import Objective, Output, loss_terms
+from ..model.autoencoder import Loss, Output, loss_terms
 
 
 def pick_device() -> torch.device:
@@ -32,10 +31,10 @@ def autocast(device: torch.device, precision: str) -> torch.autocast:
     return torch.autocast(device.type, dtype=torch.bfloat16, enabled=precision == "bf16")
 
 
-def fp32_terms(batch: torch.Tensor, out: Output, objective: Objective) -> torch.Tensor:
-    """The loss terms (``TERMS`` order) reduced in fp32, whatever precision the forward pass ran
-    in: squared errors, KL and the DeCov covariance all accumulate in fp32."""
+def fp32_terms(batch: torch.Tensor, out: Output, loss: Loss) -> torch.Tensor:
+    """The loss terms (``loss.terms`` order) reduced in fp32, whatever precision the forward pass
+    ran in: squared errors, KL and the covariances all accumulate in fp32."""
     logvar = None if out.logvar is None else out.logvar.float()
     out = Output(out.reconstruction.float(), out.mu.float(), logvar, out.z.float())
-    terms = loss_terms(batch, out, objective)
-    return torch.stack([terms[t] for t in TERMS])
+    terms = loss_terms(batch, out, loss)
+    return torch.stack([terms[t] for t in loss.terms])

@@ -1,0 +1,146 @@
+"""The catalogue of model families (armvae.families): one entry per family, the schema read from
+it, and the field's estimators on planted codes whose answer is known in closed form."""
+
+import math
+import re
+
+import pandas as pd
+import pytest
+import torch
+import yaml
+from helpers import ROOT, run_in_process
+
+from armvae.evaluate.metrics_table import runs_frame
+from armvae.families import FAMILIES, OBJECTIVES, VAE, family
+from armvae.families.base import Code, covariance
+from armvae.families.dipvae import DIP_I, DIP_II, dip_penalties
+from armvae.families.tcvae import TCVAE, total_correlation
+from armvae.model.autoencoder import Loss, TrajectoryAutoencoder, loss_terms
+from armvae.study import MODEL_PATTERN, expand_runs
+
+FIELD = {"beta-TCVAE": {"beta": [1, 5]}, "DIP-VAE-I": {"lambda_od": [1], "lambda_d_factor": [10]}}
+
+
+def planted_codes(rho: float, n: int, sd: float) -> Code:
+    """Posteriors N(mu, sd^2 I) whose means are drawn from N(0, [[1, rho], [rho, 1]])."""
+    generator = torch.Generator().manual_seed(0)
+    cov = torch.tensor([[1.0, rho], [rho, 1.0]], dtype=torch.float64)
+    mu = torch.randn(n, 2, dtype=torch.float64, generator=generator)
+    mu = mu @ torch.linalg.cholesky(cov).T
+    noise = torch.randn(mu.shape, dtype=torch.float64, generator=generator)
+    return Code(mu, torch.full_like(mu, math.log(sd**2)), mu + sd * noise)
+
+
+def test_the_catalogue_names_each_family_and_objective_once():
+    assert len({f.name for f in FAMILIES}) == len(FAMILIES)
+    assert [f.name for f in FAMILIES if f.paper] == [
+        "AE",
+        "VAE",
+        "beta-VAE",
+        "Decorr VAE",
+        "beta-Decorr VAE",
+    ]
+    assert set(OBJECTIVES) == {"ae", "vae", "tcvae", "dipvae1", "dipvae2"}
+    names = {o.run_name([1.0] * len(o.hyper)) for o in OBJECTIVES.values()}
+    for name in names:  # no objective's run names are another's
+        matching = [o for o in OBJECTIVES.values() if re.fullmatch(o.pattern, name)]
+        assert len(matching) == 1, name
+
+
+def test_the_schema_lists_every_configurable_family_with_its_hyper_parameters():
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    entries = schema["properties"]["families"]["patternProperties"]
+    expected = {
+        f"^{f.name}( \\(.+\\))?$": [h.name for h in f.objective.hyper]
+        for f in FAMILIES
+        if f.objective.hyper
+    }
+    assert {pattern: entry["required"] for pattern, entry in entries.items()} == expected
+    assert all(set(entry["properties"]) == set(entry["required"]) for entry in entries.values())
+
+
+def test_a_family_is_found_by_its_name_or_its_name_and_a_label():
+    assert family("beta-Decorr VAE (beta 100)") is family("beta-Decorr VAE")
+    with pytest.raises(ValueError, match="'beta-VAEs' is not in the catalogue"):
+        family("beta-VAEs")
+
+
+def test_the_total_correlation_of_independent_codes_is_near_zero():
+    code = planted_codes(0.0, 2000, 0.3)
+    assert abs(total_correlation(code.z, code.mu, code.logvar)) < 0.02
+
+
+@pytest.mark.parametrize("rho", [0.5, 0.8])
+def test_the_total_correlation_of_correlated_gaussians_is_near_its_closed_form(rho):
+    """q(z) of these posteriors is about N(0, C), C = [[1, rho], [rho, 1]] + sd^2 I, whose total
+    correlation is -log(1 - r^2) / 2 with r the correlation of C."""
+    sd = 0.3
+    code = planted_codes(rho, 4000, sd)
+    r = rho / (1 + sd**2)
+    estimate = float(total_correlation(code.z, code.mu, code.logvar))
+    assert estimate == pytest.approx(-0.5 * math.log(1 - r**2), abs=0.03)
+
+
+def test_the_dip_penalties_of_a_known_covariance():
+    cov = torch.tensor([[2.0, 0.5, 0.0], [0.5, 1.0, -1.0], [0.0, -1.0, 0.5]])
+    penalties = dip_penalties(cov)
+    assert penalties["dip_od"] == 2 * (0.5**2 + 1.0**2)
+    assert penalties["dip_d"] == 1.0**2 + 0.0**2 + 0.5**2
+
+
+def test_dip_i_reads_the_means_covariance_and_dip_ii_adds_the_encoders_variance():
+    code = planted_codes(0.5, 500, 0.3)
+    cov = covariance(code.mu)
+    torch.testing.assert_close(DIP_I.penalties(code)["dip_d"], (cov.diagonal() - 1).square().sum())
+    sampled = cov + 0.09 * torch.eye(2, dtype=torch.float64)
+    torch.testing.assert_close(DIP_II.penalties(code), dip_penalties(sampled))
+    assert DIP_I.weights((10.0, 10.0)) == (("kl", 1.0), ("dip_od", 10.0), ("dip_d", 100.0))
+
+
+def test_each_objective_sums_its_weighted_terms_after_the_reconstruction():
+    torch.manual_seed(0)
+    x = torch.randn(64, 10)
+    out = TrajectoryAutoencoder(10, latent_dim=3, hidden=(8,))(x)
+    tc = loss_terms(x, out, Loss(TCVAE, (6.0,)))
+    torch.testing.assert_close(tc["total"], tc["recon"] + tc["kl"] + 5.0 * tc["tc"])
+    plain = loss_terms(x, out, Loss(TCVAE, (1.0,)))  # beta 1 is the VAE
+    torch.testing.assert_close(plain["total"], loss_terms(x, out, Loss(VAE, (1.0, 0.0)))["total"])
+    dip = loss_terms(x, out, Loss(DIP_II, (2.0, 3.0)))
+    expected = dip["recon"] + dip["kl"] + 2.0 * dip["dip_od"] + 6.0 * dip["dip_d"]
+    torch.testing.assert_close(dip["total"], expected)
+
+
+def test_the_fields_families_expand_into_runs_of_their_own(config):
+    config["families"] = FIELD
+    runs = expand_runs(config)
+    names = sorted({run.model for run in runs})
+    assert names == ["ae", "dipvae1_od1_df10", "tcvae_beta1", "tcvae_beta5"]
+    assert all(re.fullmatch(MODEL_PATTERN, name) for name in names)
+    dip = next(run for run in runs if run.objective == "dipvae1")
+    assert runs[dip] == ("DIP-VAE-I",) and dip.decov_on == "z"
+    assert dip.hyper_columns() == {
+        "beta": None,
+        "gamma": None,
+        "lambda_od": 1.0,
+        "lambda_d_factor": 10.0,
+    }
+
+
+def test_a_field_family_trains_and_reports_its_own_terms(data_dir, tmp_path, make_run):
+    run = make_run(objective="tcvae", hyper=(5.0,), epochs=1)
+    assert run_in_process(data_dir, tmp_path, run)["status"] == "completed"
+    history = pd.read_csv(tmp_path / "history.csv")
+    assert {"train_tc", "test_tc", "train_kl", "train_recon"} <= set(history.columns)
+
+
+def test_the_metrics_table_puts_a_field_familys_hyper_parameters_after_the_identity():
+    identity = {"config": "c", "variant": "2d", "families": ["AE"], "seed": 0, "setting": "b"}
+    identity |= {"status": "completed", "epochs_completed": 1, "diverged_epoch": None}
+    identity |= {"epoch": 1, "final": True}
+    ae = identity | {"model": "ae", "beta": None, "gamma": None, "recon_mae": 0.1}
+    dip = identity | {"model": "dipvae1_od1_df10", "beta": None, "gamma": None}
+    dip |= {"lambda_od": 1.0, "lambda_d_factor": 10.0, "recon_mae": 0.2}
+    assert list(runs_frame([ae]).columns)[-1] == "recon_mae"
+    columns = list(runs_frame([ae, dip]).columns)
+    assert columns[-3:] == ["lambda_od", "lambda_d_factor", "recon_mae"]
+
