@@ -39,13 +39,19 @@ training:
   decov_on: z                # the code DeCov decorrelates: z (the sample) | mu
   reconstruction_weight: 1   # w in w recon + beta KL + gamma DeCov (the AE's loss is recon alone)
 
-# docs/method.md §5: each family is the product of its beta and gamma lists; a (beta, gamma) pair
+# docs/method.md §5: each family is the product of its hyper-parameters' lists; a configuration
 # that several families share is trained once. The AE baseline is always trained besides.
 families:
   VAE:             {beta: [1], gamma: [0]}
   beta-VAE:        {beta: [1, 5, 10, 50, 100], gamma: [0]}
   Decorr VAE:      {beta: [1], gamma: [0, 0.01, 0.1, 1, 5, 10, 50, 100]}
   beta-Decorr VAE: {beta: [0.1, 5, 10, 50, 100], gamma: [0.01, 0.1, 1, 5, 10, 50, 100]}
+  # the field's answers to the same problem, beside the paper's (armvae.families): beta-TCVAE's
+  # beta on the total correlation; DIP-VAE's lambda_d = lambda_d_factor * lambda_od, 10 for I and
+  # 1 for II as Kumar et al. chose
+  beta-TCVAE:      {beta: [1, 5, 10]}
+  DIP-VAE-I:       {lambda_od: [1, 10], lambda_d_factor: [10]}
+  DIP-VAE-II:      {lambda_od: [1, 10], lambda_d_factor: [1]}
 
 evaluation:                  # docs/method.md §6, on each variant's test split
   seed: 0                    # subsamples, prior draws

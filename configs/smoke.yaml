@@ -14,6 +14,8 @@ families:
   beta-VAE:        {beta: [1, 5], gamma: [0]}
   Decorr VAE:      {beta: [1], gamma: [0, 1]}
   beta-Decorr VAE: {beta: [5], gamma: [1]}
+  beta-TCVAE:      {beta: [1, 5]}
+  DIP-VAE-II:      {lambda_od: [1], lambda_d_factor: [1]}
 evaluation:
   metric_samples: 100
   dci_trees: 5

@@ -16,6 +16,7 @@ from armvae.families.base import Code, covariance
 from armvae.families.dipvae import DIP_I, DIP_II, dip_penalties
 from armvae.families.tcvae import TCVAE, total_correlation
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder, loss_terms
+from armvae.report.families import families_table
 from armvae.study import MODEL_PATTERN, expand_runs
 
 FIELD = {"beta-TCVAE": {"beta": [1, 5]}, "DIP-VAE-I": {"lambda_od": [1], "lambda_d_factor": [10]}}
@@ -144,3 +145,35 @@ def test_the_metrics_table_puts_a_field_familys_hyper_parameters_after_the_ident
     columns = list(runs_frame([ae, dip]).columns)
     assert columns[-3:] == ["lambda_od", "lambda_d_factor", "recon_mae"]
 
+
+def runs_of(configurations: list[tuple[str, str, dict, float, float]]) -> pd.DataFrame:
+    """A runs table of one seed per (family, model, hyper-parameters, latent KL, mean corr)."""
+    rows = []
+    for name, model, hyper, kl, corr in configurations:
+        row = {"config": "c", "variant": "2d", "model": model, "families": [name], "seed": 0}
+        row |= {"setting": "baseline", "status": "completed", "epochs_completed": 1}
+        row |= {"diverged_epoch": None, "epoch": 1, "final": True, "beta": None, "gamma": None}
+        row |= hyper | {"kl_latent": kl, "mean_corr": corr, "recon_mae": 1.0 / kl}
+        rows.append(row)
+    return runs_frame(rows)
+
+
+def test_the_families_table_picks_each_familys_best_and_its_point_nearest_the_vaes_kl():
+    runs = runs_of(
+        [
+            ("VAE", "vae_beta1_gamma0", {"beta": 1.0, "gamma": 0.0}, 10.0, 0.3),
+            ("beta-TCVAE", "tcvae_beta1", {"beta": 1.0}, 30.0, 0.2),
+            ("beta-TCVAE", "tcvae_beta5", {"beta": 5.0}, 9.0, 0.5),
+            ("beta-TCVAE", "tcvae_beta10", {"beta": 10.0}, 5.0, 0.4),
+        ]
+    )
+    table = families_table(runs, "2d").set_index(["family", "selection"])
+    vae = table.loc[
+        ("VAE", "best mean corr., best latent KL, best recon. MAE, nearest the VAE's KL")
+    ]
+    assert vae["configuration"] == "beta 1, gamma 0" and vae["seeds"] == 1
+    tc = table.loc["beta-TCVAE"]
+    assert tc.loc["best mean corr., nearest the VAE's KL", "configuration"] == "beta 5"
+    assert tc.loc["best latent KL", "configuration"] == "beta 10"
+    assert tc.loc["best recon. MAE", "kl_latent"] == 30.0
+    assert set(table["origin"]) == {"paper", "field"}

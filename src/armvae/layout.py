@@ -52,6 +52,7 @@ FIGURES = {
     "metric_curves": "metric_curves_{variant}",
     "sensitivity": "sensitivity_{variant}",
     "budget": "budget_{variant}",
+    "families": "families_{variant}",  # armvae.report.figures.families
 }
 TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
 ANIMATIONS = {"traversal_animation": "traversal_{model}"}  # below figures/ too, each a .gif

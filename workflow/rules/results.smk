@@ -28,6 +28,31 @@ rule results_table:
         "../scripts/table1.py"
 
 
+rule families_table:
+    """The paper's families beside the field's (armvae.report.families), one variant."""
+    input:
+        runs=METRICS_JSON,
+    output:
+        table=paper_table("families", "{variant}", "csv"),
+        table_md=paper_table("families", "{variant}", "md"),
+        table_html=report(
+            paper_table("families", "{variant}", "html"),
+            caption="../report/families.rst",
+            category=TABLES_CATEGORY,
+            labels={"variant": "{variant}", "table": "families"},
+        ),
+    log:
+        f"{RESULTS}/logs/tables/families_{{variant}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/tables/families_{{variant}}.tsv"
+    conda:
+        ENVIRONMENT
+    params:
+        variant="{variant}",
+    script:
+        "../scripts/families_table.py"
+
+
 rule paper_tables:
     """The paper's Table 1 beside this run, the paper's findings judged on it, and its beta-VAE
     points at matched latent KL, one variant."""
@@ -110,6 +135,13 @@ rule results_notebook:
             labels={"variant": "{variant}"},
         ),
         fig3_pdf=figure("correlations", "pdf"),
+        families=report(
+            figure("families"),
+            caption="../report/families_figure.rst",
+            category="Families",
+            labels={"variant": "{variant}"},
+        ),
+        families_pdf=figure("families", "pdf"),
     log:
         f"{RESULTS}/logs/notebooks/results_{{variant}}.log",
     benchmark:
