@@ -9,9 +9,9 @@ from pathlib import Path
 import torch
 import yaml
 
+from armvae.config import load_config
 from armvae.data.dataset import load
 from armvae.layout import RunFiles
-from armvae.status import study_config
 from armvae.train.loop import train
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,7 +57,7 @@ def planned_jobs(result: subprocess.CompletedProcess) -> dict:
 
 def merged_config(*overlays: Path) -> dict:
     """config.yaml with the ``--configfile`` overlays, as the Snakefile sees it."""
-    return study_config(*overlays)
+    return load_config(*overlays)
 
 
 def run_in_process(data_dir, folder, run) -> dict:

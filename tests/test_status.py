@@ -5,13 +5,14 @@ import pytest
 from helpers import ROOT
 
 from armvae.__main__ import main
+from armvae.config import load_config
 from armvae.layout import RunFiles
-from armvae.status import duration, report, study_config, study_state
+from armvae.status import duration, report, study_state
 
 
 @pytest.fixture
 def config(tmp_path):
-    config = study_config(ROOT / "configs" / "smoke.yaml")
+    config = load_config(ROOT / "configs" / "smoke.yaml")
     config["results"] = str(tmp_path / "results")
     return config
 

@@ -48,11 +48,11 @@ def test_a_failing_jobs_traceback_goes_to_its_log_and_the_terminal_says_where(tm
 @pytest.mark.slow
 def test_default_dry_run_shows_the_dag(tmp_path, default_config):
     variants = len(default_config["variants"])
-    runs = len(expand_runs(default_config))  # the AE and each unique (beta, gamma), per variant
+    runs = len(expand_runs(default_config))  # the AE and each unique configuration, per variant
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == jobs["dataset_notebook"] == variants and jobs["all"] == 1
     extra = default_config["training"]["extra_seeds"]
-    per_variant = 48 + len(extra["models"]) * len(extra["seeds"])  # unique pairs, extra seeds
+    per_variant = 55 + len(extra["models"]) * len(extra["seeds"])  # configurations, extra seeds
     assert jobs["train"] == jobs["evaluate"] == runs == variants * per_variant  # one job per run
     assert jobs["reference"] == variants * len(default_config["references"]["encoders"])
     assert jobs["aggregate"] == 1

@@ -16,6 +16,7 @@ import pandas as pd
 import yaml
 
 from . import status
+from .config import load_config
 from .records import measurements
 from .report import archived, prediction, results_page
 from .report.leaderboard import formatted, leaderboard, notes, read_table
@@ -92,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: --cores {args.cores}: expected at least 1", file=sys.stderr)
             return 2
         try:
-            config = status.study_config(*args.configfile)
+            config = load_config(*args.configfile)
         except (FileNotFoundError, yaml.YAMLError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2

@@ -1,16 +1,24 @@
-"""Checks of a study config that its JSON schema cannot make, run by the Snakefile before any job.
+"""A study's config: loaded as the Snakefile sees it, and the checks that its JSON schema cannot
+make, run by the Snakefile before any job.
 
 The schema checks keys, types and ranges; these catch what passes it and fails later: NaN and
 infinity, a float where a count belongs, a number that YAML read as text, and sizes that leave a
-split empty or smaller than a batch. Standard library only, like everything the Snakefile imports.
+split empty or smaller than a batch. Nothing here needs more than the standard library and what
+Snakemake itself brings (YAML, its config merge), like everything the Snakefile imports.
 """
 
 import copy
 import math
 import re
 from collections.abc import Iterator
+from pathlib import Path
+
+import yaml
+from snakemake.utils import update_config
 
 from .layout import family_slug
+
+ROOT = Path(__file__).resolve().parents[2]  # the checkout, where config.yaml is
 
 
 class ConfigError(ValueError):
@@ -144,3 +152,19 @@ def raise_if(problems: list[str], config_name: str) -> None:
         raise ConfigError(
             f"config {config_name!r} cannot run:\n" + "\n".join(f"  - {p}" for p in problems)
         )
+
+
+def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
+    """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it."""
+    config = yaml.safe_load((root / "config.yaml").read_text())
+    loaded = []
+    for overlay in overlays:
+        if not Path(overlay).is_file():
+            raise FileNotFoundError(
+                f"--configfile {overlay}: no such file (e.g. configs/budget.yaml)"
+            )
+        loaded.append(yaml.safe_load(Path(overlay).read_text()))
+    for overlay in loaded:
+        update_config(config, overlay)
+    replace_families(config, loaded)
+    return config

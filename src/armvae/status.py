@@ -11,30 +11,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
-import yaml
-from snakemake.utils import update_config
 
-from .config import replace_families
 from .layout import RunFiles
 from .study import Run, expand_runs
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def study_config(*overlays: Path | str, root: Path = ROOT) -> dict:
-    """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it."""
-    config = yaml.safe_load((root / "config.yaml").read_text())
-    loaded = []
-    for overlay in overlays:
-        if not Path(overlay).is_file():
-            raise FileNotFoundError(
-                f"--configfile {overlay}: no such file (e.g. configs/budget.yaml)"
-            )
-        loaded.append(yaml.safe_load(Path(overlay).read_text()))
-    for overlay in loaded:
-        update_config(config, overlay)
-    replace_families(config, loaded)
-    return config
 
 
 @dataclass(frozen=True)

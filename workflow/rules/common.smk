@@ -316,9 +316,10 @@ def archived_outputs():
     variants = config["variants"]
     notebook_tables = ["budget"] + (["sensitivity"] if len(SETTINGS) > 1 else [])
     tables = [table1(v, "md") for v in variants]
-    tables += [paper_table(n, v, "md") for n in ("paper", "claims", "kl_matched") for v in variants]
+    compared = ("paper", "claims", "kl_matched", "families")
+    tables += [paper_table(n, v, "md") for n in compared for v in variants]
     tables += [notebook_table(n, "md").format(variant=v) for n in notebook_tables for v in variants]
-    per_variant = ["trajectories", "arm", "correlations", "training_curves"]
+    per_variant = ["trajectories", "arm", "correlations", "families", "training_curves"]
     per_variant += ["metric_curves", *notebook_tables]
     figures = [figure(n, variant=v) for n in per_variant for v in variants]
     figures += [figure("sweeps", variant=v, family=family_slug(f)) for v in variants for f in SWEPT]

@@ -22,8 +22,14 @@ from ..config import split_sizes
 from ..files import read_json
 from ..layout import ARCHIVED_METRICS, STUDY_FILE
 
-# The CPU features that decide which precision is fast (armvae.train.precision.resolve_precision)
-CPU_FLAGS = ("amx_bf16", "avx512_bf16", "avx512f", "avx2")
+# The CPU features that decide which precision is fast (the first two: armvae.train.precision's
+# fast_bf16 asks torch for them) and how wide the vectors are, by /proc/cpuinfo flag -> name
+CPU_FLAGS = {
+    "amx_bf16": "AMX-BF16",
+    "avx512_bf16": "AVX512-BF16",
+    "avx512f": "AVX-512",
+    "avx2": "AVX2",
+}
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from datetime import date
 from pathlib import Path
 from typing import Any
 
-from .archive import Machine, commit_of
+from .archive import CPU_FLAGS, Machine, commit_of
 
 ROOT = Path(__file__).resolve().parents[3]
 CSV = ROOT / "docs" / "measurements.csv"
@@ -24,9 +24,9 @@ BEGIN = (
     "`python -m armvae measurements render`; edit the CSV, not this part -->"
 )
 END = "<!-- end measurements -->"
-# The CPU flags that tell machines apart in the tables: those that decide whether bf16 is fast
-# (armvae.train.precision.resolve_precision) and AVX-512; the CSV keeps every flag of CPU_FLAGS.
-FLAG_NAMES = {"amx_bf16": "AMX-BF16", "avx512_bf16": "AVX512-BF16", "avx512f": "AVX-512"}
+# The CPU flags that tell machines apart in the tables: all of CPU_FLAGS but AVX2, which every
+# machine measured has; the CSV keeps every flag of CPU_FLAGS.
+FLAG_NAMES = {flag: name for flag, name in CPU_FLAGS.items() if flag != "avx2"}
 HEADER = ["| figure | value | date | commit | command | note |", "|---|---|---|---|---|---|"]
 
 
@@ -78,7 +78,8 @@ class Measurement:
             flags = "flags unknown"
         else:
             named = [name for flag, name in FLAG_NAMES.items() if flag in self.flags.split()]
-            flags = ", ".join(named) or "no AMX-BF16, AVX512-BF16 or AVX-512"
+            *others, last = FLAG_NAMES.values()
+            flags = ", ".join(named) or f"no {', '.join(others)} or {last}"
         cpu = "CPU unknown" if self.cpu == UNKNOWN else self.cpu
         cores = "cores unknown" if self.cores == UNKNOWN else f"{self.cores} cores"
         return f"{cpu} ({flags}; {cores})"

@@ -19,6 +19,7 @@ from ..records.archive import compact_png, join_seeds, load_metrics, load_study
 from ..study import training_choices
 from . import budget, plots, sensitivity
 from .claims import write_claims
+from .families import write_families
 from .kl_matched import write_kl_matched
 from .paper import write_paper_table
 from .table1 import write_table1
@@ -62,6 +63,7 @@ def render_tables(folder: Path, archives: list[Path], out: Path, figures: bool =
         write_paper_table(runs, variant, tables / f"paper_{variant}")
         write_claims(runs, variant, tables / f"claims_{variant}")
         write_kl_matched(runs, variant, tables / f"kl_matched_{variant}")
+        write_families(runs, variant, tables / f"families_{variant}")
         render_budget(folder, archives, variant, out, figures)
     if all((member / SENSITIVITY_METRICS).exists() for member in members):
         rows = joined_metrics(members, name, SENSITIVITY_METRICS)

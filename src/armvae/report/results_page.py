@@ -14,7 +14,7 @@ README's findings are filled alike.
 import re
 from pathlib import Path
 
-from ..records.archive import load_study
+from ..records.archive import CPU_FLAGS, load_study
 from .facts import Facts
 from .prediction import prediction_text
 
@@ -29,7 +29,7 @@ def provenance(folder: Path) -> str:
     """One line on an archived study: its scale, commit, date and machine."""
     study = load_study(folder)
     config, machine = study.config, study.machine
-    flags = ", ".join(machine.flags) or "none of AMX-BF16, AVX512-BF16, AVX-512, AVX2"
+    flags = ", ".join(machine.flags) or f"none of {', '.join(CPU_FLAGS.values())}"
     return (
         f"Study `{study.name}`: {', '.join(config['variants'])}, "
         f"N = {config['dataset']['n_trajectories']:,}, {config['training']['epochs']} epochs; "
