@@ -10,19 +10,11 @@ from pathlib import Path
 import pandas as pd
 
 from ..families import family
-from .render import cell, write_table
+from .render import LABELS, cell, write_table
 from .summary import CRITERIA, best, by_configuration, family_names, members
 from .table1 import SELECTIONS
 
 COMPARED = ("recon_mae", "kl_latent", "mean_corr", "probe_corr", "mig", "dci_disentanglement")
-LABELS = {
-    "recon_mae": "Recon. MAE",
-    "kl_latent": "Latent KL (nats)",
-    "mean_corr": "Mean corr. (matched)",
-    "probe_corr": "Mean corr. (probe)",
-    "mig": "MIG",
-    "dci_disentanglement": "DCI disent.",
-}
 MATCHED = "nearest the VAE's KL"  # the selection of a family's configuration at matched KL
 REFERENCE = "VAE"  # whose latent KL the families are matched at
 

@@ -613,6 +613,8 @@ AXIS_LABELS = {
     "mean_corr_active": "mean corr., active (|r|)",
     "active_units": "active units",
     "decorrelation": "decorrelation (DeCov of the codes)",
+    "mig": "MIG (of the factor's entropy)",
+    "dci_disentanglement": "DCI disentanglement",
     **{h: h for h in HYPER_NAMES},  # a family's hyper-parameters (armvae.families)
 }
 # figure 4's baselines: colour and line style

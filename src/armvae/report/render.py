@@ -19,6 +19,8 @@ LABELS = {
     "probe_corr": "Mean corr. (probe)",
     "mean_corr_active": "Mean corr. (active)",
     "active_units": "Active units",
+    "mig": "MIG",
+    "dci_disentanglement": "DCI disent.",
 }
 HTML_STYLE = (
     "body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"

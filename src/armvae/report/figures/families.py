@@ -13,12 +13,7 @@ from ..summary import members
 
 NAME = "families"  # armvae.layout.FIGURES
 READINGS = ("mean_corr", "probe_corr", "mig", "dci_disentanglement")  # the panels' y axes
-LABELS = {"mig": "MIG (of the factor's entropy)", "dci_disentanglement": "DCI disentanglement"}
 WIDTH = 7.0  # inches, a page's
-
-
-def label(metric: str) -> str:
-    return LABELS.get(metric) or AXIS_LABELS[metric]
 
 
 @styled
@@ -46,10 +41,10 @@ def draw(configurations: pd.DataFrame, names: list[str], title: str) -> Figure:
                 zorder=3,
             )
         ax.set_xscale("log")
-        ax.set_ylabel(label(metric), fontsize=7)
+        ax.set_ylabel(AXIS_LABELS[metric], fontsize=7)
         ax.tick_params(labelsize=6)
     for ax in axes[-1]:
-        ax.set_xlabel(label("kl_latent"), fontsize=7)
+        ax.set_xlabel(AXIS_LABELS["kl_latent"], fontsize=7)
     handles = [
         Line2D(
             [],
