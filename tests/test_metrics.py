@@ -3,11 +3,15 @@
 from typing import NamedTuple
 
 import numpy as np
+import pandas as pd
 import pytest
 import torch
+from helpers import ROOT
 
 from armvae.data.dataset import DatasetSpec, trajectories
 from armvae.evaluate import metrics
+from armvae.evaluate.catalogue import METRICS, metric
+from armvae.evaluate.metrics_table import metric_columns
 from armvae.families.base import kl_standard_normal
 
 N, K = 3000, 15
@@ -254,3 +258,20 @@ def test_traversal_score_ranks_a_moving_latent_above_a_still_one():
     moving = np.stack([base + [v, 0.0, 0.0] for v in np.linspace(-0.3, 0.3, 10)])
     assert metrics.traversal_score(still) == pytest.approx(0, abs=1e-12)
     assert metrics.traversal_score(moving) > 0.04
+
+
+def test_the_catalogue_names_every_metric_an_archive_holds_once_with_its_function():
+    metrics = pd.read_csv(ROOT / "docs/results/default/metrics.csv")
+    for column in metric_columns(metrics):
+        assert metric(column).name in column, column  # its own entry, or its part's
+    assert metric("recon_mae_x") is metric("recon_mae") and not metric("recon_mae").higher_is_better
+    assert all(callable(m.function()) for m in METRICS)
+    assert len({m.name for m in METRICS}) == len(METRICS)
+    with pytest.raises(KeyError, match="'beta' is not a metric"):
+        metric("beta")
+
+
+def test_the_method_lists_every_metric_of_the_catalogue():
+    method = (ROOT / "docs/method.md").read_text()
+    section = method[method.index("## 6. Metrics") : method.index("## 7.")]
+    assert [m.name for m in METRICS if f"`{m.name}`" not in section] == []

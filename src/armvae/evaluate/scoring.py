@@ -20,7 +20,7 @@ import numpy as np
 import torch
 
 from ..data.dataset import Dataset, Normalisation, flat_normalised, spatial_channels
-from ..model.autoencoder import decov, kl_standard_normal
+from ..families.base import decov, kl_standard_normal
 from ..model.checkpoint import load_trained
 from ..study import BASELINE
 from . import metrics

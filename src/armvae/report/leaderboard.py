@@ -10,15 +10,13 @@ from typing import NamedTuple
 
 import pandas as pd
 
+from ..evaluate.catalogue import metric
 from ..evaluate.metrics_table import CONFIGURATION, REFERENCE_FAMILY, metric_columns
 from ..files import nearest_existing
 from .render import cell
 from .summary import by_configuration
 from .table1 import DIGITS, TABLE_METRICS
 
-# metrics where lower is better (the rest are scores): reconstruction and kinematic errors,
-# the KL terms, the codes' correlation with each other (any per-channel variant alike)
-LOWER_IS_BETTER = ("recon_mae", "kl_latent", "kl_aggregate", "decorrelation", "kinematic_error")
 SHOWN = (*TABLE_METRICS, "active_units")  # beside the metric ranked by
 WHO = ("variant", "model", "reference", "setting", "seeds")  # a row's identity, as shown
 # What a metrics table has besides its metrics: who each row is, and whether it is ranked
@@ -34,8 +32,10 @@ class Leaderboard(NamedTuple):
     references: int  # reference encoders, left out unless asked for
 
 
-def lower_is_better(metric: str) -> bool:
-    return metric.startswith(LOWER_IS_BETTER)
+def lower_is_better(name: str) -> bool:
+    """Errors, divergences and the codes' correlation with each other (a per-channel part of one
+    alike: armvae.evaluate.catalogue); the rest are scores."""
+    return not metric(name).higher_is_better
 
 
 def read_table(path: Path | str) -> pd.DataFrame:
@@ -110,10 +110,10 @@ def formatted(rows: pd.DataFrame, by: str) -> pd.DataFrame:
     mean ± sd over seeds (in Table 1's digits); the reference column only where one is ranked."""
     who = [c for c in WHO if c != "reference" or rows["reference"].any()]
     out = rows[who].copy()
-    for metric in dict.fromkeys((by, *(m for m in SHOWN if m in rows.columns))):
-        out[metric] = [
-            cell(v, s, False, False, DIGITS.get(metric, ".3f"))
-            for v, s in zip(rows[metric], rows[f"{metric}_std"], strict=True)
+    for name in dict.fromkeys((by, *(m for m in SHOWN if m in rows.columns))):
+        out[name] = [
+            cell(v, s, False, False, DIGITS.get(name, ".3f"))
+            for v, s in zip(rows[name], rows[f"{name}_std"], strict=True)
         ]
     out.index = pd.RangeIndex(1, len(out) + 1)
     return out

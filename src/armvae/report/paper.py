@@ -9,15 +9,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..evaluate.catalogue import METRICS
 from ..study import model_name
 from .render import LABELS, cell, latex_table, number, stamp_config, tex, write_table
 from .summary import by_configuration
-from .table1 import TABLE_METRICS
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
-# The run's metrics compared with a column of the paper's Table 1: the mean correlation in both
-# readings (the matched latents', the linear probe's) against the paper's one "Mean corr."
-COMPARED = {**{m: m for m in TABLE_METRICS}, "probe_corr": "mean_corr"}
+# The run's metrics compared with a column of the paper's Table 1 (armvae.evaluate.catalogue):
+# the mean correlation in both readings (the matched latents', the linear probe's) against the
+# paper's one "Mean corr."
+COMPARED = {m.name: m.paper for m in METRICS if m.paper}
 
 
 def paper_table1() -> pd.DataFrame:

@@ -28,6 +28,7 @@ from mpl_toolkits.mplot3d.art3d import Line3D
 
 from ..data.dataset import spatial_channels
 from ..data.kinematics import joint_positions
+from ..evaluate import catalogue
 from ..evaluate.metrics import matched_order
 from ..families import HYPER_NAMES
 from ..files import replacing
@@ -604,19 +605,9 @@ def _hyper_axis(ax: Axes, axis: str, values: Iterable[float]) -> None:
 
 SWEEP_PAIRS = (("recon_mae", "mean_corr"), ("recon_mae", "kl_latent"), ("mean_corr", "kl_latent"))
 HYPER_TARGETS = ("kl_latent", "recon_mae", "decorrelation")
-# Every metric's axis label, with its unit, in every figure
-AXIS_LABELS = {
-    "recon_mae": "recon. MAE (normalised)",
-    "kl_latent": "latent KL (nats)",
-    "mean_corr": "mean corr. (|r|)",
-    "probe_corr": "mean corr., probe (|r|)",
-    "mean_corr_active": "mean corr., active (|r|)",
-    "active_units": "active units",
-    "decorrelation": "decorrelation (DeCov of the codes)",
-    "mig": "MIG (of the factor's entropy)",
-    "dci_disentanglement": "DCI disentanglement",
-    **{h: h for h in HYPER_NAMES},  # a family's hyper-parameters (armvae.families)
-}
+# Every metric's axis label, with its unit (armvae.evaluate.catalogue), and each family's
+# hyper-parameters (armvae.families), in every figure
+AXIS_LABELS = {**catalogue.AXIS_LABELS, **{h: h for h in HYPER_NAMES}}
 # figure 4's baselines: colour and line style
 REFERENCE_STYLES: dict[str, tuple[str, LineStyleType]] = {
     "AE": ("0.2", ":"),

@@ -9,19 +9,10 @@ from pathlib import Path
 
 import pandas as pd
 
+from ..evaluate import catalogue
 from ..files import replacing
 
-# Each metric's name in every table
-LABELS = {
-    "recon_mae": "Recon. MAE (normalised)",
-    "kl_latent": "Latent KL (nats)",
-    "mean_corr": "Mean corr. (matched)",
-    "probe_corr": "Mean corr. (probe)",
-    "mean_corr_active": "Mean corr. (active)",
-    "active_units": "Active units",
-    "mig": "MIG",
-    "dci_disentanglement": "DCI disent.",
-}
+LABELS = catalogue.LABELS  # each metric's name in every table
 HTML_STYLE = (
     "body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
     " th,td{padding:3px 8px;text-align:right} th{border-bottom:1px solid #444}"

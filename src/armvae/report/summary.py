@@ -7,6 +7,7 @@ selections use the mean. Diverged runs never enter a selection.
 
 import pandas as pd
 
+from ..evaluate.catalogue import metric
 from ..evaluate.metrics_table import (
     CONFIGURATION,
     FIELD_HYPER,
@@ -17,8 +18,11 @@ from ..evaluate.metrics_table import (
 from ..families import family
 
 BASELINES = ("AE", "VAE")  # the families Table 1 and figure 4 show as yardsticks
-# The selection criteria: metric -> which end is best
-CRITERIA = {"mean_corr": "max", "kl_latent": "min", "recon_mae": "min"}
+# The selection criteria: metric -> which end is best (armvae.evaluate.catalogue)
+CRITERIA = {
+    m: "max" if metric(m).higher_is_better else "min"
+    for m in ("mean_corr", "kl_latent", "recon_mae")
+}
 
 
 def completed(table: pd.DataFrame) -> pd.DataFrame:
