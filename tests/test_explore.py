@@ -266,3 +266,18 @@ def test_leaderboard_piped_into_a_reader_that_stops_early_ends_quietly(tmp_path)
     command = f"{sys.executable} -m armvae leaderboard {table} | head -1"
     done = subprocess.run(command, shell=True, capture_output=True, text=True)
     assert done.stdout.count("\n") == 1 and done.stderr == ""
+
+
+def test_a_run_prints_as_one_line_and_refuses_an_epoch_that_is_not_one(trained_2d):
+    run = armvae.load_run(trained_2d[1]["vae"].parent)
+    text = repr(run)
+    who = "2d/vae_beta1_gamma0/seed0: VAE beta 1, gamma 0"
+    assert text == f"<Trained {who}, epoch 2 of 2, completed>"
+    with pytest.raises(TypeError, match="epoch None: expected an epoch number"):
+        run.at(None)
+
+
+def test_a_dataset_folder_is_named_as_one(tmp_path):
+    (tmp_path / "meta.json").write_text("{}")
+    with pytest.raises(FileNotFoundError, match="holds a dataset, not a run"):
+        armvae.load_run(tmp_path)

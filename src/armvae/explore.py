@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from .evaluate.metrics_table import load_curves
-from .layout import RunFiles
+from .layout import DATASET_META, RunFiles
 from .model.checkpoint import Trained, load_trained
 
 LISTED = 20  # the entries an error names, of a folder that holds more
@@ -60,6 +60,11 @@ def no_run(files: RunFiles) -> str:
         )
     if files.history.is_file():
         return f"{files.model} does not exist: the run is still training"
+    if (folder / DATASET_META).is_file():
+        return (
+            f"{folder} holds a dataset, not a run: open a run's folder, "
+            "results/runs/<variant>/<model>/seed<seed>"
+        )
     runs = runs_below(folder)
     if runs:
         return f"{folder} is not a run folder: open one of the runs below it, {listing(runs)}"

@@ -7,7 +7,8 @@ from pathlib import Path
 from typing import NamedTuple
 
 DATASET_ARRAYS = ("train", "test", "train_factors", "test_factors")  # each a .npy file
-DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + ("meta.json",)
+DATASET_META = "meta.json"  # a dataset's description, beside its arrays
+DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + (DATASET_META,)
 RUN_FOLDER = "{variant}/{model}/seed{seed}"  # a run's folder, below the results' runs/
 REFERENCE_METRICS = "{variant}/{reference}/metrics.json"  # below the results' references/
 # An archived study (armvae.records.archive): its record, and its metrics table beside it

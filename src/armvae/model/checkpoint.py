@@ -8,6 +8,7 @@ import contextlib
 import copy
 import dataclasses
 import fcntl
+import numbers
 import os
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -110,6 +111,13 @@ class Trained:
     history: "pd.DataFrame | None" = None  # history.csv: the loss terms per epoch
     metrics: "pd.DataFrame | None" = None  # metrics.json: a row per scored epoch; None if unscored
 
+    def __repr__(self) -> str:
+        """One line (the dataclass's own would print every weight): who, and which weights."""
+        return (
+            f"<Trained {self.run.folder}: {self.run.loss.describe(self.run.hyper)}, "
+            f"epoch {self.epoch} of {self.epochs_completed}, {self.status}>"
+        )
+
     @property
     def network(self) -> TrajectoryAutoencoder:
         """The model, which a run that diverged before its first epoch ended does not have."""
@@ -119,6 +127,9 @@ class Trained:
 
     def at(self, epoch: int) -> "Trained":
         """The run with the weights it had at the end of ``epoch``: these, or a snapshot's."""
+        if not isinstance(epoch, numbers.Integral) or isinstance(epoch, bool):
+            kept = ", ".join(str(e) for e in self.kept_epochs)
+            raise TypeError(f"epoch {epoch!r}: expected an epoch number, one of {kept}")
         if epoch == self.epoch:
             return self
         network = self.network
