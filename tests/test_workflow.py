@@ -272,6 +272,9 @@ def test_smoke_run_trains_every_run_of_the_grid(smoke_run):
         models = sorted(p.name for p in (smoke_run / "runs" / variant).iterdir())
         assert models == [
             "ae",
+            "dipvae2_od1_df1",
+            "tcvae_beta1",
+            "tcvae_beta5",
             "vae_beta1_gamma0",
             "vae_beta1_gamma1",
             "vae_beta5_gamma0",

@@ -21,9 +21,11 @@ REFERENCE = "VAE"  # whose latent KL the families are matched at
 
 def nearest_kl(summary: pd.DataFrame, name: str, target: float) -> pd.Series | None:
     """The family's configuration whose mean latent KL is nearest ``target`` in ratio."""
+    if "kl_latent" not in summary.columns or not target > 0:  # no run completed: no metric
+        return None
     rows = members(summary, name).dropna(subset=["kl_latent"])
     rows = rows[rows["kl_latent"] > 0]
-    if rows.empty or not target > 0:
+    if rows.empty:
         return None
     distance = (rows["kl_latent"] / target).map(lambda r: abs(math.log(r)))
     return rows.loc[distance.idxmin()]

@@ -19,13 +19,16 @@ WIDTH = 7.0  # inches, a page's
 @styled
 def draw(configurations: pd.DataFrame, names: list[str], title: str) -> Figure:
     """A point per configuration (its mean over seeds) of each family in ``names``, latent KL on
-    a log axis against each reading; the AE has no KL and is left out."""
+    a log axis against each reading (those the table has); the AE has no KL and is left out."""
     names = [n for n in names if n != "AE" and len(members(configurations, n))]
-    if not names:
+    readings = [m for m in READINGS if m in configurations.columns]
+    if not names or "kl_latent" not in configurations.columns or not readings:
         return message([title, "no family with a completed configuration"])
     colours = dict(zip(names, sns.color_palette("tab10", len(names)), strict=True))
     fig, axes = plt.subplots(2, 2, figsize=(WIDTH, 5.2), layout="constrained", sharex=True)
-    for ax, metric in zip(axes.flat, READINGS, strict=True):
+    for ax in axes.flat[len(readings) :]:
+        ax.set_visible(False)
+    for ax, metric in zip(axes.flat, readings, strict=False):
         for name in names:
             rows = members(configurations, name).dropna(subset=["kl_latent", metric])
             rows = rows[rows["kl_latent"] > 0]
