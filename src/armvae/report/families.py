@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..families import family
-from .render import LABELS, cell, write_table
+from .render import LABELS, cell, stamp_config, write_table
 from .summary import CRITERIA, best, by_configuration, family_names, members
 from .table1 import SELECTIONS
 
@@ -88,8 +88,7 @@ def formatted(families: pd.DataFrame) -> pd.DataFrame:
 def write_families(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.DataFrame:
     """The families table of one variant as ``stem``.csv, .md and .html; returns it."""
     table = families_table(runs, variant)
-    config_name = runs["config"].iloc[0]
-    table.insert(0, "config", config_name)
+    config_name = stamp_config(table, runs)
     caption = (
         f"The paper's families beside the field's ({variant} variant, config {config_name}): "
         "per family its best configuration by each criterion, and the one whose latent KL is "
