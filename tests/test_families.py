@@ -16,7 +16,10 @@ from armvae.families.base import Code, covariance
 from armvae.families.dipvae import DIP_I, DIP_II, dip_penalties
 from armvae.families.tcvae import TCVAE, total_correlation
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder, loss_terms
+from armvae.report import plots
 from armvae.report.families import families_table
+from armvae.report.figures import families as families_figure
+from armvae.report.summary import by_configuration
 from armvae.study import MODEL_PATTERN, expand_runs
 
 FIELD = {"beta-TCVAE": {"beta": [1, 5]}, "DIP-VAE-I": {"lambda_od": [1], "lambda_d_factor": [10]}}
@@ -177,3 +180,18 @@ def test_the_families_table_picks_each_familys_best_and_its_point_nearest_the_va
     assert tc.loc["best latent KL", "configuration"] == "beta 10"
     assert tc.loc["best recon. MAE", "kl_latent"] == 30.0
     assert set(table["origin"]) == {"paper", "field"}
+
+
+def test_the_families_figure_draws_each_family_hollow_where_it_is_the_fields():
+    runs = runs_of(
+        [
+            ("VAE", "vae_beta1_gamma0", {"beta": 1.0, "gamma": 0.0}, 10.0, 0.3),
+            ("beta-TCVAE", "tcvae_beta5", {"beta": 5.0}, 9.0, 0.5),
+        ]
+    )
+    fig = families_figure.draw(by_configuration(runs), ["AE", "VAE", "beta-TCVAE"], "2d")
+    drawn = [ax for ax in fig.axes if ax.get_visible() and ax.collections]
+    assert [ax.get_ylabel() for ax in drawn] == [plots.AXIS_LABELS["mean_corr"]]
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["VAE", "beta-TCVAE (field)"]
+    empty = families_figure.draw(by_configuration(runs.iloc[:0]), ["VAE"], "2d")
+    assert "no family with a completed configuration" in empty.axes[0].texts[0].get_text()
