@@ -10,6 +10,7 @@ import torch
 import yaml
 from helpers import ROOT, run_in_process
 
+from armvae.config import load_config
 from armvae.evaluate.metrics_table import runs_frame
 from armvae.families import FAMILIES, OBJECTIVES, VAE, family
 from armvae.families.base import Code, covariance
@@ -17,7 +18,7 @@ from armvae.families.dipvae import DIP_I, DIP_II, dip_penalties
 from armvae.families.tcvae import TCVAE, total_correlation
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder, loss_terms
 from armvae.report import plots
-from armvae.report.families import families_table
+from armvae.report.families import catalogue_table, families_table
 from armvae.report.figures import families as families_figure
 from armvae.report.summary import by_configuration
 from armvae.study import MODEL_PATTERN, expand_runs
@@ -195,3 +196,10 @@ def test_the_families_figure_draws_each_family_hollow_where_it_is_the_fields():
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["VAE", "beta-TCVAE (field)"]
     empty = families_figure.draw(by_configuration(runs.iloc[:0]), ["VAE"], "2d")
     assert "no family with a completed configuration" in empty.axes[0].texts[0].get_text()
+
+
+def test_the_method_page_lists_the_catalogue_and_the_default_grid():
+    """docs/method.md §5's table is the catalogue's families and config.yaml's grid, as
+    catalogue_table renders them: a family added or a default changed shows there."""
+    expected = catalogue_table(load_config()["families"])
+    assert expected in (ROOT / "docs" / "method.md").read_text(), expected

@@ -132,7 +132,7 @@ class Family:
     name: str  # as the config, tables and figures name it
     objective: Objective
     paper: bool  # one of the paper's five, in Table 1 and its claims
-    reference: str  # where it comes from, for docs/method.md
+    reference: str  # where it comes from: docs/method.md §5 (report.families.catalogue_table)
 
 
 def grid_points(objective: Objective, grid: Mapping[str, Sequence[Any]]) -> list[tuple[float, ...]]:

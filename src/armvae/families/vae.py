@@ -23,9 +23,9 @@ PAPER = "Valdenegro-Toro, Harnack, Wöhrle 2021"
 FAMILIES = tuple(
     Family(name, VAE, paper=True, reference=reference)
     for name, reference in (
-        ("VAE", "Kingma, Welling 2014: beta = 1, gamma = 0"),
-        ("beta-VAE", "Higgins et al. 2017: gamma = 0"),
-        ("Decorr VAE", f"{PAPER}: beta = 1, DeCov of Cogswell et al. 2016"),
-        ("beta-Decorr VAE", f"{PAPER}: both weights free"),
+        ("VAE", "Kingma, Welling 2014"),
+        ("beta-VAE", "Higgins et al. 2017"),
+        ("Decorr VAE", f"{PAPER}, with the DeCov of Cogswell et al. 2016"),
+        ("beta-Decorr VAE", PAPER),
     )
 )

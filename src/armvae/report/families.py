@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..families import family
+from ..families import FAMILIES, family, grid_points
 from .render import LABELS, cell, stamp_config, write_table
 from .summary import CRITERIA, best, by_configuration, family_names, members
 from .table1 import SELECTIONS
@@ -97,3 +97,22 @@ def write_families(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.Dat
     )
     write_table(stem, table, formatted(table.drop(columns="config")), caption)
     return table
+
+
+def catalogue_table(grids: dict[str, dict[str, list[float]]]) -> str:
+    """docs/method.md §5's table of the catalogue's families (where each comes from) with the
+    grid a config trains of each: the AE, always trained, first."""
+    lines = [
+        "| family | from | hyper-parameters | configurations |",
+        "|---|---|---|---|",
+        f"| AE | {FAMILIES[0].reference} | – (reconstruction only) | 1 |",
+    ]
+    for name, grid in grids.items():
+        loss = family(name).objective
+        values = "; ".join(
+            f"{h.name} {', '.join(f'{v:g}' for v in grid[h.name])}" for h in loss.hyper
+        )
+        lines.append(
+            f"| {name} | {family(name).reference} | {values} | {len(grid_points(loss, grid))} |"
+        )
+    return "\n".join(lines) + "\n"
