@@ -194,21 +194,33 @@ def test_leaderboard_command_prints_mean_and_sd_over_seeds(tmp_path, capsys):
     TABLE.to_csv(tmp_path / "metrics.csv", index=False)
     assert main(["leaderboard", str(tmp_path / "metrics.csv"), "--variant", "2d"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[0].split() == [
-        "variant",
+    assert lines[0] == "variant 2d, setting baseline, by mean_corr (highest first):"
+    assert lines[1].split() == [
         "model",
-        "setting",
         "seeds",
         "mean_corr",
         "recon_mae",
         "kl_latent",
         "active_units",
     ]
-    assert " ".join(lines[2].split()) == (
-        "2 2d a baseline 2 0.400 ± 0.141 0.300 ± 0.141 11.000 ± 1.414 3 ± 0"
-    )
-    assert [line.split()[2] for line in lines[1:4]] == ["b", "a", "c"]
-    assert lines[4:] == ["left out: 1 reference encoder (--references ranks them)"]
+    assert " ".join(lines[3].split()) == ("2 a 2 0.400 ± 0.141 0.300 ± 0.141 11.000 ± 1.414 3 ± 0")
+    assert [line.split()[1] for line in lines[2:5]] == ["b", "a", "c"]
+    assert lines[5:] == ["left out: 1 reference encoder (--references ranks them)"]
+
+
+def test_leaderboard_command_ranks_each_variant_apart_and_shows_a_setting_that_varies(
+    tmp_path, capsys
+):
+    """A 2d and a 3d model never share a ranking; a sensitivity study's settings are columns."""
+    table = pd.concat([TABLE, TABLE.iloc[[0]].assign(setting="mean", mean_corr=0.9)])
+    table.to_csv(tmp_path / "metrics.csv", index=False)
+    assert main(["leaderboard", str(tmp_path / "metrics.csv"), "--by", "recon_mae"]) == 0
+    out = capsys.readouterr().out
+    first, second = out.split("\n\n")
+    assert first.splitlines()[0] == "variant 2d, by recon_mae (lowest first):"
+    assert first.splitlines()[1].split()[:3] == ["model", "setting", "seeds"]
+    assert second.splitlines()[0] == "variant 3d, setting baseline, by recon_mae (lowest first):"
+    assert [line.split()[1] for line in second.splitlines()[2:]] == ["e"]
 
 
 def command_refusal(capsys, *arguments) -> str:
@@ -263,9 +275,9 @@ def test_leaderboard_piped_into_a_reader_that_stops_early_ends_quietly(tmp_path)
     table = tmp_path / "metrics.csv"
     many = pd.DataFrame([row(f"m{i}", 0.5, 0.1, 1.0) for i in range(2000)])
     many.to_csv(table, index=False)  # a ranking longer than a pipe's buffer holds
-    command = f"{sys.executable} -m armvae leaderboard {table} | head -1"
-    done = subprocess.run(command, shell=True, capture_output=True, text=True)
-    assert done.stdout.count("\n") == 1 and done.stderr == ""
+    command = f"set -o pipefail; {sys.executable} -m armvae leaderboard {table} | head -1"
+    done = subprocess.run(["bash", "-c", command], capture_output=True, text=True)
+    assert done.stdout.count("\n") == 1 and done.stderr == "" and done.returncode == 0
 
 
 def test_a_run_prints_as_one_line_and_refuses_an_epoch_that_is_not_one(trained_2d):

@@ -19,7 +19,7 @@ from . import status
 from .config import load_config
 from .records import measurements
 from .report import archived, prediction, results_page
-from .report.leaderboard import formatted, leaderboard, notes, read_table
+from .report.leaderboard import formatted, heading, notes, per_variant, read_table
 
 
 class Parser(argparse.ArgumentParser):
@@ -140,14 +140,16 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     try:
         table = read_table(args.table)
-        ranked = leaderboard(table, args.by, args.variant, args.top, args.references)
+        boards = per_variant(table, args.by, args.variant, args.top, args.references)
     except (FileNotFoundError, ValueError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    with pd.option_context("display.width", 200, "display.max_columns", None):
-        print(formatted(ranked.rows, args.by).to_string())
-    for line in notes(ranked, args.by):
-        print(line)
+    for k, (variant, ranked) in enumerate(boards.items()):
+        print(("\n" if k else "") + heading(variant, ranked, args.by))
+        with pd.option_context("display.width", 200, "display.max_columns", None):
+            print(formatted(ranked.rows, args.by).to_string())
+        for line in notes(ranked, args.by):
+            print(line)
     return 0
 
 
@@ -155,7 +157,8 @@ if __name__ == "__main__":
     try:
         sys.exit(main())
     except BrokenPipeError:
-        # the reader closed the pipe (``| head``): stop quietly, as a Unix tool does; stdout goes
-        # to /dev/null so that the interpreter's own flush at exit does not fail again
+        # the reader closed the pipe (``| head``): it has what it asked for, so stop quietly and
+        # successfully; stdout goes to /dev/null so that the interpreter's own flush at exit
+        # does not fail again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        sys.exit(1)
+        sys.exit(0)

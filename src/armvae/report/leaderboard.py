@@ -1,8 +1,9 @@
 """The sweep sorted by any metric: ``python -m armvae leaderboard results/metrics.csv --by mig``.
 
 Every configuration's completed final models, summarised over seeds as in Table 1 (mean ± sd),
-best first: the lowest first for errors and divergences, the highest for every score. The
-reference encoders are a yardstick, not contenders: ranked, and marked, only when asked.
+a ranking per variant (a 2d and a 3d model do not compete: their data differ), best first: the
+lowest first for errors and divergences, the highest for every score. The reference encoders are
+a yardstick, not contenders: ranked, and marked, only when asked.
 """
 
 from pathlib import Path
@@ -105,10 +106,36 @@ def leaderboard(
     )
 
 
+def per_variant(
+    table: pd.DataFrame,
+    by: str,
+    variant: str | None = None,
+    top: int | None = None,
+    references: bool = False,
+) -> dict[str, Leaderboard]:
+    """A leaderboard of each variant (only ``variant``'s where one is given), those without a
+    value of ``by`` left out; refused, as ``leaderboard`` refuses, where none has one."""
+    if variant is not None:
+        return {variant: leaderboard(table, by, variant, top, references)}
+    boards, refusals = {}, []
+    for name in sorted(set(table["variant"])):
+        try:
+            boards[name] = leaderboard(table, by, name, top, references)
+        except ValueError as err:
+            refusals.append(err)
+    if not boards:
+        raise refusals[0] if refusals else ValueError(f"the table has no rows: {EXPECTED}")
+    return boards
+
+
 def formatted(rows: pd.DataFrame, by: str) -> pd.DataFrame:
     """A leaderboard's rows as strings, ranked from 1: who, then ``by`` and Table 1's metrics as
-    mean ± sd over seeds (in Table 1's digits); the reference column only where one is ranked."""
-    who = [c for c in WHO if c != "reference" or rows["reference"].any()]
+    mean ± sd over seeds (in Table 1's digits); the reference column only where one is ranked,
+    the variant and the setting only where they differ between rows (one variant's ranking, a
+    study of one setting: its heading says which)."""
+    varies = {"reference": rows["reference"].any(), "variant": rows["variant"].nunique() > 1}
+    varies["setting"] = rows["setting"].nunique() > 1
+    who = [c for c in WHO if varies.get(c, True)]
     out = rows[who].copy()
     for name in dict.fromkeys((by, *(m for m in SHOWN if m in rows.columns))):
         out[name] = [
@@ -121,6 +148,14 @@ def formatted(rows: pd.DataFrame, by: str) -> pd.DataFrame:
 
 def counted(n: int, noun: str) -> str:
     return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
+def heading(variant: str, board: Leaderboard, by: str) -> str:
+    """What a ranking is: its variant, its setting where the study has one, and the order."""
+    settings = sorted(set(board.rows["setting"]))
+    setting = f", setting {settings[0]}" if len(settings) == 1 else ""
+    order = "lowest" if lower_is_better(by) else "highest"
+    return f"variant {variant}{setting}, by {by} ({order} first):"
 
 
 def notes(board: Leaderboard, by: str) -> list[str]:
