@@ -5,9 +5,10 @@ import pytest
 from helpers import ROOT
 
 from armvae.__main__ import main
+from armvae.clock import duration
 from armvae.config import load_config
 from armvae.layout import RunFiles
-from armvae.status import duration, report, study_state
+from armvae.status import report, study_state
 
 
 @pytest.fixture

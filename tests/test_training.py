@@ -4,6 +4,7 @@ import itertools
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,7 @@ from armvae.families import VAE
 from armvae.layout import TERMS, RunFiles
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder
 from armvae.model.checkpoint import load_trained
-from armvae.train.loop import make_optimizer, make_step, train, train_epoch
+from armvae.train.loop import epoch_line, make_optimizer, make_step, train, train_epoch
 from armvae.train.optim import FusedAdam
 from armvae.train.precision import autocast, fast_bf16, fp32_terms
 
@@ -200,3 +201,15 @@ def test_a_log_gets_one_line_per_epoch_and_no_progress_bar(data_dir, tmp_path, r
     assert [line.split(" epoch ")[1].split(":")[0] for line in lines] == ["1/2", "2/2"]
     assert lines[0].startswith(run.folder) and "loss train" in lines[0]
     assert "\r" not in out + err
+
+
+def test_an_epoch_line_of_a_log_has_its_time_and_the_time_the_run_has_left(make_run):
+    """A job's log says when each epoch ended and, from the mean epoch so far, what is left."""
+    run = make_run(epochs=8)
+    row = {"epoch": 2, "train_total": 12.345678, "test_total": 13.5}
+    now = time.mktime((2026, 12, 20, 2, 31, 5, 0, 0, -1))
+    assert epoch_line(run, row, 10.0, 20.0, now) == (
+        f"2026-12-20 02:31:05 {run.folder} epoch 2/8: loss train 12.35, test 13.5; 10.0 s, "
+        "about 60 s left"
+    )
+    assert epoch_line(run, {**row, "epoch": 8}, 10.0, 80.0, now).endswith("about 0 s left")

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from .clock import duration
 from .layout import RunFiles
 from .study import Run, expand_runs
 
@@ -57,15 +58,6 @@ def study_state(config: dict) -> list[RunState]:
     """Every run of the config's study, as its files under ``results/runs`` say."""
     runs_folder = Path(config["results"]) / "runs"
     return [run_state(run, runs_folder) for run in expand_runs(config)]
-
-
-def duration(seconds: float) -> str:
-    """A time left as a person reads it."""
-    if seconds < 90:
-        return f"{seconds:.0f} s"
-    if seconds < 90 * 60:
-        return f"{seconds / 60:.0f} min"
-    return f"{seconds / 3600:.1f} h"
 
 
 def report(states: list[RunState], config: dict, cores: int, now: float | None = None) -> str:

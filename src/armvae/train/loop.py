@@ -18,6 +18,7 @@ from pathlib import Path
 import torch
 from tqdm import tqdm
 
+from ..clock import duration, stamp
 from ..data.dataset import Dataset, chunked, flat_normalised
 from ..files import replacing, write_json
 from ..layout import RunFiles
@@ -237,7 +238,7 @@ def train_epochs(
         record.history.append(row)
         bar.set_postfix(train=f"{row['train_total']:.4g}", test=f"{row['test_total']:.4g}")
         if progress and not on_terminal:
-            print(epoch_line(run, row, seconds), flush=True)
+            print(epoch_line(run, row, seconds, record.seconds), flush=True)
         if epoch in run.snapshots:
             record.snapshots[epoch] = cpu_copy(setup.model.state_dict())
         save_resume(
@@ -256,11 +257,15 @@ def train_epochs(
     bar.close()
 
 
-def epoch_line(run: Run, row: dict, seconds: float) -> str:
-    """An epoch as one line of a job's log."""
+def epoch_line(run: Run, row: dict, seconds: float, total: float, now: float | None = None) -> str:
+    """An epoch as one line of a job's log: when it ended, its losses, how long it took and,
+    from the mean of the ``total`` seconds of the epochs so far, the time the run has left."""
+    epoch = row["epoch"]
+    left = total / epoch * (run.epochs - epoch)
     return (
-        f"{run.folder} epoch {row['epoch']}/{run.epochs}: loss train {row['train_total']:.4g}, "
-        f"test {row['test_total']:.4g}; {seconds:.1f} s"
+        f"{stamp(now)} {run.folder} epoch {epoch}/{run.epochs}: loss train "
+        f"{row['train_total']:.4g}, test {row['test_total']:.4g}; {seconds:.1f} s, "
+        f"about {duration(left)} left"
     )
 
 
