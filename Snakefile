@@ -5,7 +5,6 @@
 import sys
 
 import yaml
-from snakemake.common.configfile import load_configfile
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -18,8 +17,10 @@ sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
 from armvae.config import (
+    ConfigError,
     family_problems,
     raise_if,
+    read_config_file,
     replace_families,
     sensitivity_problems,
     size_problems,
@@ -30,8 +31,15 @@ from armvae.config import (
 configfile: os.path.join(workflow.basedir, "config.yaml")
 
 
+# Snakemake keeps the last of a key given twice silently: every file it read (the --configfile
+# overlays and config.yaml) is read again, strictly, to refuse one; raised again here, the error
+# comes with this line's place alone, not the YAML loader's frames
+try:
+    READ = {str(path): read_config_file(path) for path in workflow.configfiles}
+except ConfigError as error:
+    raise ConfigError(error) from None
 # a scale file names its families: they replace config.yaml's
-replace_families(config, [load_configfile(f) for f in workflow.config_settings.configfiles])
+replace_families(config, [READ[str(path)] for path in workflow.config_settings.configfiles])
 
 # Before any job: what the schema cannot see, the schema itself, then the sizes the config implies
 SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")

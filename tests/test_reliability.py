@@ -132,6 +132,73 @@ def test_snakefile_rejects_bad_config_before_any_job(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
+def checkout_copy(tmp_path: Path) -> Path:
+    """The workflow's own files (Snakefile, config.yaml, src/, workflow/) copied into a folder,
+    so that a test may change its config.yaml."""
+    copy = tmp_path / "checkout"
+    copy.mkdir()
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy2(ROOT / name, copy / name)
+    for name in ("src", "workflow"):
+        ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
+        shutil.copytree(ROOT / name, copy / name, ignore=ignore)
+    return copy
+
+
+def snakemake_of(checkout: Path, workdir: Path, *args: str) -> subprocess.CompletedProcess:
+    """``snakemake`` (helpers.snakemake) with the Snakefile of another checkout."""
+    cmd, env = snakemake_command(workdir, *args)
+    cmd[cmd.index("--snakefile") + 1] = str(checkout / "Snakefile")
+    return subprocess.run(cmd, capture_output=True, text=True, env=env)
+
+
+def refused_before_any_job(result: subprocess.CompletedProcess, workdir: Path) -> str:
+    """The one line of a refusal from the Snakefile's config check (nothing planned or run)."""
+    log = result.stdout + result.stderr
+    assert result.returncode != 0 and not (workdir / "results").exists()
+    assert "Building DAG of jobs" not in log
+    error = re.search(r"^ConfigError in file .*Snakefile.*:\n(.*)\n", log, re.M)
+    assert error, log
+    return error[1]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "text, says",
+    [
+        (
+            "training: {epochs: 1}\ntraining: {batch_size: 32}\n",
+            "key 'training' is given twice in one mapping, at lines 1 and 2",
+        ),
+        (
+            "training:\n  epochs: 1\n  batch_size: 32\n  epochs: 3\n",
+            "key 'epochs' is given twice in one mapping, at lines 2 and 4",
+        ),
+    ],
+    ids=["top-level", "nested"],
+)
+def test_the_snakefile_refuses_a_key_an_overlay_gives_twice(tmp_path, text, says):
+    path = overlay(tmp_path, text)
+    result = snakemake(tmp_path, "-n", "--configfile", str(SMOKE), path)
+    assert refused_before_any_job(result, tmp_path) == (
+        f"{path}: {says}; YAML would keep the last silently"
+    )
+
+
+@pytest.mark.slow
+def test_the_snakefile_refuses_a_key_config_yaml_gives_twice(tmp_path):
+    checkout = checkout_copy(tmp_path)
+    lines = (checkout / "config.yaml").read_text().splitlines(keepends=True)
+    first = lines.index("  epochs: 8\n") + 1
+    lines.insert(first, "  epochs: 9\n")
+    (checkout / "config.yaml").write_text("".join(lines))
+    result = snakemake_of(checkout, tmp_path / "work", "-n")
+    assert refused_before_any_job(result, tmp_path / "work") == (
+        f"{checkout / 'config.yaml'}: key 'epochs' is given twice in one mapping, at lines "
+        f"{first} and {first + 1}; YAML would keep the last silently"
+    )
+
+
 # --- what the schema cannot judge: NaN, infinity, counts as fractions, numbers as text, sizes ---
 
 

@@ -1,6 +1,10 @@
 """A study's config: loaded as the Snakefile sees it, and the checks that its JSON schema cannot
 make, run by the Snakefile before any job.
 
+Every config file is read strictly (``StrictLoader``): a key given twice in one mapping is an error
+naming the file, the key and both lines, where YAML (and so Snakemake) keeps the last value
+silently, so that a second ``training:`` would quietly undo the first.
+
 The schema checks keys, types and ranges; these catch what passes it and fails later: NaN and
 infinity, a float where a count belongs, a number that YAML read as text, and sizes that leave a
 split empty or smaller than a batch. Nothing here needs more than the standard library and what
@@ -23,6 +27,41 @@ ROOT = Path(__file__).resolve().parents[2]  # the checkout, where config.yaml is
 
 class ConfigError(ValueError):
     """A config value that cannot work; the message names every such key."""
+
+
+MERGE_TAG = "tag:yaml.org,2002:merge"  # ``<<: *defaults``, whose keys a mapping may override
+
+
+class StrictLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a key that a mapping repeats (which YAML resolves silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        first: dict = {}
+        for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == MERGE_TAG:
+                continue  # a merged key may be overridden; YAML itself refuses unhashable keys
+            key, line = self.construct_object(key_node), key_node.start_mark.line + 1
+            if key in first:
+                raise ConfigError(
+                    f"{key_node.start_mark.name}: key {key!r} is given twice in one mapping, at "
+                    f"lines {first[key]} and {line}; YAML would keep the last silently"
+                )
+            first[key] = line
+        return super().construct_mapping(node, deep)
+
+
+def read_config_file(path: Path | str) -> dict:
+    """A config file (config.yaml or a ``--configfile`` overlay) read strictly: a mapping of keys,
+    none repeated."""
+    with open(path, encoding="utf-8") as stream:
+        data = yaml.load(stream, Loader=StrictLoader)
+    if not isinstance(data, dict):
+        found = "empty" if data is None else f"a {type(data).__name__}"
+        raise ConfigError(
+            f"{path}: a config file must be a mapping of keys (name:, training: ...), "
+            f"but this one is {found}"
+        )
+    return data
 
 
 def replace_families(config: dict, overlays: list[dict]) -> None:
@@ -156,15 +195,15 @@ def raise_if(problems: list[str], config_name: str) -> None:
 
 def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
     """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it."""
-    config = yaml.safe_load((root / "config.yaml").read_text())
+    config = read_config_file(root / "config.yaml")
     loaded = []
     for overlay in overlays:
         if not Path(overlay).is_file():
             raise FileNotFoundError(
                 f"--configfile {overlay}: no such file (e.g. configs/budget.yaml)"
             )
-        loaded.append(yaml.safe_load(Path(overlay).read_text()))
-    for overlay in loaded:
-        update_config(config, overlay)
+        loaded.append(read_config_file(overlay))
+    for values in loaded:
+        update_config(config, values)
     replace_families(config, loaded)
     return config
