@@ -8,12 +8,12 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ...families import family
-from ..plots import AXIS_LABELS, foot_legend, message, styled
 from ..summary import members
+from .style import AXIS_LABELS, WIDTHS, foot_legend, message, styled
 
-NAME = "families"  # armvae.layout.FIGURES
+NAME = "families"
+FILE = "families_{variant}"
 READINGS = ("mean_corr", "probe_corr", "mig", "dci_disentanglement")  # the panels' y axes
-WIDTH = 7.0  # inches, a page's
 
 
 @styled
@@ -25,7 +25,7 @@ def draw(configurations: pd.DataFrame, names: list[str], title: str) -> Figure:
     if not names or "kl_latent" not in configurations.columns or not readings:
         return message([title, "no family with a completed configuration"])
     colours = dict(zip(names, sns.color_palette("tab10", len(names)), strict=True))
-    fig, axes = plt.subplots(2, 2, figsize=(WIDTH, 5.2), layout="constrained", sharex=True)
+    fig, axes = plt.subplots(2, 2, figsize=(WIDTHS["page"], 5.2), layout="constrained", sharex=True)
     for ax in axes.flat[len(readings) :]:
         ax.set_visible(False)
     for ax, metric in zip(axes.flat, readings, strict=False):
