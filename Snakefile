@@ -4,8 +4,7 @@
 #   snakemake -n                                          what would run, and why
 import sys
 
-import yaml
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("9.0")
 
@@ -16,39 +15,23 @@ LIBRARY = os.path.join(workflow.basedir, "src")
 sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
-from armvae.config import (
-    ConfigError,
-    family_problems,
-    raise_if,
-    read_config_file,
-    replace_families,
-    sensitivity_problems,
-    size_problems,
-    value_problems,
-)
+from armvae.config import ConfigError, check_config, read_config_file, replace_families
 
 
 configfile: os.path.join(workflow.basedir, "config.yaml")
 
 
-# Snakemake keeps the last of a key given twice silently: every file it read (the --configfile
-# overlays and config.yaml) is read again, strictly, to refuse one; raised again here, the error
-# comes with this line's place alone, not the YAML loader's frames
+# Before any job, the config as `python -m armvae status` checks it (armvae.config). Snakemake
+# keeps the last of a key given twice silently: every file it read (the --configfile overlays and
+# config.yaml) is read again, strictly, to refuse one. Raised again here, an error comes in its
+# own words with this line's place alone, not with the frames that found it
 try:
     READ = {str(path): read_config_file(path) for path in workflow.configfiles}
+    # a scale file names its families: they replace config.yaml's
+    replace_families(config, [READ[str(path)] for path in workflow.config_settings.configfiles])
+    check_config(config)
 except ConfigError as error:
     raise ConfigError(error) from None
-# a scale file names its families: they replace config.yaml's
-replace_families(config, [READ[str(path)] for path in workflow.config_settings.configfiles])
-
-# Before any job: what the schema cannot see, the schema itself, then the sizes the config implies
-SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
-with open(SCHEMA) as schema:
-    raise_if(value_problems(config, yaml.safe_load(schema)), config.get("name"))
-validate(config, SCHEMA)
-raise_if(
-    size_problems(config) + sensitivity_problems(config) + family_problems(config), config["name"]
-)
 
 
 include: "workflow/rules/common.smk"

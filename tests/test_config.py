@@ -1,20 +1,16 @@
-"""Every shipped config validates against the schema, and config files are read strictly
-(bad values: test_reliability.py)."""
+"""Every shipped config passes the check, and config files are read strictly (bad values:
+test_reliability.py)."""
 
 import pytest
-import yaml
-from helpers import ROOT, SCHEMA
-from snakemake.utils import update_config, validate
+from helpers import ROOT
 
-from armvae.config import ConfigError, read_config_file
+from armvae.config import ConfigError, check_config, load_config, read_config_file
 
 
-def test_every_shipped_config_is_valid(default_config):
-    validate(default_config, str(SCHEMA))
+def test_every_shipped_config_is_valid():
+    check_config(load_config())
     for scale in sorted((ROOT / "configs").glob("*.yaml")):
-        merged = yaml.safe_load((ROOT / "config.yaml").read_text())
-        update_config(merged, yaml.safe_load(scale.read_text()))
-        validate(merged, str(SCHEMA))
+        check_config(load_config(scale))
 
 
 @pytest.mark.parametrize(

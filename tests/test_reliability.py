@@ -30,13 +30,13 @@ from helpers import (
     snakemake,
     snakemake_command,
 )
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
 
 from armvae.config import (
     ConfigError,
+    check_config,
     family_problems,
     raise_if,
+    schema_problems,
     size_problems,
     value_problems,
 )
@@ -71,28 +71,91 @@ def overlay(tmp_path, text: str) -> str:
 
 
 @pytest.mark.parametrize(
-    "mutate, names",
+    "mutate, says",
     [
-        (lambda c: c["dataset"].update(n_trajectories="many"), ["n_trajectories", "integer"]),
-        (lambda c: c["dataset"].update(n_trajectories=0), ["n_trajectories", "minimum"]),
-        (lambda c: c["dataset"].update(n_trajectories=-5), ["n_trajectories"]),
-        (lambda c: c["dataset"].update(link_lengths=[0.5, 0]), ["link_lengths"]),
-        (lambda c: c["training"].update(batch_size=0), ["batch_size"]),
-        (lambda c: c["training"].update(epochs=2.5), ["epochs"]),
-        (lambda c: c["dataset"].update(train_fraction=1.0), ["train_fraction"]),
-        (lambda c: c.update(variants=["2d", "4d"]), ["variants", "4d"]),
+        (
+            lambda c: c["dataset"].update(n_trajectories="many"),
+            "dataset.n_trajectories: 'many', expected a whole number",
+        ),
+        (
+            lambda c: c["dataset"].update(n_trajectories=0),
+            "dataset.n_trajectories: 0, expected at least 10",
+        ),
+        (
+            lambda c: c["dataset"].update(n_trajectories=-5),
+            "dataset.n_trajectories: -5, expected at least 10",
+        ),
+        (
+            lambda c: c["dataset"].update(link_lengths=[0.5, 0]),
+            "dataset.link_lengths[1]: 0, expected more than 0",
+        ),
+        (
+            lambda c: c["training"].update(batch_size=0),
+            "training.batch_size: 0, expected at least 2",
+        ),
+        (
+            lambda c: c["training"].update(epochs=2.5),
+            "training.epochs: 2.5, expected a whole number",
+        ),
+        (
+            lambda c: c["dataset"].update(train_fraction=1.0),
+            "dataset.train_fraction: 1.0, expected less than 1",
+        ),
+        (
+            lambda c: c.update(variants=["2d", "4d"]),
+            "variants[1]: '4d', expected one of '2d', '3d'",
+        ),
         (
             lambda c: c["families"]["beta-VAE"].update(beta=[1, "five"]),
-            ["beta-VAE", "beta", "five"],
+            "families.beta-VAE.beta[1]: 'five', expected a number",
         ),
-        (lambda c: c["families"]["Decorr VAE"].update(gamma=[-1]), ["Decorr VAE", "gamma"]),
-        (lambda c: c["training"].update(learning_rat=0.1), ["learning_rat"]),
-        (lambda c: c.update(epochs=3), ["epochs"]),
-        (lambda c: c["dataset"].pop("seed"), ["seed"]),
-        (lambda c: c["training"].update(compile="yes"), ["compile", "boolean"]),
-        (lambda c: c["training"].update(seeds=[0, 0]), ["seeds", "non-unique"]),
-        (lambda c: c["families"]["beta-VAE"].update(beta=[5, 5]), ["beta-VAE", "non-unique"]),
-        (lambda c: c["model"].update(latent_dim=1), ["latent_dim", "minimum"]),
+        (
+            lambda c: c["families"]["Decorr VAE"].update(gamma="five"),
+            "families.Decorr VAE.gamma: 'five', expected a list of numbers",
+        ),
+        (
+            lambda c: c["families"]["Decorr VAE"].update(gamma=[-1]),
+            "families.Decorr VAE.gamma[0]: -1, expected at least 0",
+        ),
+        (
+            lambda c: c["families"]["beta-TCVAE"].update(gamma=[0]),
+            "families.beta-TCVAE.gamma: not a hyper-parameter of family 'beta-TCVAE'; "
+            "expected beta",
+        ),
+        (
+            lambda c: c["families"].update({"Beta VAE": {"beta": [1]}}),
+            "families.Beta VAE: not a family; expected VAE, beta-VAE, Decorr VAE, "
+            "beta-Decorr VAE, beta-TCVAE, DIP-VAE-I, DIP-VAE-II",
+        ),
+        (
+            lambda c: c["training"].update(learning_rat=0.1),
+            "training.learning_rat: an unknown key; expected threads, epochs, batch_size, "
+            "learning_rate, compile, precision, normalisation, reconstruction, decov_on, "
+            "reconstruction_weight, seeds, extra_seeds, snapshots",
+        ),
+        (
+            lambda c: c.update(epochs=3),
+            "epochs: an unknown key; expected name, results, archives, variants, dataset, "
+            "model, training, families, evaluation, sensitivity, references, figures",
+        ),
+        (lambda c: c["dataset"].pop("seed"), "dataset.seed: missing (every key is required)"),
+        (
+            lambda c: c["training"].update(compile="yes"),
+            "training.compile: 'yes', expected true or false",
+        ),
+        (
+            lambda c: c["training"].update(seeds=[0, 0]),
+            "training.seeds: [0, 0], expected each value once",
+        ),
+        (
+            lambda c: c["families"]["beta-VAE"].update(beta=[5, 5]),
+            "families.beta-VAE.beta: [5, 5], expected each value once",
+        ),
+        (
+            lambda c: c["training"]["extra_seeds"].update(models=["ae", [1]]),
+            "training.extra_seeds.models[1]: [1], expected 'ae' or a list of 2 numbers",
+        ),
+        (lambda c: c["model"].update(latent_dim=1), "model.latent_dim: 1, expected at least 2"),
     ],
     ids=[
         "wrong-type",
@@ -104,32 +167,30 @@ def overlay(tmp_path, text: str) -> str:
         "fraction-1",
         "unknown-variant",
         "non-numeric-beta",
+        "gamma-not-a-list",
         "negative-gamma",
+        "unknown-hyper-parameter",
+        "unknown-family",
         "unknown-key",
         "unknown-top-key",
         "missing-key",
         "non-boolean-compile",
         "duplicate-seed",
         "duplicate-beta",
+        "not-ae-nor-a-pair",
         "one-latent",
     ],
 )
-def test_bad_values_fail_naming_the_key(config, mutate, names):
+def test_bad_values_fail_naming_the_key(config, mutate, says):
+    """One line naming the key path, the value and what is expected, where jsonschema's own
+    message (Snakemake's validate) prints the schema and the config around the key; the check
+    refuses it in one line too (a fraction of epochs, before the schema, as not whole)."""
     mutate(config)
-    with pytest.raises(WorkflowError) as err:
-        validate(config, str(SCHEMA))
-    for name in names:
-        assert name in str(err.value)
-
-
-@pytest.mark.slow
-def test_snakefile_rejects_bad_config_before_any_job(tmp_path):
-    result = snakemake(
-        tmp_path, "-n", "--configfile", overlay(tmp_path, "dataset: {n_trajectories: -1}")
-    )
-    assert result.returncode != 0
-    assert "n_trajectories" in result.stdout + result.stderr
-    assert not (tmp_path / "results").exists()
+    assert schema_problems(config, SCHEMA_DATA) == [says]
+    with pytest.raises(ConfigError) as error:
+        check_config(config)
+    key = says.split(": ")[0]
+    assert re.fullmatch(f"config 'default' cannot run: {re.escape(key)}: [^\n]+", str(error.value))
 
 
 def checkout_copy(tmp_path: Path) -> Path:
@@ -160,6 +221,30 @@ def refused_before_any_job(result: subprocess.CompletedProcess, workdir: Path) -
     error = re.search(r"^ConfigError in file .*Snakefile.*:\n(.*)\n", log, re.M)
     assert error, log
     return error[1]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "text, says",
+    [
+        ("dataset: {n_trajectories: -1}", "dataset.n_trajectories: -1, expected at least 10"),
+        (
+            "families: {beta-VAE: {beta: [1, 5, five], gamma: [0]}}",
+            "families.beta-VAE.beta[2]: 'five', expected a number",
+        ),
+        (
+            "families: {beta-TCVAE: {beta: [1], gamma: [0]}}",
+            "families.beta-TCVAE.gamma: not a hyper-parameter of family 'beta-TCVAE'; "
+            "expected beta",
+        ),
+    ],
+    ids=["size", "family-value", "family-hyper-parameter"],
+)
+def test_snakefile_rejects_bad_config_before_any_job(tmp_path, text, says):
+    """In one line, where Snakemake's validate printed the schema and the config around it."""
+    result = snakemake(tmp_path, "-n", "--configfile", overlay(tmp_path, text))
+    assert refused_before_any_job(result, tmp_path) == f"config 'default' cannot run: {says}"
+    assert len((result.stdout + result.stderr).splitlines()) < 10
 
 
 @pytest.mark.slow

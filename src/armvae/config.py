@@ -1,28 +1,33 @@
-"""A study's config: loaded as the Snakefile sees it, and the checks that its JSON schema cannot
-make, run by the Snakefile before any job.
+"""A study's config: read, merged and checked as the Snakefile reads, merges and checks it, so that
+``python -m armvae status`` refuses what the workflow refuses, in the same words.
 
 Every config file is read strictly (``StrictLoader``): a key given twice in one mapping is an error
 naming the file, the key and both lines, where YAML (and so Snakemake) keeps the last value
 silently, so that a second ``training:`` would quietly undo the first.
 
-The schema checks keys, types and ranges; these catch what passes it and fails later: NaN and
-infinity, a float where a count belongs, a number that YAML read as text, and sizes that leave a
-split empty or smaller than a batch. Nothing here needs more than the standard library and what
-Snakemake itself brings (YAML, its config merge), like everything the Snakefile imports.
+``check_config`` then checks in three stages: single values that the JSON schema cannot judge
+(NaN and infinity, a float where a count belongs, a number that YAML read as text), the schema
+itself (``schema_problems``: one line per violation, naming the key path, the value and what is
+expected, where jsonschema's own message prints the schema), and sizes that leave a split empty or
+smaller than a batch. Nothing here needs more than the standard library and what Snakemake itself
+brings (YAML, jsonschema, its config merge), like everything the Snakefile imports.
 """
 
 import copy
 import math
 import re
-from collections.abc import Iterator
+import reprlib
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
+import jsonschema  # type: ignore[import-untyped]
 import yaml
 from snakemake.utils import update_config
 
 from .layout import family_slug
 
 ROOT = Path(__file__).resolve().parents[2]  # the checkout, where config.yaml is
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
 
 class ConfigError(ValueError):
@@ -186,11 +191,123 @@ def family_problems(config: dict) -> list[str]:
     return problems
 
 
+# what a schema's keyword asks for, in words
+TYPES = {
+    "number": ("a number", "numbers"),
+    "integer": ("a whole number", "whole numbers"),
+    "boolean": ("true or false", "true or false values"),
+    "string": ("text", "texts"),
+    "array": ("a list", "lists"),
+    "object": ("a mapping of keys", "mappings of keys"),
+}
+BOUNDS = {
+    "minimum": "at least {}",
+    "exclusiveMinimum": "more than {}",
+    "maximum": "at most {}",
+    "exclusiveMaximum": "less than {}",
+    "minItems": "at least {} items",
+    "maxItems": "at most {} items",
+    "minLength": "at least {} characters",
+    "minProperties": "at least {} entry",
+    "pattern": "text matching {}",
+}
+
+
+def key_path(parts: Iterable[str | int]) -> str:
+    """``families.beta-VAE.beta[2]``: how the messages name a value of the config."""
+    text = ""
+    for part in parts:
+        text += f"[{part}]" if isinstance(part, int) else f".{part}" if text else part
+    return text
+
+
+def _form(schema: dict, plural: bool = False) -> str:
+    """What a schema asks for, in words: "a list of numbers", "'ae' or a list of numbers"."""
+    if "const" in schema:
+        return repr(schema["const"])
+    if "enum" in schema:
+        return ("values among " if plural else "one of ") + ", ".join(map(repr, schema["enum"]))
+    if "oneOf" in schema:
+        return " or ".join(_form(option, plural) for option in schema["oneOf"])
+    text = TYPES.get(schema.get("type", ""), ("a value", "values"))[plural]
+    items = schema.get("items")
+    if not isinstance(items, dict):
+        return text
+    size = schema.get("minItems")
+    count = f"{size} " if size is not None and size == schema.get("maxItems") else ""
+    return f"{text} of {count}{_form(items, plural=True)}"
+
+
+def _allowed(schema: dict) -> str:
+    """The keys a mapping's schema allows: its properties and its patterns' names (a family's
+    pattern without its optional label)."""
+    names = [*schema.get("properties", {})]
+    names += [re.sub(r"\(.*\)\?", "", p).strip("^$") for p in schema.get("patternProperties", {})]
+    return ", ".join(names)
+
+
+def _unknown_keys(error: jsonschema.ValidationError, path: list) -> list[str]:
+    """An ``additionalProperties`` violation, a line per key the schema does not know."""
+    schema = error.schema
+    unknown = [
+        key
+        for key in error.instance
+        if key not in schema.get("properties", {})
+        and not any(re.search(p, key) for p in schema.get("patternProperties", {}))
+    ]
+    if path[:1] == ["families"] and len(path) == 2:
+        what = f"not a hyper-parameter of family {path[1]!r}"
+    else:
+        what = "not a family" if path == ["families"] else "an unknown key"
+    return [f"{key_path([*path, key])}: {what}; expected {_allowed(schema)}" for key in unknown]
+
+
+def _violation(error: jsonschema.ValidationError) -> list[str]:
+    """One schema violation in a line (or one per key missing or unknown)."""
+    path = list(error.absolute_path)
+    if error.validator == "required":
+        missing = [key for key in error.validator_value if key not in error.instance]
+        return [f"{key_path([*path, key])}: missing (every key is required)" for key in missing]
+    if error.validator == "additionalProperties":
+        return _unknown_keys(error, path)
+    if error.validator in BOUNDS:
+        expected = BOUNDS[error.validator].format(error.validator_value)
+    elif error.validator == "uniqueItems":
+        expected = "each value once"
+    elif error.validator in ("type", "enum", "const", "oneOf"):
+        expected = _form(error.schema)
+    else:
+        return [f"{key_path(path)}: {error.message}"]
+    return [f"{key_path(path)}: {reprlib.repr(error.instance)}, expected {expected}"]
+
+
+def schema_problems(config: dict, schema: dict) -> list[str]:
+    """Every violation of the JSON schema, a line each naming the key path, the value and what
+    is expected (jsonschema's own message prints the schema and the config around it)."""
+    validator = jsonschema.Draft202012Validator(schema)
+    lines = [line for error in validator.iter_errors(config) for line in _violation(error)]
+    return list(dict.fromkeys(lines))  # the missing keys of a mapping come once per key
+
+
 def raise_if(problems: list[str], config_name: str) -> None:
+    """Stop with the problems: one on the same line as the config's name, several a line each."""
+    if len(problems) == 1:
+        raise ConfigError(f"config {config_name!r} cannot run: {problems[0]}")
     if problems:
         raise ConfigError(
             f"config {config_name!r} cannot run:\n" + "\n".join(f"  - {p}" for p in problems)
         )
+
+
+def check_config(config: dict) -> None:
+    """The one check of a merged config, the Snakefile's and ``status``'s alike: single values
+    first (a number that YAML read as text gets its hint before the schema calls it text), then
+    the schema, then the sizes the config implies (which need the schema's keys)."""
+    schema = read_config_file(SCHEMA)
+    name = config.get("name", "")
+    raise_if(value_problems(config, schema), name)
+    raise_if(schema_problems(config, schema), name)
+    raise_if(size_problems(config) + sensitivity_problems(config) + family_problems(config), name)
 
 
 def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
