@@ -1,56 +1,58 @@
 """The report's landing page: the description with the study's findings (armvae.report.landing)."""
 
+from types import SimpleNamespace
+
+import jinja2
 import pandas as pd
 import pytest
 from docutils.core import publish_parts
 from helpers import ROOT
 
-from armvae.report.landing import FINDINGS, landing, rst_text
+from armvae.config import load_config
+from armvae.report.landing import FINDINGS, landing, rst_text, tally
 
 CLAIMS = pd.DataFrame(
     {
-        "claim": ["a: KL falls with beta", "e: best mean corr about 0.64 (probe)"],
-        "measured": ["25 -> 0.525 (beta 1 -> 100)", "0.546 (vae_beta1_gamma0.1)"],
-        "verdict": ["holds", "fails"],
-    }
-)
-PAPER = pd.DataFrame(
-    {
-        "selection": ["baseline", "baseline", "best mean_corr"],
-        "model": ["AE", "VAE", "beta-VAE"],
-        "beta": [None, 1.0, 5.0],
-        "gamma": [None, 0.0, 0.0],
-        "recon_mae_run": [0.192, 0.235, 0.3],
-        "recon_mae_paper": [0.022, 0.097, 0.1],
-        "kl_latent_run": [None, 25.0, 10.0],
-        "kl_latent_paper": [None, 30.09, 17.3],
+        "claim": ["a: KL falls with beta", "e: best mean corr about 0.64 (probe)", "c: AE"],
+        "measured": ["25 -> 0.525 (beta 1 -> 100)", "0.546 (vae_beta1_gamma0.1)", "0.19"],
+        "verdict": ["holds", "fails", "holds"],
     }
 )
 
 
 def page() -> str:
     description = (ROOT / "workflow" / "report" / "workflow.rst").read_text()
-    return landing(description, {"2d": (CLAIMS, PAPER)}, "default", "abc1234", "2026-12-17", "T")
+    findings = {"2d": CLAIMS, "3d_x": CLAIMS.iloc[:1]}
+    return landing(description, findings, "default", "abc1234", "2026-12-17", "T")
 
 
-def test_the_findings_stand_where_the_description_marks_them():
+def test_the_findings_are_one_paragraph_where_the_description_marks_them():
     text = page()
     assert FINDINGS not in text
-    assert text.index("What this study found") < text.index("How to read it")
-    assert "- a: KL falls with beta: **holds**" in text
-    assert "(0.546 (vae\\_beta1\\_gamma0.1))" in text  # no rst emphasis from the underscores
-    assert "- AE: Recon. MAE (normalised) 0.192 (paper 0.022)" in text
-    assert "- VAE (1, 0): " in text and "Latent KL (nats) 25 (paper 30.1)" in text
-    findings = text.split("What this study found")[1].split("How to read it")[0]
-    assert "beta-VAE" not in findings  # the baselines only
-    assert "commit ``abc1234`` on 2026-12-17" in text
+    assert text.index("**Disentangling VAEs") < text.index("**Found**") < text.index("Where to")
+    (found,) = [p for p in text.split("\n\n") if p.startswith("**Found**")]
+    assert found == (
+        "**Found**: of the paper's claims, judged against the seed spread, on 2d 2 hold, "
+        "1 fails of 3; on 3d\\_x 1 holds of 1 (*T*, first in the menu). Made from config "
+        "default at commit abc1234 on 2026-12-17."
+    )
+
+
+def test_a_tally_counts_each_verdict_in_the_claims_order_and_refuses_others():
+    verdicts = ["not resolved", "fails", "holds", "not resolved", "not evaluable"]
+    assert tally(pd.DataFrame({"verdict": verdicts})) == (
+        "1 holds, 1 fails, 2 not resolved, 1 not evaluable"
+    )
+    with pytest.raises(ValueError, match=r"verdicts \['passed'\]: expected one of"):
+        tally(pd.DataFrame({"verdict": ["holds", "passed"]}))
 
 
 def test_the_page_is_valid_restructured_text():
-    """As Snakemake renders it (docutils), once its Jinja parts are filled in."""
-    text = page().replace("{{", "").replace("}}", "")
+    """As Snakemake renders it: its Jinja parts filled in from the config, then docutils."""
+    text = jinja2.Template(page()).render(snakemake=SimpleNamespace(config=load_config()))
+    assert "config ``default``, variants ``2d, 3d``, 20000 trajectories" in " ".join(text.split())
     html = publish_parts(text, writer="html", settings_overrides={"report_level": 2})
-    assert "What this study found" in html["html_body"] and "System Message" not in html["whole"]
+    assert "Found" in html["html_body"] and "System Message" not in html["whole"]
 
 
 def test_a_description_without_the_marker_is_refused():
@@ -58,5 +60,5 @@ def test_a_description_without_the_marker_is_refused():
         landing("no marker here\n", {}, "default", "abc", "2026-12-17", "T")
 
 
-def test_text_cannot_open_a_substitution_or_emphasis():
-    assert rst_text("|r| of *z*_1") == "\\|r\\| of \\*z\\*\\_1"
+def test_rst_text_escapes_what_restructured_text_would_read_as_markup():
+    assert rst_text("|r| of z_1 *and* `x`") == "\\|r\\| of z\\_1 \\*and\\* \\`x\\`"

@@ -13,10 +13,8 @@ from armvae.workflow import logged
 with logged(snakemake.log[0]):
     params = snakemake.params
     findings = {
-        variant: (pd.read_csv(claims), pd.read_csv(paper))
-        for variant, claims, paper in zip(
-            params.variants, snakemake.input.claims, snakemake.input.paper, strict=True
-        )
+        variant: pd.read_csv(claims)
+        for variant, claims in zip(params.variants, snakemake.input.claims, strict=True)
     }
     text = landing(
         Path(snakemake.input.description).read_text(),

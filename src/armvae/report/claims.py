@@ -152,14 +152,19 @@ def seed_spread(summary: pd.DataFrame, metric: str) -> float:
     return float(spreads.max()) if len(spreads) else np.nan
 
 
+VERDICTS = ("holds", "fails", "not resolved", "not evaluable")  # a claim's, in this order
+
+
 def verdict(margin: float, spread: float) -> str:
     """ "holds" where the margin exceeds RESOLVE seed standard deviations, "fails" where it falls
-    short by as much, else "not resolved" (always, without a measured spread)."""
+    short by as much, else "not resolved" (always, without a measured spread); "not evaluable"
+    where the run has no margin (a configuration it did not train)."""
+    holds, fails, unresolved, unevaluable = VERDICTS
     if np.isnan(margin):
-        return "not evaluable"
+        return unevaluable
     if np.isnan(spread) or abs(margin) <= RESOLVE * spread:
-        return "not resolved"
-    return "holds" if margin > 0 else "fails"
+        return unresolved
+    return holds if margin > 0 else fails
 
 
 def judge(claim: Claim, trained: pd.DataFrame) -> dict:

@@ -1,15 +1,16 @@
-"""The report's landing page: the workflow's description, then what this study found (the
-paper's claims judged on it, the baselines' headline numbers beside the paper's) and which commit
-and date made it. Written by rule ``report_landing`` when the tables exist; the Snakefile gives it
-to ``snakemake --report`` in place of the bare description.
+"""The report's landing page: the workflow's description with one paragraph of what this study
+found (how many of the paper's claims hold, fail or are not resolved on each variant) and which
+commit and date made it. Short, so that the report's first view shows it whole: the claims and
+the comparisons are entries of their own. Written by rule ``report_landing`` when the tables
+exist; the Snakefile gives it to ``snakemake --report`` in place of the bare description.
 """
 
 import pandas as pd
 
-from .render import LABELS
+from .claims import VERDICTS
 
-HEADLINE = ("recon_mae", "kl_latent", "mean_corr", "probe_corr")  # the baselines' numbers shown
 FINDINGS = ".. findings"  # the description's line (an rst comment) that the findings replace
+PLURALS = {"holds": "hold", "fails": "fail"}  # the other verdicts read alike for several
 
 
 def rst_text(text: object) -> str:
@@ -20,51 +21,41 @@ def rst_text(text: object) -> str:
     return out
 
 
-def claims_section(claims: pd.DataFrame) -> list[str]:
-    """A bullet per claim: its name, verdict and what was measured."""
-    return [
-        f"- {rst_text(row.claim)}: **{rst_text(row.verdict)}** ({rst_text(row.measured)})"
-        for row in claims.itertuples()
-    ]
-
-
-def headline_section(paper: pd.DataFrame) -> list[str]:
-    """A bullet per baseline (the AE, the VAE (1, 0)): each headline metric, run against paper."""
-    lines = []
-    for row in paper[paper["selection"] == "baseline"].to_dict("records"):
-        pair = "" if pd.isna(row["beta"]) else f" ({row['beta']:g}, {row['gamma']:g})"
-        name = f"{row['model']}{pair}"
-        values = [
-            f"{LABELS[m]} {row[f'{m}_run']:.3g} (paper {row[f'{m}_paper']:.3g})"
-            for m in HEADLINE
-            if pd.notna(row.get(f"{m}_run")) and pd.notna(row.get(f"{m}_paper"))
-        ]
-        lines.append(f"- {rst_text(name)}: " + "; ".join(rst_text(v) for v in values))
-    return lines
+def tally(claims: pd.DataFrame) -> str:
+    """How the claims of one variant came out: ``2 hold, 2 fail, 3 not resolved``; a verdict
+    that is not a claim's is refused (a table of another kind)."""
+    counts = claims["verdict"].value_counts()
+    unknown = sorted(set(counts.index) - set(VERDICTS))
+    if unknown:
+        raise ValueError(f"claims with verdicts {unknown}: expected one of {list(VERDICTS)}")
+    return ", ".join(
+        f"{n} {verdict if n == 1 else PLURALS.get(verdict, verdict)}"
+        for verdict in VERDICTS
+        if (n := int(counts.get(verdict, 0)))
+    )
 
 
 def landing(
     description: str,
-    findings: dict[str, tuple[pd.DataFrame, pd.DataFrame]],
+    findings: dict[str, pd.DataFrame],
     config_name: str,
     commit: str,
     date: str,
     category: str,
 ) -> str:
-    """The description, then per variant (``findings``: variant -> (claims, paper table)) the
-    claims and the headline numbers, with the config, commit and date, and the report's
-    ``category`` that holds the tables."""
-    lines = ["What this study found", "---------------------", ""]
-    lines.append(
-        f"Config ``{rst_text(config_name)}``, made at commit ``{commit}`` on {date}. The tables "
-        f"behind these lines: {rst_text(category)}, first in the menu."
+    """The description with, at its marker, per variant (``findings``: variant -> its claims
+    table) the tally of the paper's claims, the config, commit and date, and the report's
+    ``category`` that holds the claims."""
+    tallies = "; ".join(
+        f"on {rst_text(v)} {tally(claims)} of {len(claims)}" for v, claims in findings.items()
     )
-    for variant, (claims, paper) in findings.items():
-        lines += ["", f"**{variant}: the paper's claims**", "", *claims_section(claims)]
-        lines += ["", f"**{variant}: the baselines beside the paper**", ""]
-        lines += headline_section(paper)
+    paragraph = (
+        f"**Found**: of the paper's claims, judged against the seed spread, {tallies} "
+        f"(*{rst_text(category)}*, first in the menu). Made from config "
+        f"{rst_text(config_name)} at commit {rst_text(commit)} on {date}."
+    )
     before, marker, after = description.partition(FINDINGS)
     if not marker:
         raise ValueError(f"the description has no line {FINDINGS!r} to put the findings at")
     rest = after.split("\n", 1)[1] if "\n" in after else ""
-    return before + "\n".join(lines) + "\n\n" + rest
+    return before + paragraph + "\n" + rest
