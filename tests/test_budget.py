@@ -19,7 +19,9 @@ from armvae.records.archive import (
     load_study,
     write_archive,
 )
-from armvae.report import budget, plots
+from armvae.report import budget
+from armvae.report.figures import budget as budget_figure
+from armvae.report.figures import style
 from armvae.study import model_name, training_choices
 
 BUDGETS = (1, 2, 3, 5, 7, 10)  # epochs of the planted study
@@ -217,7 +219,7 @@ def test_the_budget_figure_leaves_out_the_configurations_without_a_trend():
     curve = pd.concat([near, far], ignore_index=True)
     table = budget.budget_table(curve, "2d")
     assert "beta-VAE (5, 0)" in set(table["label"])  # in the table
-    fig = plots.budget_curves(curve, table, budget.PAPER_BUDGET)
+    fig = budget_figure.draw(curve, table, budget.PAPER_BUDGET)
     names = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "AE" in names and "VAE (1, 0)" in names and "beta-VAE (5, 0)" not in names
     styles = [line.get_linestyle() for line in fig.axes[0].get_lines()]
@@ -316,8 +318,8 @@ def test_a_studys_archives_at_other_seeds_join_under_its_name(tmp_path):
 
 
 def test_an_archived_figure_keeps_its_size_in_fewer_bytes(tmp_path):
-    fig = plots.budget_curves(*curve_and_table(), budget.PAPER_BUDGET)
-    (png,) = plots.save_figure(fig, tmp_path / "budget", formats=("png",))
+    fig = budget_figure.draw(*curve_and_table(), budget.PAPER_BUDGET)
+    (png,) = style.save_figure(fig, tmp_path / "budget", formats=("png",))
     compact_png(png, tmp_path / "kept.png")
     with Image.open(png) as full, Image.open(tmp_path / "kept.png") as kept:
         assert kept.size == full.size and kept.mode == "P"
@@ -360,10 +362,10 @@ def curve_and_table():
 
 def test_the_budget_figure_draws_each_configuration_and_the_paper(tmp_path):
     curve, table = curve_and_table()
-    fig = plots.budget_curves(curve, table, budget.PAPER_BUDGET, title="planted")
+    fig = budget_figure.draw(curve, table, budget.PAPER_BUDGET, title="planted")
     panels = [ax for ax in fig.axes if ax.get_visible()]
     drawn = [m for m in budget.CURVE_METRICS if m in set(table["metric"])]
-    assert [ax.get_ylabel() for ax in panels] == [plots.AXIS_LABELS[m] for m in drawn]
+    assert [ax.get_ylabel() for ax in panels] == [style.AXIS_LABELS[m] for m in drawn]
     mae = panels[0]
     assert mae.get_xscale() == "log" and mae.get_yscale() == "log"
     # each configuration's curve and its paper value (dashed), the paper's budget (dotted)

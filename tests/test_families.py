@@ -17,9 +17,9 @@ from armvae.families.base import Code, covariance
 from armvae.families.dipvae import DIP_I, DIP_II, dip_penalties
 from armvae.families.tcvae import TCVAE, total_correlation
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder, loss_terms
-from armvae.report import plots
 from armvae.report.families import catalogue_table, families_table
 from armvae.report.figures import families as families_figure
+from armvae.report.figures.style import AXIS_LABELS
 from armvae.report.summary import by_configuration
 from armvae.study import MODEL_PATTERN, expand_runs
 
@@ -192,7 +192,7 @@ def test_the_families_figure_draws_each_family_hollow_where_it_is_the_fields():
     )
     fig = families_figure.draw(by_configuration(runs), ["AE", "VAE", "beta-TCVAE"], "2d")
     drawn = [ax for ax in fig.axes if ax.get_visible() and ax.collections]
-    assert [ax.get_ylabel() for ax in drawn] == [plots.AXIS_LABELS["mean_corr"]]
+    assert [ax.get_ylabel() for ax in drawn] == [AXIS_LABELS["mean_corr"]]
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["VAE", "beta-TCVAE (field)"]
     empty = families_figure.draw(by_configuration(runs.iloc[:0]), ["VAE"], "2d")
     assert "no family with a completed configuration" in empty.axes[0].texts[0].get_text()

@@ -22,12 +22,25 @@ from PIL import Image, ImageSequence
 from armvae.data.dataset import DatasetSpec, spatial_channels, trajectories
 from armvae.data.kinematics import joint_positions
 from armvae.layout import TERMS
-from armvae.report import plots
+from armvae.report.figures import (
+    arm,
+    correlations,
+    metric_curves,
+    sensitivity,
+    style,
+    sweeps,
+    training_curves,
+    trajectory_panels,
+    traversal_animation,
+    traversals,
+)
+from armvae.report.figures import trajectories as trajectories_figure
+from armvae.report.figures.panels import workspace
 
 IMPORT_CHANGES_NOTHING = """
 import matplotlib as mpl
 before = dict(mpl.rcParams)
-import armvae.report.plots
+import armvae.report.figures
 changed = [k for k, v in mpl.rcParams.items() if before[k] != v]
 assert not changed, changed
 """
@@ -74,30 +87,28 @@ def test_a_figure_is_drawn_in_the_style_and_the_settings_are_restored(tmp_path):
     history = pd.DataFrame(
         {"epoch": [1, 2], **{f"{s}_{t}": [2.0, 1.0] for s in ("train", "test") for t in TERMS}}
     )
-    fig = plots.training_curves({"VAE": history}, title="3d")
-    plots.save_figure(fig, tmp_path / "curves")
+    fig = training_curves.draw({"VAE": history}, title="3d")
+    style.save_figure(fig, tmp_path / "curves")
     assert {k for k, v in mpl.rcParams.items() if before[k] != v} == set()
     ax = fig.axes[0]
-    assert ax.get_facecolor() == mpl.colors.to_rgba(plots.STYLE["axes.facecolor"])
+    assert ax.get_facecolor() == mpl.colors.to_rgba(style.STYLE["axes.facecolor"])
     assert any(line.get_visible() for line in ax.get_xgridlines())  # "whitegrid"
     assert fig.get_suptitle() == "3d"
     assert (tmp_path / "curves.png").stat().st_size > 0 and (tmp_path / "curves.pdf").is_file()
 
 
 def test_a_hand_run_saves_nothing_and_a_saved_figure_is_the_same_bytes_again(tmp_path):
-    fig = plots.message(["nothing to draw"])
-    assert plots.save_figure(fig, None) == [] and not list(tmp_path.iterdir())
-    first = [p.read_bytes() for p in plots.save_figure(fig, tmp_path / "a")]
-    again = [p.read_bytes() for p in plots.save_figure(fig, tmp_path / "a")]
+    fig = style.message(["nothing to draw"])
+    assert style.save_figure(fig, None) == [] and not list(tmp_path.iterdir())
+    first = [p.read_bytes() for p in style.save_figure(fig, tmp_path / "a")]
+    again = [p.read_bytes() for p in style.save_figure(fig, tmp_path / "a")]
     assert first == again  # no creation date in the PDF
 
 
 def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     permutation = np.array([2, 0, 1])
     matrix = np.eye(3)[:, permutation]  # factor i is latent argsort(permutation)[i]
-    fig = plots.correlation_matrices(
-        {"model": (matrix, [0, 2])}, ["f1", "f2", "f3"], active_threshold=0.01
-    )
+    fig = correlations.draw({"model": (matrix, [0, 2])}, ["f1", "f2", "f3"], active_threshold=0.01)
     ax = fig.axes[0]
     drawn = np.asarray(ax.images[0].get_array())
     np.testing.assert_array_equal(drawn, np.eye(3))  # the matched pairs on the diagonal
@@ -108,7 +119,7 @@ def test_figure_3_orders_latents_by_the_matching_and_greys_inactive_ones():
     assert [(p.get_x(), p.get_width(), p.get_height()) for p in hatched] == [(-0.5, 1, 3)]
     assert fig.get_supxlabel().endswith("inactive latents (Var(mu) at most 0.01)")
     assert fig.axes[-1].get_xlabel() == "|r|, Pearson's"  # the colour bar, not a config key
-    every_active = plots.correlation_matrices({"model": (matrix, [0, 1, 2])}, ["f1", "f2", "f3"])
+    every_active = correlations.draw({"model": (matrix, [0, 1, 2])}, ["f1", "f2", "f3"])
     assert every_active.get_supxlabel() == ""  # no note where nothing is faded
 
 
@@ -127,7 +138,7 @@ def traversal_blocks(size: float = 1.0, latents=(4, 9), n_values: int = 4) -> di
 
 def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale():
     values = np.linspace(-3, 3, 4)
-    fig = plots.traversals(traversal_blocks(), values, (0.5, 0.5), title="VAE (1, 0)")
+    fig = traversals.draw(traversal_blocks(), values, (0.5, 0.5), title="VAE (1, 0)")
     panels = [ax for ax in fig.axes if ax.get_title()]
     titles = [ax.get_title() for ax in panels]
     assert titles == [
@@ -138,7 +149,7 @@ def test_figure_5_overlays_every_value_of_a_latent_in_its_panel_on_one_scale():
         colours = [line.get_color() for line in ax.get_lines()[1::3]]
         assert len(set(map(tuple, colours))) == len(values)  # one colour per value
     # one scale, the arm's workspace (1 m), in every panel of both variants
-    assert {ax.get_xlim() for ax in panels} == {plots.workspace((0.5, 0.5))} == {(-1.05, 1.05)}
+    assert {ax.get_xlim() for ax in panels} == {workspace((0.5, 0.5))} == {(-1.05, 1.05)}
     assert fig.texts[0].get_text() == "VAE (1, 0)"
 
 
@@ -146,7 +157,7 @@ def test_figure_5_draws_every_model_on_the_same_scale():
     """A model whose traversals move the end effector by 0.15 m and one that moves it by 0.6 m
     are drawn on the same axes, so that their figures compare."""
     small, large = (
-        plots.traversals(traversal_blocks(size), np.linspace(-3, 3, 4), (0.5, 0.5))
+        traversals.draw(traversal_blocks(size), np.linspace(-3, 3, 4), (0.5, 0.5))
         for size in (0.15, 0.6)
     )
     limits = [
@@ -157,23 +168,23 @@ def test_figure_5_draws_every_model_on_the_same_scale():
     assert {ax.get_zlim() for ax in both} == {(-1.05, 1.05)}
 
 
-def planted_traversal(variant: str, values: np.ndarray) -> plots.ArmTraversal:
+def planted_traversal(variant: str, values: np.ndarray) -> traversal_animation.ArmTraversal:
     """A traversal of latent 7 (index 6) by an exact decoder: each value's trajectory is the
     arm's own, its factors moving with the value; z = 0 decodes to the middle one."""
     spec = DatasetSpec(variant, 1, 0.7, 20, (0.5, 0.3), 0)
     factors = np.linspace(-1, 1, 15) + values[:, None] * np.linspace(0.3, -0.3, 15)
     swept = trajectories(factors.astype(np.float32), spec)
     origin = swept[len(values) // 2][:, spatial_channels(spec.channels)]
-    return plots.arm_traversal(6, swept, origin, spec.channels, spec.link_lengths)
+    return traversal_animation.arm_traversal(6, swept, origin, spec.channels, spec.link_lengths)
 
 
 def test_the_animated_arm_is_posed_by_the_decoded_angles_and_seen_as_its_variant_sees_it():
     values = np.linspace(-3, 3, 5)
-    steps = np.linspace(0, 19, plots.ARM_POSES).round().astype(int)
+    steps = np.linspace(0, 19, traversal_animation.ARM_POSES).round().astype(int)
     for variant, dims in (("2d", 2), ("3d", 3)):
         panel = planted_traversal(variant, values)
         assert panel.paths.shape == (5, 20, dims)
-        assert panel.arms.shape == (5, plots.ARM_POSES, 3, dims)  # base, elbow, tip
+        assert panel.arms.shape == (5, traversal_animation.ARM_POSES, 3, dims)  # base, elbow, tip
         assert not panel.arms[:, :, 0].any()
         np.testing.assert_allclose(panel.arms[:, :, -1], panel.paths[:, steps], atol=1e-6)
         elbow = np.linalg.norm(panel.arms[:, :, 1], axis=-1)  # link 1 (0.5 m), seen from above
@@ -183,15 +194,17 @@ def test_the_animated_arm_is_posed_by_the_decoded_angles_and_seen_as_its_variant
 def test_the_animated_traversal_is_a_gif_of_a_frame_per_value_on_one_scale(tmp_path):
     values = np.linspace(-3, 3, 4)
     panels = {v: planted_traversal(v, values) for v in ("2d", "3d")}
-    animation = plots.arm_traversal_animation(panels, values, "VAE (beta 1, gamma 0)")
+    animation = traversal_animation.draw(panels, values, "VAE (beta 1, gamma 0)")
     fig = plt.gcf()  # the animation's
     assert len(list(animation.new_frame_seq())) == len(values)
-    assert plots.save_animation(animation, None) is None and not list(tmp_path.iterdir())
-    path = plots.save_animation(animation, tmp_path / "traversal_vae")
+    save = traversal_animation.save_animation
+    assert save(animation, None) is None and not list(tmp_path.iterdir())
+    path = save(animation, tmp_path / "traversal_vae")
     assert list(tmp_path.iterdir()) == [path] and path.name == "traversal_vae.gif"
     with Image.open(path) as gif:
         assert gif.format == "GIF" and gif.n_frames == len(values)
-        assert gif.size == tuple(round(i * plots.ANIMATION_DPI) for i in plots.ANIMATION_SIZE)
+        size, dpi = traversal_animation.ANIMATION_SIZE, traversal_animation.ANIMATION_DPI
+        assert gif.size == tuple(round(i * dpi) for i in size)
         frames = [np.asarray(frame.convert("RGB")) for frame in ImageSequence.Iterator(gif)]
     assert (frames[0] != frames[-1]).any() and path.stat().st_size < 300_000
     above, in_3d = fig.axes
@@ -224,7 +237,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
         "train": planted_trajectories(12, CHANNELS_2D),
         "test": planted_trajectories(9, CHANNELS_2D, 1),
     }
-    fig = plots.trajectory_examples(splits, CHANNELS_2D, 7, 3, (0.5, 0.5))
+    fig = trajectories_figure.draw(splits, CHANNELS_2D, 7, 3, (0.5, 0.5))
     rng = np.random.default_rng(3)
     chosen = {s: np.sort(rng.choice(len(d), 7, replace=False)) for s, d in splits.items()}
     grid = np.array(fig.axes).reshape(4, 5)  # two rows of five per split
@@ -242,7 +255,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
     assert {ax.get_ylabel() for ax in grid[:, 0]} == {"y [m]"}
     labels = [t.get_text() for ax in grid[:, 0] for t in ax.texts]
     assert labels == ["train", "train", "test", "test"]
-    three_d = plots.trajectory_examples(
+    three_d = trajectories_figure.draw(
         {"train": planted_trajectories(3, CHANNELS_3D)}, CHANNELS_3D, 2, 0, (0.5, 0.5)
     )
     assert [ax.name for ax in three_d.axes if ax.get_visible()] == ["3d", "3d"]
@@ -250,7 +263,7 @@ def test_figure_1_draws_the_chosen_examples_of_each_split_five_abreast_on_one_sc
 
 def test_figure_2_draws_the_arm_from_above_and_in_its_vertical_plane():
     q, lengths = (0.6, 0.7, -1.2), (0.5, 0.5)
-    fig = plots.arm_pose(q, lengths, CHANNELS_2D, title="2d, config test")
+    fig = arm.draw(q, lengths, CHANNELS_2D, title="2d, config test")
     above, plane = fig.axes
     joints = joint_positions(*q, lengths)
     links = above.get_lines()[0]  # base, elbow, end effector from above
@@ -268,7 +281,7 @@ def test_figure_2_draws_the_arm_from_above_and_in_its_vertical_plane():
         "3-DoF arm at q = (0.60, 0.70, -1.20) rad, l1 = 0.5 m, l2 = 0.5 m",
         "2d, config test",
     ]
-    three_d = plots.arm_pose(q, lengths, CHANNELS_3D)
+    three_d = arm.draw(q, lengths, CHANNELS_3D)
     assert three_d.axes[0].name == "3d" and "x, y, z are observed" in three_d.axes[0].get_title()
 
 
@@ -295,26 +308,26 @@ BASELINES = {
 
 def test_figure_4_draws_a_point_per_configuration_in_a_row_per_hyper_parameter():
     data = sweep([1.0, 5.0], [0.1, 1.0], "d")
-    fig = plots.sweep_scatter("beta-Decorr VAE", data, title="3d", baselines=BASELINES)
+    fig = sweeps.draw("beta-Decorr VAE", data, title="3d", baselines=BASELINES)
     grid = np.array([ax for ax in fig.axes]).reshape(3, 3)  # metrics, beta, gamma
     for panels, h in zip(grid, (None, "beta", "gamma"), strict=True):
-        pairs = plots.SWEEP_PAIRS if h is None else [(h, y) for y in plots.HYPER_TARGETS]
+        pairs = sweeps.SWEEP_PAIRS if h is None else [(h, y) for y in sweeps.HYPER_TARGETS]
         for ax, (x, y) in zip(panels, pairs, strict=True):
             (points,) = ax.collections  # one point per configuration, at its (x, y)
             np.testing.assert_allclose(points.get_offsets(), data[[x, y]].to_numpy())
             labels = (ax.get_xlabel(), ax.get_ylabel())
-            assert labels == (plots.AXIS_LABELS[x], plots.AXIS_LABELS[y])
+            assert labels == (style.AXIS_LABELS[x], style.AXIS_LABELS[y])
     # the baselines' lines where they have a value: the AE has no KL (mean corr vs KL: three)
     assert len(grid[0, 0].get_lines()) == 4 and len(grid[0, 2].get_lines()) == 3
     assert grid[1, 0].get_xscale() == "log" and grid[2, 0].get_xscale() == "log"
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert legend == ["gamma 0.1", "gamma 1", "beta 1", "beta 5", "AE", "VAE"]
     markers = {line.get_marker() for line in fig.legends[0].get_lines()[2:4]}
-    assert markers == set(plots.MARKERS[:2])  # beta's marker where gamma varies too
+    assert markers == set(style.MARKERS[:2])  # beta's marker where gamma varies too
     assert fig.get_suptitle() == "beta-Decorr VAE: 3d"
     inches = fig.get_size_inches()  # a page, whatever the family, and whole in the report
-    assert max(inches) <= 7.0 and shown_whole(tuple(round(i * plots.DPI) for i in inches))
-    few = plots.sweep_scatter("beta-VAE", data.iloc[:1], title="3d")
+    assert max(inches) <= 7.0 and shown_whole(tuple(round(i * style.DPI) for i in inches))
+    few = sweeps.draw("beta-VAE", data.iloc[:1], title="3d")
     assert "fewer than two completed" in few.axes[0].texts[0].get_text()
 
 
@@ -326,9 +339,9 @@ def test_figure_4_colours_every_panel_by_one_hyper_parameter():
         ([1.0, 5.0, 100.0], [0.0], "beta"),
     ):
         data = sweep(betas, gammas, "f")
-        fig = plots.sweep_scatter("family", data, baselines=BASELINES)
+        fig = sweeps.draw("family", data, baselines=BASELINES)
         palette = sns.color_palette(
-            plots.HUE_PALETTES.get(hue, plots.HUE_PALETTE), data[hue].nunique()
+            sweeps.HUE_PALETTES.get(hue, sweeps.HUE_PALETTE), data[hue].nunique()
         )
         values = sorted(data[hue].unique())
         expected = [mpl.colors.to_rgba(palette[values.index(v)]) for v in data[hue]]
@@ -341,8 +354,8 @@ def test_figure_4_colours_every_panel_by_one_hyper_parameter():
 
 def test_every_family_s_figure_4_spans_a_metric_over_one_range():
     families = [sweep([1.0, 5.0], [0.0], "b"), sweep([1.0], [0.0, 1.0, 5.0], "d") * 3]
-    limits = plots.sweep_limits(families, BASELINES)
-    figures = [plots.sweep_scatter("f", data, limits=limits) for data in families]
+    limits = sweeps.sweep_limits(families, BASELINES)
+    figures = [sweeps.draw("f", data, limits=limits) for data in families]
     for metric in ("recon_mae", "kl_latent", "mean_corr"):  # the baselines' values inside
         low, high = limits[metric]
         everything = pd.concat(
@@ -369,12 +382,12 @@ def test_the_sensitivity_figure_draws_every_ratio_per_metric_and_marks_a_collaps
             )
         ]
     )
-    fig = plots.sensitivity_ratios(long, title="2d")
+    fig = sensitivity.draw(long, title="2d")
     mae, kl = fig.axes
     assert [t.get_text() for t in mae.get_xticklabels()] == settings
-    assert (mae.get_title(), mae.get_yscale()) == (plots.AXIS_LABELS["recon_mae"], "log")
+    assert (mae.get_title(), mae.get_yscale()) == (style.AXIS_LABELS["recon_mae"], "log")
     drawn = [c.get_offsets()[:, 1] for c in kl.collections[::2]]  # per label, its ratios
-    np.testing.assert_allclose(np.concatenate(drawn), [plots.RATIO_FLOOR, 3.0, 1.2, 0.8])
+    np.testing.assert_allclose(np.concatenate(drawn), [sensitivity.RATIO_FLOOR, 3.0, 1.2, 0.8])
     assert len(kl.collections[1].get_offsets()) == 1  # the collapsed KL, marked on the floor
     assert [line.get_ydata()[0] for line in mae.get_lines()] == [1.0]  # the paper
     names = [t.get_text() for t in fig.legends[0].get_texts()]
@@ -383,7 +396,7 @@ def test_the_sensitivity_figure_draws_every_ratio_per_metric_and_marks_a_collaps
 
 def test_trajectory_panels_draw_each_trajectory_s_path_and_joint_angles():
     a, b = planted_trajectories(2, CHANNELS_2D)
-    fig = plots.trajectory_panels({"a": a, "b": b}, CHANNELS_2D, title="run")
+    fig = trajectory_panels.draw({"a": a, "b": b}, CHANNELS_2D, title="run")
     path_ax, angle_ax = fig.axes
     paths = path_ax.get_lines()[::3]  # each trajectory's path, then its start and its end
     for line, trajectory in zip(paths, (a, b), strict=True):
@@ -395,7 +408,7 @@ def test_trajectory_panels_draw_each_trajectory_s_path_and_joint_angles():
     assert [t.get_text() for t in path_ax.get_legend().get_texts()] == ["a", "b"]
     assert [t.get_text() for t in angle_ax.get_legend().get_texts()] == ["q1", "q2", "q3"]
     assert (angle_ax.get_ylabel(), fig.get_suptitle()) == ("joint angle [rad]", "run")
-    three_d = plots.trajectory_panels({"a": planted_trajectories(1, CHANNELS_3D)[0]}, CHANNELS_3D)
+    three_d = trajectory_panels.draw({"a": planted_trajectories(1, CHANNELS_3D)[0]}, CHANNELS_3D)
     assert three_d.axes[0].name == "3d" and three_d.axes[0].get_zlabel() == "z [m]"
 
 
@@ -413,8 +426,8 @@ def test_training_curves_draw_train_and_test_per_term_for_each_run():
         )
         for label in ("VAE", "AE")
     }
-    fig = plots.training_curves(histories)
-    assert [ax.get_ylabel() for ax in fig.axes] == [plots.TERM_LABELS[t] for t in TERMS]
+    fig = training_curves.draw(histories)
+    assert [ax.get_ylabel() for ax in fig.axes] == [training_curves.TERM_LABELS[t] for t in TERMS]
     for ax, term in zip(fig.axes, TERMS, strict=True):
         lines = ax.get_lines()  # per run its train (solid) and test (dashed) curve
         assert [line.get_linestyle() for line in lines] == ["-", "--"] * 2
@@ -436,9 +449,9 @@ def test_metric_curves_draw_each_run_s_metrics_against_epoch_in_order():
             }
         ),
     }
-    fig = plots.metric_curves(curves, title="3d")
+    fig = metric_curves.draw(curves, title="3d")
     assert [ax.get_ylabel() for ax in fig.axes] == [
-        plots.AXIS_LABELS[m] for m in plots.CURVE_METRICS
+        style.AXIS_LABELS[m] for m in metric_curves.METRICS
     ]
     (line,) = fig.axes[0].get_lines()
     np.testing.assert_array_equal(line.get_xdata(), [1, 2, 4])
@@ -448,8 +461,8 @@ def test_metric_curves_draw_each_run_s_metrics_against_epoch_in_order():
 
 
 def test_a_message_figure_says_why_there_is_nothing_to_draw():
-    fig = plots.message(["3d", "no completed run"])
-    plots.footnote(fig, "config test")
+    fig = style.message(["3d", "no completed run"])
+    style.footnote(fig, "config test")
     (ax,) = fig.axes
     assert not ax.axison and ax.texts[0].get_text() == "3d\nno completed run"
     assert fig.texts[0].get_text() == "config test"
@@ -461,10 +474,10 @@ def paper_figures(width: float) -> dict[str, Figure]:
     figures = {}
     for variant, channels in (("2d", CHANNELS_2D), ("3d", CHANNELS_3D)):
         splits = {s: planted_trajectories(12, channels, k) for k, s in enumerate(("train", "test"))}
-        figures[f"1 {variant}"] = plots.trajectory_examples(
+        figures[f"1 {variant}"] = trajectories_figure.draw(
             splits, channels, 10, 0, (0.5, 0.5), width=width
         )
-        figures[f"2 {variant}"] = plots.arm_pose(
+        figures[f"2 {variant}"] = arm.draw(
             (0.6, 0.7, -1.2), (0.5, 0.5), channels, f"{variant}, config default", width=width
         )
     rng = np.random.default_rng(0)
@@ -474,10 +487,10 @@ def paper_figures(width: float) -> dict[str, Figure]:
         for k in range(5)
     }
     names = [f"q{j}.a{k}" for j in (1, 2, 3) for k in range(5)]
-    figures["3"] = plots.correlation_matrices(panels, names, "3d, config default", width=width)
+    figures["3"] = correlations.draw(panels, names, "3d, config default", width=width)
     title = "VAE / beta-VAE / Decorr VAE (beta 1, gamma 0), seed 0, config default"
     blocks = traversal_blocks(0.6, latents=(4, 9, 11), n_values=10)
-    figures["5"] = plots.traversals(blocks, np.linspace(-3, 3, 10), (0.5, 0.5), title, width)
+    figures["5"] = traversals.draw(blocks, np.linspace(-3, 3, 10), (0.5, 0.5), title, width)
     return figures
 
 
@@ -513,13 +526,13 @@ def drawn_texts(fig: Figure) -> list[Drawn]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("width", plots.WIDTHS)
+@pytest.mark.parametrize("width", style.WIDTHS)
 def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut_off(
     width, default_config
 ):
-    inches = plots.WIDTHS[width]
+    inches = style.WIDTHS[width]
     for name, fig in paper_figures(inches).items():
-        assert fig.get_figwidth() == inches and fig.get_gid() == plots.AT_SIZE, name  # uncropped
+        assert fig.get_figwidth() == inches and fig.get_gid() == style.AT_SIZE, name  # uncropped
         texts = drawn_texts(fig)
         small = [(t.text, t.size) for t in texts if t.size < 7]
         assert not small, (name, small)
@@ -532,7 +545,7 @@ def test_the_paper_s_figures_are_as_wide_as_asked_with_no_text_under_7_pt_or_cut
             if not (bounds.contains(*t.extent.p0) and bounds.contains(*t.extent.p1))
         ]
         assert not outside, (name, outside)
-        pixels = tuple(round(i * plots.DPI) for i in fig.get_size_inches())
+        pixels = tuple(round(i * style.DPI) for i in fig.get_size_inches())
         if width == default_config["figures"]["width"]:  # in the report, whole
             assert shown_whole(pixels), (name, pixels)
 
@@ -542,13 +555,13 @@ def test_a_3d_panel_names_its_axes_off_their_tick_labels_and_labels_z():
     (y's stood on a tick label) over any tick label."""
     splits = {"train": planted_trajectories(6, CHANNELS_3D)}
     figures = [
-        plots.trajectory_examples(splits, CHANNELS_3D, 6, 0, (0.5, 0.5), width=w)
-        for w in plots.WIDTHS.values()
+        trajectories_figure.draw(splits, CHANNELS_3D, 6, 0, (0.5, 0.5), width=w)
+        for w in style.WIDTHS.values()
     ]
-    figures.append(plots.arm_pose((0.6, 0.7, -1.2), (0.5, 0.5), CHANNELS_3D))
+    figures.append(arm.draw((0.6, 0.7, -1.2), (0.5, 0.5), CHANNELS_3D))
     figures += [
-        plots.traversals(traversal_blocks(), np.linspace(-3, 3, 4), (0.5, 0.5), width=w)
-        for w in plots.WIDTHS.values()
+        traversals.draw(traversal_blocks(), np.linspace(-3, 3, 4), (0.5, 0.5), width=w)
+        for w in style.WIDTHS.values()
     ]
     for fig in figures:
         fig.canvas.draw()

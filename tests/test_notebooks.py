@@ -76,7 +76,7 @@ def assert_a_hand_run_only_shows(notebook: str, links: dict, study: Path, tmp_pa
     code = execute(
         project / "notebooks" / notebook, tmp_path / f"hand_{notebook}", project / "notebooks"
     )
-    saved = sum("plots.save_figure(" in "".join(c["source"]) for c in code)
+    saved = sum("save_figure(" in "".join(c["source"]) for c in code)
     shown = sum("image/png" in o.get("data", {}) for c in code for o in c["outputs"])
     assert shown >= max(saved, 1), f"{notebook} showed {shown} of {saved} figures"
     assert digests(study) == before

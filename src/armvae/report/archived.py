@@ -17,9 +17,11 @@ import pandas as pd
 from ..layout import ARCHIVED_METRICS, STUDY_FILE
 from ..records.archive import compact_png, join_seeds, load_metrics, load_study
 from ..study import training_choices
-from . import budget, plots, sensitivity
+from . import budget, sensitivity
 from .claims import write_claims
 from .families import write_families
+from .figures import budget as budget_figure
+from .figures.style import save_figure
 from .kl_matched import write_kl_matched
 from .paper import write_paper_table
 from .table1 import write_table1
@@ -106,13 +108,13 @@ def render_budget(
     if not figure:
         return
     name = study_of(folder, archives)[0]
-    fig = plots.budget_curves(
+    fig = budget_figure.draw(
         curve[curve["variant"] == variant],
         table,
         budget.PAPER_BUDGET,
         title=f"{variant}, config {name}; studies {studies}",
     )
-    plots.save_figure(fig, out / "figures" / f"budget_{variant}", formats=("png",))
+    save_figure(fig, out / "figures" / f"budget_{variant}", formats=("png",))
 
 
 def render_archive(folder: Path | str, root: Path | str, check: bool = False) -> list[str]:
