@@ -47,6 +47,7 @@ from armvae.evaluate.scoring import evaluate
 from armvae.files import write_json
 from armvae.layout import RunFiles, output_stem
 from armvae.model.checkpoint import load_trained
+from armvae.report.figures import correlations, sweeps
 from armvae.report.table1 import write_table1
 from armvae.study import expand_runs
 from armvae.train import loop
@@ -281,6 +282,42 @@ def test_the_snakefile_refuses_a_key_config_yaml_gives_twice(tmp_path):
     assert refused_before_any_job(result, tmp_path / "work") == (
         f"{checkout / 'config.yaml'}: key 'epochs' is given twice in one mapping, at lines "
         f"{first} and {first + 1}; YAML would keep the last silently"
+    )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "text",
+    [
+        "families: {Decorr VAE: {beta: [1], gamma: five}}\n",
+        "variants: [4d]\n",
+        "training:\n  epochs: 1\n  epochs: 2\n",
+        "training: {learning_rate: 1e-3}\n",
+    ],
+    ids=["gamma-five", "unknown-variant", "duplicate-key", "value"],
+)
+def test_status_refuses_a_config_in_the_words_of_the_snakefile(tmp_path, text):
+    """``python -m armvae status`` checks as the workflow does: the same line, exit status 2,
+    no traceback."""
+    path = overlay(tmp_path, text)
+    said = refused_before_any_job(snakemake(tmp_path, "-n", "--configfile", path), tmp_path)
+    status = subprocess.run(
+        [sys.executable, "-m", "armvae", "status", "--configfile", path],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert (status.returncode, status.stdout, status.stderr) == (2, "", f"error: {said}\n")
+
+
+@pytest.mark.slow
+def test_an_overlay_that_is_not_a_mapping_is_refused_before_any_job(tmp_path):
+    """Snakemake reads the --configfile overlays before the Snakefile and refuses this one itself,
+    without its name; ``python -m armvae status`` names it (tests/test_status.py)."""
+    result = snakemake(tmp_path, "-n", "--configfile", overlay(tmp_path, "- 2d\n- 3d\n"))
+    assert result.returncode != 0 and not (tmp_path / "results").exists()
+    assert "Config file must be given as JSON or YAML with keys at top level" in (
+        result.stdout + result.stderr
     )
 
 
@@ -865,9 +902,9 @@ def test_the_results_notebook_says_what_it_cannot_draw(tmp_path, case):
         text=True,
     )
     assert result.returncode == 0, result.stderr[-3000:]
-    stems = [output_stem(tmp_path, "correlations", variant="3d")]
+    stems = [output_stem(tmp_path, correlations.FILE, variant="3d")]
     stems += [
-        output_stem(tmp_path, "sweeps", variant="3d", family=f)
+        output_stem(tmp_path, sweeps.FILE, variant="3d", family=f)
         for f in ("beta-vae", "beta-decorr-vae")
     ]
     for stem in stems:  # each a figure that says why it is empty

@@ -58,3 +58,37 @@ def test_the_command_names_a_missing_configfile(capsys):
     assert main(["status", "--configfile", "configs/nope.yaml"]) == 2
     assert "configs/nope.yaml: no such file" in capsys.readouterr().err
     assert main(["status", "--cores", "0"]) == 2
+
+
+@pytest.mark.parametrize(
+    "text, says",
+    [
+        (
+            "- 2d\n- 3d\n",
+            "{path}: a config file must be a mapping of keys (name:, training: ...), but this "
+            "one is a list",
+        ),
+        (
+            "families: {Decorr VAE: {beta: [1], gamma: five}}\n",
+            "config 'default' cannot run: families.Decorr VAE.gamma: 'five', expected a list "
+            "of numbers",
+        ),
+        (
+            "variants: [4d]\n",
+            "config 'default' cannot run: variants[0]: '4d', expected one of '2d', '3d'",
+        ),
+        (
+            "training:\n  epochs: 1\n  epochs: 2\n",
+            "{path}: key 'epochs' is given twice in one mapping, at lines 2 and 3; YAML would "
+            "keep the last silently",
+        ),
+    ],
+    ids=["list-overlay", "gamma-five", "unknown-variant", "duplicate-key"],
+)
+def test_the_command_refuses_a_bad_config_in_one_line(tmp_path, capsys, text, says):
+    """As the Snakefile refuses it (test_reliability.py holds that the words are the same)."""
+    path = tmp_path / "overlay.yaml"
+    path.write_text(text)
+    assert main(["status", "--configfile", str(path)]) == 2
+    said = capsys.readouterr()
+    assert said.err == f"error: {says.format(path=path)}\n" and said.out == ""

@@ -16,7 +16,7 @@ import pandas as pd
 import yaml
 
 from . import status
-from .config import load_config
+from .config import ConfigError, load_config
 from .records import measurements
 from .report import archived, prediction, results_page
 from .report.leaderboard import formatted, heading, notes, per_variant, read_table
@@ -94,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         try:
             config = load_config(*args.configfile)
-        except (FileNotFoundError, yaml.YAMLError) as err:
+        except (FileNotFoundError, ConfigError, yaml.YAMLError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
         print(status.report(status.study_state(config), config, args.cores))

@@ -311,7 +311,9 @@ def check_config(config: dict) -> None:
 
 
 def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
-    """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it."""
+    """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it, and
+    checked as it checks it (``check_config``), so that what reads it (``python -m armvae
+    status``) refuses what the workflow refuses, in the same words."""
     config = read_config_file(root / "config.yaml")
     loaded = []
     for overlay in overlays:
@@ -323,4 +325,5 @@ def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
     for values in loaded:
         update_config(config, values)
     replace_families(config, loaded)
+    check_config(config)
     return config
