@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 from test_budget import archive
 
-from armvae.report.results_page import fill, outside_facts
+from armvae.report.results_page import FACT, fill, outside_facts
 
 DOCS = Path(__file__).parents[1] / "docs"
 
@@ -76,3 +76,17 @@ def test_the_findings_hold_no_number_typed_by_hand():
     readme = section((ROOT / "README.md").read_text(), "What it found so far", "The whole study")
     assert typed_numbers(answer) == [] and typed_numbers(readme) == []
     assert fill(readme, DOCS / "results") == readme, "run: python -m armvae results-page"
+
+
+def test_the_readme_shows_an_archived_figure_and_table_before_its_prose():
+    """Above "What it found so far": a figure of an archive and five rows whose every cell is a
+    fact, as the archives fill them in."""
+    head = section((ROOT / "README.md").read_text(), "# Disentangling", "What it found so far")
+    (image,) = re.findall(r"!\[[^]]+\]\((docs/results/[^)]+\.png)\)", head)
+    assert (ROOT / image).is_file(), image
+    rows = [line for line in head.splitlines() if line.startswith("| ")][1:]
+    assert len(rows) == 5
+    for row in rows:
+        cells = [c.strip() for c in row.strip("|").split("|")][1:]
+        assert all(FACT.fullmatch(c) for c in cells), row
+    assert fill(head, DOCS / "results") == head, "run: python -m armvae results-page"
