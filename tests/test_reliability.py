@@ -776,6 +776,26 @@ def test_diverged_run_gets_a_file_that_says_so(trained_2d):
     assert result["final"] and "mean_corr" not in result
 
 
+@pytest.mark.parametrize(
+    "size, says",
+    [
+        (300, None),  # the test split's own size: nothing capped
+        (500, "capped at 300 test trajectories"),
+        (800, "capped at 300 test trajectories and 700 training trajectories"),
+    ],
+    ids=["split-size", "test-split", "both-splits"],
+)
+def test_a_capped_metric_samples_is_said_once_in_the_job_log(trained_2d, capsys, size, says):
+    """Once for the run, whose snapshot and final model share the subsamples; the job's script
+    sends its stderr to its log (armvae.workflow.logged)."""
+    data, paths = trained_2d
+    rows = evaluate(paths["vae"], data, {**EVALUATION_SETTINGS, "metric_samples": size}, ["VAE"])
+    assert len(rows) == 2
+    warnings = [line for line in capsys.readouterr().err.splitlines() if "metric_samples" in line]
+    expected = f"warning: evaluation.metric_samples {size} is more than the split holds: {says}"
+    assert warnings == ([expected] if says else [])
+
+
 def test_corrupt_checkpoint_is_named(trained_2d, tmp_path):
     data, paths = trained_2d
     broken = tmp_path / "model.pt"

@@ -11,6 +11,7 @@ than linearly (MIG, DCI) use seeded subsamples whose sizes are in the config (``
 """
 
 import math
+import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -77,6 +78,19 @@ def traversal_values(count: int, limit: float) -> np.ndarray:
 
 def subsample(n: int, size: int, rng: np.random.Generator) -> np.ndarray:
     return np.sort(rng.choice(n, size=min(n, size), replace=False))
+
+
+def say_if_capped(size: int, splits: dict[str, int]) -> None:
+    """A subsample of ``evaluation.metric_samples`` is capped at its split's size (``subsample``):
+    said once a job (scoring reads its inputs once), in its log, so that a small study's MIG and
+    DCI are not taken for those of the size the config asks for."""
+    caps = [f"{n} {name} trajectories" for name, n in splits.items() if n < size]
+    if caps:
+        print(
+            f"warning: evaluation.metric_samples {size} is more than the split holds: capped at "
+            + " and ".join(caps),
+            file=sys.stderr,
+        )
 
 
 def finite_or_none(value: float) -> float | None:
@@ -160,6 +174,7 @@ def inputs_of(coder: Coder, data: Dataset, settings: dict) -> Inputs:
     generator seeded with ``evaluation.seed``, consumed in this order."""
     rng = np.random.default_rng(settings["seed"])
     x = flat_normalised(data, "test", coder.normalisation)
+    say_if_capped(settings["metric_samples"], {"test": len(x), "training": len(data.train)})
     pick = subsample(len(x), settings["metric_samples"], rng)
     train_pick = subsample(len(data.train), settings["metric_samples"], rng)
     return Inputs(
