@@ -48,6 +48,7 @@ from armvae.files import write_json
 from armvae.layout import RunFiles, output_stem
 from armvae.model.checkpoint import load_trained
 from armvae.report.figures import correlations, sweeps
+from armvae.report.results_page import fill
 from armvae.report.table1 import write_table1
 from armvae.study import expand_runs
 from armvae.train import loop
@@ -835,6 +836,17 @@ FAMILIES = {
     "vae_beta5_gamma0": ["beta-VAE"],
     "vae_beta5_gamma1": ["beta-Decorr VAE"],
 }
+
+
+def test_a_results_page_block_naming_a_missing_archive_calls_it_missing(tmp_path):
+    (tmp_path / "not-an-archive").mkdir()  # a folder without study.json is named as such
+    with pytest.raises(FileNotFoundError) as error:
+        fill("<!-- archive: budget -->\n<!-- end -->\n", tmp_path)
+    assert str(error.value) == (
+        f"docs/results.md names the archive budget, which is missing ({tmp_path / 'budget'})"
+    )
+    with pytest.raises(FileNotFoundError, match="not-an-archive is not a study archive"):
+        fill("<!-- archive: not-an-archive -->\n<!-- end -->\n", tmp_path)
 
 
 def metrics_row(model: str, completed: bool = True) -> dict:

@@ -45,6 +45,10 @@ def block_text(kind: str, source: str, archives: Path) -> str:
         return prediction_text(archives, source)
     path = archives / source
     if "/" not in source:
+        if not path.is_dir():
+            raise FileNotFoundError(
+                f"docs/results.md names the archive {source}, which is missing ({path})"
+            )
         return provenance(path)
     if not path.exists():
         raise FileNotFoundError(f"docs/results.md names {source}, which no archive holds ({path})")
