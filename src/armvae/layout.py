@@ -40,23 +40,11 @@ class RunFiles(NamedTuple):
         return cls(*(folder / name for name in names))
 
 
-# What the notebooks draw, by name: each file's name below the results' figures/ (tables/) folder,
-# without its extension (each is written as .png and .pdf; .csv and .md; an animation as .gif).
-# The workflow declares these outputs and the notebooks write them, both from here.
-FIGURES = {
-    "trajectories": "fig1_trajectories_{variant}",
-    "arm": "fig2_arm_{variant}",
-    "correlations": "fig3_correlations_{variant}",
-    "sweeps": "fig4_sweeps_{variant}_{family}",  # a figure per family: family_slug
-    "traversals": "fig5_traversals_{model}",
-    "training_curves": "training_curves_{variant}",
-    "metric_curves": "metric_curves_{variant}",
-    "sensitivity": "sensitivity_{variant}",
-    "budget": "budget_{variant}",
-    "families": "families_{variant}",  # armvae.report.figures.families
-}
+# The tables the notebooks write, by name: each file's name below the results' tables/ folder,
+# without its extension (each is written as .csv, .md and .html). The workflow declares these
+# outputs and the notebooks write them, both from here; a figure's file name is its module's
+# FILE (armvae.report.figures), which both read alike.
 TABLES = {"sensitivity": "sensitivity_{variant}", "budget": "budget_{variant}"}
-ANIMATIONS = {"traversal_animation": "traversal_{model}"}  # below figures/ too, each a .gif
 
 
 def family_slug(family: str) -> str:
@@ -65,13 +53,13 @@ def family_slug(family: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", family.lower()).strip("-")
 
 
-def output_stem(folder: Path | str | None, name: str, **fields: object) -> str | None:
-    """Where a notebook writes ``name`` (a key of FIGURES, TABLES or ANIMATIONS) for ``fields``:
-    in ``folder``, or nowhere (None) where none is given, so that a notebook run by hand shows
-    what it draws and never overwrites what the workflow made."""
+def output_stem(folder: Path | str | None, file: str, **fields: object) -> str | None:
+    """Where a notebook writes ``file`` (a file name's pattern: a figure module's FILE, a value
+    of TABLES) for ``fields``: in ``folder``, or nowhere (None) where none is given, so that a
+    notebook run by hand shows what it draws and never overwrites what the workflow made."""
     if folder is None:
         return None
-    return str(Path(folder) / {**FIGURES, **TABLES, **ANIMATIONS}[name].format(**fields))
+    return str(Path(folder) / file.format(**fields))
 
 
 # The file that marks a checkout's root, where the notebooks' default paths start

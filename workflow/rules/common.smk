@@ -6,10 +6,8 @@ from snakemake.exceptions import WorkflowError
 
 from armvae.config import split_sizes
 from armvae.layout import (
-    ANIMATIONS,
     ARCHIVED_METRICS,
     DATASET_FILES,
-    FIGURES,
     REFERENCE_METRICS,
     RUN_FOLDER,
     STUDY_FILE,
@@ -18,6 +16,7 @@ from armvae.layout import (
     family_slug,
 )
 from armvae.report.budget import SPREAD_STUDY
+from armvae.report.figures import ANIMATIONS, FIGURES
 from armvae.study import (
     BASELINE,
     MODEL_PATTERN,
@@ -73,14 +72,14 @@ EXECUTED = f"{RESULTS}/notebooks"  # the executed notebooks, each run in this fo
 
 
 def figure(name, ext="png", **fields):
-    """A figure drawn by a notebook, by its name in armvae.layout.FIGURES; the variant and the
-    model stay wildcards unless given."""
+    """A figure drawn by a notebook, by its module's NAME (armvae.report.figures: the file is its
+    FILE); the variant and the model stay wildcards unless given."""
     stem = FIGURES[name].format(**{"variant": "{variant}", "model": "{model}", **fields})
     return f"{FIGURES_DIR}/{stem}.{ext}"
 
 
 def animation(name):
-    """An animation drawn by a notebook, by its name in armvae.layout.ANIMATIONS."""
+    """An animation drawn by a notebook, by its module's NAME (armvae.report.figures)."""
     return f"{FIGURES_DIR}/{ANIMATIONS[name]}.gif"
 
 
