@@ -82,8 +82,14 @@ def evaluation_split(results: Path) -> tuple[float, float] | None:
 
 
 def wall_clock(log: Path) -> float:
-    """Seconds from the first to the last timestamp of a Snakemake log."""
+    """Seconds from the first to the last timestamp of a Snakemake log; a log without any (a dry
+    run's, or a run's that had nothing to do) is named, as it times no job."""
     stamps = re.findall(r"^\[(\w{3} \w{3} +\d+ [\d:]+ \d{4})\]$", log.read_text(), re.M)
+    if not stamps:
+        raise SystemExit(
+            f"{log}: no job ran in this Snakemake log (a dry run's?): give --log the log of the "
+            "run that made the study"
+        )
     first, last = (datetime.strptime(s, "%a %b %d %H:%M:%S %Y") for s in (stamps[0], stamps[-1]))
     return (last - first).total_seconds()
 

@@ -849,6 +849,23 @@ def test_a_results_page_block_naming_a_missing_archive_calls_it_missing(tmp_path
         fill("<!-- archive: not-an-archive -->\n<!-- end -->\n", tmp_path)
 
 
+def test_the_study_breakdown_names_a_snakemake_log_in_which_no_job_ran(tmp_path):
+    """A dry run's log, or one of a run with nothing to do, has no job's timestamp to time."""
+    timed = tmp_path / "results" / "benchmarks" / "dataset"
+    timed.mkdir(parents=True)
+    (timed / "2d.tsv").write_text("s\th:m:s\n0.5\t0:00:00\n")
+    log = tmp_path / "dry.snakemake.log"
+    log.write_text("Building DAG of jobs...\nJob stats:\njob      count\n---  -----\nall 1\n")
+    script = ROOT / "benchmarks" / "study_breakdown.py"
+    command = [sys.executable, script, tmp_path / "results", "--log", log]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert result.stderr == (
+        f"{log}: no job ran in this Snakemake log (a dry run's?): give --log the log of the run "
+        "that made the study\n"
+    )
+
+
 def metrics_row(model: str, completed: bool = True) -> dict:
     """The final row of one run's metrics.json as evaluation writes it (planted values)."""
     beta, gamma = (None, None) if model == "ae" else map(float, model[8:].split("_gamma"))
