@@ -1,6 +1,8 @@
-"""The figures carry the study's style without changing anybody else's matplotlib settings."""
+"""The figures, a module each: catalogued once, short functions, and drawn in the study's style
+without changing anybody else's matplotlib settings."""
 
 import ast
+import importlib
 import json
 import re
 import subprocess
@@ -22,6 +24,7 @@ from PIL import Image, ImageSequence
 from armvae.data.dataset import DatasetSpec, spatial_channels, trajectories
 from armvae.data.kinematics import joint_positions
 from armvae.layout import TERMS
+from armvae.report import figures as catalogue
 from armvae.report.figures import (
     arm,
     correlations,
@@ -51,6 +54,49 @@ def closed_figures():
     """Each test's figures closed after it: pyplot keeps every figure it made."""
     yield
     plt.close("all")
+
+
+FIGURES = ROOT / "src" / "armvae" / "report" / "figures"
+SHARED = {"style", "panels"}  # what the figures draw alike: no figure of their own
+LONGEST, LARGEST = 60, 400  # lines of a function (its docstring too) and of a module
+
+
+def test_every_figure_module_declares_its_name_file_and_drawing_and_is_catalogued_once():
+    names = sorted(p.stem for p in FIGURES.glob("*.py") if p.stem not in {"__init__", *SHARED})
+    modules = [importlib.import_module(f"armvae.report.figures.{name}") for name in names]
+    for module in modules:
+        assert isinstance(module.NAME, str) and callable(module.draw), module.__name__
+        assert module.FILE is None or isinstance(module.FILE, str), module.__name__
+    listed = [*catalogue.SAVED, *catalogue.ANIMATED, *catalogue.SHOWN]
+    assert sorted(m.__name__ for m in listed) == sorted(m.__name__ for m in modules)
+    assert len({m.NAME for m in listed}) == len(listed)
+    files = [m.FILE for m in (*catalogue.SAVED, *catalogue.ANIMATED)]
+    assert None not in files and len(set(files)) == len(files)
+    assert all(m.FILE is None for m in catalogue.SHOWN)  # shown, never saved
+    assert {m.NAME: m.FILE for m in catalogue.SAVED} == catalogue.FIGURES
+    assert {m.NAME: m.FILE for m in catalogue.ANIMATED} == catalogue.ANIMATIONS
+
+
+def test_the_rules_declare_every_saved_figure_by_its_catalogued_name():
+    rules = "".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
+    declared = set(re.findall(r"\bfigure\(\s*\"(\w+)\"", rules))
+    assert declared == set(catalogue.FIGURES)
+    assert set(re.findall(r"\banimation\(\s*\"(\w+)\"", rules)) == set(catalogue.ANIMATIONS)
+
+
+def test_no_function_of_a_figure_is_over_60_lines_nor_a_module_over_400():
+    """A figure reads as its draw() and a few named helpers, each short enough to see whole."""
+    long = []
+    for path in sorted(FIGURES.glob("*.py")):
+        text = path.read_text()
+        if len(text.splitlines()) > LARGEST:
+            long.append(f"{path.name}: {len(text.splitlines())} lines")
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                lines = node.end_lineno - node.lineno + 1
+                if lines > LONGEST:
+                    long.append(f"{path.name}: {node.name}, {lines} lines")
+    assert not long
 
 
 def test_importing_the_module_changes_no_matplotlib_setting():
