@@ -25,4 +25,5 @@ dependencies:
       - ipykernel==7.4.0
       - jupyterlab==4.6.7
       - ipywidgets==8.1.9
+      - itables==2.9.1
       - jsonschema==4.23.0   # pyproject.toml says why
