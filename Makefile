@@ -10,12 +10,12 @@ SLURM_STAMP := $(VENV)/.installed-slurm
 CORES ?= 2
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 
-.PHONY: run test lint format test-slurm env benchmark clean-env
+.PHONY: run test lint format test-slurm env benchmark clean-env browser
 
 run: $(STAMP)
 	snakemake --cores $(CORES)
 
-test: $(DEV_STAMP)
+test: $(DEV_STAMP) browser
 	pytest --numprocesses $(CORES) --dist loadgroup
 
 # The same five checks as .pre-commit-config.yaml; `make format` applies the two formatters.
@@ -36,6 +36,13 @@ test-slurm: $(SLURM_STAMP)
 	tests/slurm/cluster.sh pytest -m slurm tests/slurm
 
 env: $(STAMP)
+
+# The report's first-view test renders it in Debian's chromium, installed here where it is missing
+# and we are root (as CI is); elsewhere that test says how to install it
+browser:
+	@command -v chromium >/dev/null || [ "$$(id -u)" != 0 ] || { \
+		echo "installing chromium (Debian package) for the report's test"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
 
 $(STAMP): pyproject.toml
 	test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)

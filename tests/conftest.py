@@ -128,6 +128,15 @@ def smoke_run(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def smoke_report(smoke_run) -> Path:
+    """The smoke study's report, as ``snakemake --report`` builds it: once per session."""
+    report = smoke_run / "report.html"
+    result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
+    assert result.returncode == 0, result.stdout + result.stderr
+    return report
+
+
+@pytest.fixture(scope="session")
 def trained_2d(tmp_path_factory, make_run):
     """A small 2d dataset and the model.pt of a VAE (with a snapshot of its first epoch), an AE
     and a run that diverged on it."""

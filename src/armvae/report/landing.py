@@ -52,7 +52,7 @@ def landing(
     paragraph = (
         f"**Found**: of the paper's claims, judged against the seed spread, {tallies} "
         f"(*{rst_text(category)}*, first in the menu). Made from config "
-        f"{rst_text(config_name)} at commit {rst_text(commit)} on {date}."
+        f"{rst_text(config_name)} at commit {rst_text(commit[:12])} on {date}."
     )
     before, marker, after = description.partition(FINDINGS)
     if not marker:
