@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from armvae.report import summary, table1
+from armvae.report import render, summary, table1
 from armvae.study import model_name
 
 FAMILIES = {
@@ -151,3 +151,22 @@ def test_markdown_and_latex_mark_the_best_of_each_criterion(runs):
     assert "\\toprule" in tex and "\\midrule" in tex and "\\bottomrule" in tex
     assert "\\textbf{0.990}" in tex and "_" not in tex.replace("\\label{tab:results}", "")
     assert "–" not in tex and "±" not in tex  # plain LaTeX, no unicode
+
+
+def test_columns_that_share_a_label_are_grouped_under_it_in_the_html():
+    """The paper side by side: each metric once over its paper, run and ratio columns."""
+    text = pd.DataFrame(
+        [["AE", "0.022", "0.19", "8.6", "0.6"]],
+        columns=["Model", "MAE, paper", "MAE, run", "MAE, ratio", "Kinematic error, recon. (m)"],
+    )
+    grouped = render.grouped_columns(text)
+    assert list(grouped.columns) == [
+        ("Model", ""),
+        ("MAE", "paper"),
+        ("MAE", "run"),
+        ("MAE", "ratio"),
+        ("Kinematic error, recon. (m)", ""),
+    ]
+    assert '<th colspan="3" halign="left">MAE</th>' in render.html_table(text, "c")
+    plain = pd.DataFrame([["1"]], columns=["Model"])
+    assert render.grouped_columns(plain) is plain

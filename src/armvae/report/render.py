@@ -17,7 +17,7 @@ HTML_STYLE = (
     "body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
     " th,td{padding:3px 8px;text-align:right} th{border-bottom:1px solid #444}"
     " td:nth-child(-n+2),th:nth-child(-n+2){text-align:left}"
-    " tr:nth-child(even){background:#f3f3f3}"
+    " th[colspan]{text-align:center} tr:nth-child(even){background:#f3f3f3}"
 )
 
 
@@ -58,10 +58,23 @@ def markdown_table(text: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def grouped_columns(text: pd.DataFrame) -> pd.DataFrame:
+    """The frame with a two-row header where several columns share a label before their last
+    ", " (``Latent KL (nats), paper``, ``..., run``, ``..., ratio``): the label once over its
+    parts, so that a wide comparison fits the report's pane."""
+    heads = [c.rsplit(", ", 1) if ", " in c else [c, ""] for c in text.columns]
+    shared = pd.Series([h[0] for h in heads]).value_counts()
+    pairs = [(h[0], h[1]) if shared[h[0]] > 1 else (", ".join(filter(None, h)), "") for h in heads]
+    if all(part == "" for _, part in pairs):
+        return text
+    return text.set_axis(pd.MultiIndex.from_tuples(pairs), axis=1)
+
+
 def html_table(text: pd.DataFrame, caption: str) -> str:
     """A frame of strings (bold as Markdown's ``**``) as a page of its own, which the report
-    shows inline."""
-    body = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", text.to_html(index=False, border=0))
+    shows inline; columns that share a label under one header (grouped_columns)."""
+    table = grouped_columns(text).to_html(index=False, border=0)
+    body = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", table)
     return (
         f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><style>{HTML_STYLE}</style>'
         f"</head><body><p>{html.escape(caption)}</p>\n{body}\n</body></html>\n"
