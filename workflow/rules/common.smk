@@ -219,6 +219,7 @@ def metrics_files():
 
 METRICS_TABLE = f"{RESULTS}/metrics.csv"  # scalar metrics: a row per run, snapshot and reference
 METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
+ALL_RUNS = f"{TABLES_DIR}/all_runs"  # every run with every metric, browsable: .csv, .html
 
 
 # --- results (docs/method.md §7) ---
@@ -333,6 +334,7 @@ def final_outputs():
         *[executed_notebook(f"dataset_{v}") for v in variants],
         METRICS_TABLE,
         *[table1(v, ext) for v in variants for ext in ("md", "html")],
+        f"{ALL_RUNS}.html",
         *[
             paper_table(n, v, e)
             for n in ("paper", "claims", "kl_matched", "families")

@@ -53,6 +53,31 @@ rule families_table:
         "../scripts/families_table.py"
 
 
+rule all_runs_table:
+    """Every run of the study with every metric, sortable and filterable (armvae.report.all_runs):
+    a page of its own and a CSV."""
+    input:
+        runs=METRICS_JSON,
+    output:
+        table=f"{ALL_RUNS}.csv",
+        table_html=report(
+            f"{ALL_RUNS}.html",
+            caption="../report/all_runs.rst",
+            category=TABLES_CATEGORY,
+            labels={"variant": ", ".join(config["variants"]), "table": "all runs"},
+        ),
+    log:
+        f"{RESULTS}/logs/tables/all_runs.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/tables/all_runs.tsv"
+    conda:
+        ENVIRONMENT
+    params:
+        config_name=config["name"],
+    script:
+        "../scripts/all_runs.py"
+
+
 rule paper_tables:
     """The paper's Table 1 beside this run, the paper's findings judged on it, and its beta-VAE
     points at matched latent KL, one variant."""
