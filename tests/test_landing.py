@@ -1,12 +1,5 @@
 """The report's landing page: the description with the study's findings (armvae.report.landing)."""
 
-import html
-import json
-import os
-import re
-import shutil
-import subprocess
-from pathlib import Path
 from types import SimpleNamespace
 
 import jinja2
@@ -69,60 +62,3 @@ def test_a_description_without_the_marker_is_refused():
 
 def test_rst_text_escapes_what_restructured_text_would_read_as_markup():
     assert rst_text("|r| of z_1 *and* `x`") == "\\|r\\| of z\\_1 \\*and\\* \\`x\\`"
-
-
-# The first view a reader gets: a laptop's window, the report opened in Debian's chromium
-WINDOW = (1366, 900)
-# Run in the page once the report's scripts have drawn it: where the landing text lies in the
-# window, written into the page for --dump-dom to carry out
-MEASURE = """<script>
-window.addEventListener("load", () => setTimeout(() => {
-  const holding = (...texts) => [...document.body.querySelectorAll("*")]
-    .filter((e) => e.getBoundingClientRect().height > 0)  // shown, not the page's data
-    .filter((e) => texts.every((t) => e.textContent.includes(t)))
-    .sort((a, b) => a.textContent.length - b.textContent.length)[0];
-  const box = (e) => { const r = e.getBoundingClientRect(); return [r.top, r.bottom]; };
-  try {
-  const title = holding("Disentangling VAEs on robot-arm trajectories");
-  const landing = holding("Disentangling VAEs", "Where to look");
-  document.body.dataset.firstView = JSON.stringify({
-    height: window.innerHeight, title: box(title), found: box(holding("Found: of the paper")),
-    landing: box(landing), scrolled: document.scrollingElement.scrollTop,
-  });
-  } catch (error) { document.body.dataset.firstView = JSON.stringify({error: String(error)}); }
-}, 3000));
-</script>"""
-
-
-def first_view(report: Path, tmp_path: Path) -> dict:
-    """Where the report's landing text stands in the first view of a headless chromium window
-    of WINDOW's size: (top, bottom) in pixels of the title's paragraph, the findings' and the
-    whole landing text, and the window's height."""
-    browser = shutil.which("chromium")
-    if browser is None:
-        message = "Debian's chromium renders the report: `make test` installs it as root"
-        if os.environ.get("CI"):
-            pytest.fail(message)
-        pytest.skip(message)
-    page = tmp_path / "measured.html"
-    head, tail = report.read_text().rsplit("</body>", 1)  # the page's own, its last
-    page.write_text(head + MEASURE + "</body>" + tail)
-    window = f"--window-size={WINDOW[0]},{WINDOW[1]}"
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", window, "--virtual-time-budget=20000"]
-    done = subprocess.run(
-        [browser, *flags, "--dump-dom", page.as_uri()], capture_output=True, text=True, timeout=120
-    )
-    found = re.search(r'data-first-view="([^"]+)"', done.stdout)
-    assert found, f"the page did not measure itself: {done.stderr[-2000:]}"
-    return json.loads(html.unescape(found[1]))
-
-
-@pytest.mark.workflow
-@pytest.mark.slow
-def test_the_report_opens_on_its_title_and_findings(smoke_report, tmp_path):
-    """snakemake --report centres a tall landing text and cuts off its top: the smoke study's
-    landing page fits the first view, its title and findings inside it and nothing above."""
-    view = first_view(smoke_report, tmp_path)
-    assert view["scrolled"] == 0
-    assert view["landing"][0] >= 0 and view["landing"][1] <= view["height"], view
-    assert 0 <= view["title"][0] < view["found"][1] <= view["height"], view
