@@ -133,6 +133,8 @@ def smoke_report(smoke_run) -> Path:
     report = smoke_run / "report.html"
     result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
     assert result.returncode == 0, result.stdout + result.stderr
+    # a caption with reStructuredText errors: docutils says so while the report is built
+    assert "Docutils" not in result.stdout + result.stderr, result.stdout + result.stderr
     return report
 
 

@@ -237,7 +237,7 @@ def test_the_animated_arm_is_posed_by_the_decoded_angles_and_seen_as_its_variant
         assert np.allclose(elbow, 0.5) == (dims == 3) and (elbow <= 0.5 + 1e-6).all()
 
 
-def test_the_animated_traversal_is_a_gif_of_a_frame_per_value_on_one_scale(tmp_path):
+def test_the_animated_traversal_is_an_apng_of_a_frame_per_value_on_one_scale(tmp_path):
     values = np.linspace(-3, 3, 4)
     panels = {v: planted_traversal(v, values) for v in ("2d", "3d")}
     animation = traversal_animation.draw(panels, values, "VAE (beta 1, gamma 0)")
@@ -246,12 +246,13 @@ def test_the_animated_traversal_is_a_gif_of_a_frame_per_value_on_one_scale(tmp_p
     save = traversal_animation.save_animation
     assert save(animation, None) is None and not list(tmp_path.iterdir())
     path = save(animation, tmp_path / "traversal_vae")
-    assert list(tmp_path.iterdir()) == [path] and path.name == "traversal_vae.gif"
-    with Image.open(path) as gif:
-        assert gif.format == "GIF" and gif.n_frames == len(values)
+    assert list(tmp_path.iterdir()) == [path] and path.name == "traversal_vae.png"
+    with Image.open(path) as png:  # animated, looping: what the report and browsers play
+        assert (png.format, png.is_animated, png.n_frames) == ("PNG", True, len(values))
+        assert png.info["loop"] == 0 and png.info["duration"] == 1000 / 4
         size, dpi = traversal_animation.ANIMATION_SIZE, traversal_animation.ANIMATION_DPI
-        assert gif.size == tuple(round(i * dpi) for i in size)
-        frames = [np.asarray(frame.convert("RGB")) for frame in ImageSequence.Iterator(gif)]
+        assert png.size == tuple(round(i * dpi) for i in size)
+        frames = [np.asarray(frame.convert("RGB")) for frame in ImageSequence.Iterator(png)]
     assert (frames[0] != frames[-1]).any() and path.stat().st_size < 300_000
     above, in_3d = fig.axes
     assert (above.get_xlabel(), above.get_ylabel()) == ("x [m]", "y [m]") and above.name != "3d"

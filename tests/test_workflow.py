@@ -62,8 +62,8 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
 
 
 def test_the_smoke_dag_animates_each_selected_models_traversal(tmp_path):
-    gifs = [f"{SMOKE_CONFIG['results']}/figures/traversal_{m}.gif" for m in SELECTED]
-    jobs = planned_jobs(snakemake(tmp_path, "-n", *gifs, "--configfile", str(SMOKE)))
+    animated = [f"{SMOKE_CONFIG['results']}/figures/traversal_{m}.png" for m in SELECTED]
+    jobs = planned_jobs(snakemake(tmp_path, "-n", *animated, "--configfile", str(SMOKE)))
     assert jobs["trajectories_notebook"] == len(SELECTED) == 2  # the notebook of figure 5
 
 
@@ -141,10 +141,10 @@ def test_smoke_run_draws_every_figure_as_a_real_image(smoke_run, stem):
 @pytest.mark.workflow
 @pytest.mark.slow
 @pytest.mark.parametrize("model", SELECTED)
-def test_smoke_run_animates_each_selected_models_traversal_as_a_gif(smoke_run, model):
-    with Image.open(smoke_run / "figures" / f"traversal_{model}.gif") as gif:
+def test_smoke_run_animates_each_selected_models_traversal_as_an_apng(smoke_run, model):
+    with Image.open(smoke_run / "figures" / f"traversal_{model}.png") as png:
         frames = SMOKE_CONFIG["evaluation"]["traversal_values"]
-        assert (gif.format, gif.n_frames) == ("GIF", frames)
+        assert (png.format, png.is_animated, png.n_frames) == ("PNG", True, frames)
 
 
 @pytest.mark.workflow
@@ -219,11 +219,8 @@ def png_size(data_uri: str) -> tuple[int, int]:
 
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_report_gathers_tables_and_figures(smoke_run):
-    report = smoke_run / "report.html"
-    result = snakemake(smoke_run.parents[1], "--configfile", str(SMOKE), "--report", str(report))
-    assert result.returncode == 0, result.stderr
-    html = report.read_text(errors="replace")
+def test_report_gathers_tables_and_figures(smoke_report):
+    html = smoke_report.read_text(errors="replace")
     for name in (
         "Figure 1",
         "Figure 3",
@@ -234,13 +231,13 @@ def test_report_gathers_tables_and_figures(smoke_run):
         "claims_3d.html",
         "kl_matched_2d.html",
         "Feature Disentanglement of Robot Trajectories",  # the workflow-level description
-        "What this study found",  # and the findings on the landing page
+        "Where to look",  # and the findings on the landing page
     ):
         assert name in html, name
     # each table once, as a table: a CSV beside it would make a toggle that opens on the CSV
     entries = report_entries(html)
     tables = [e for e in entries.values() if "/tables/" in e["path"]]
-    assert "table1_2d.html" in {e["name"] for e in tables}
+    assert {"table1_2d.html", "all_runs.html"} <= {e["name"] for e in tables}
     assert {e["mime_type"] for e in tables} == {"text/html"}
     assert not [e["name"] for e in entries.values() if e["name"].endswith(".csv")]
     # every figure whole in the report's pane at 1400 x 900 (helpers.REPORT_PANE)
@@ -259,10 +256,14 @@ def test_report_gathers_tables_and_figures(smoke_run):
     # figure 5 labelled by its model's families and (beta, gamma), not by its folder's name
     models = {e["labels"]["model"] for e in entries.values() if e["name"].startswith("fig5_")}
     assert models == {"VAE/beta-VAE/Decorr VAE (1, 0)", "beta-Decorr VAE (5, 1)"}
+    # figure 5 animated: a PNG the pane plays, listed first (its label sorts before "traversals")
+    animated = [e for e in entries.values() if e["name"].startswith("traversal_")]
+    assert {e["mime_type"] for e in animated} == {"image/png"} and len(animated) == len(SELECTED)
+    assert sorted({"animated", "traversals"})[0] == animated[0]["labels"]["figure"]
     # a notebook's parameters are listed by name, not as one shell-quoted blob
     assert "figures_dir=../figures" in html and "-y '" not in html
     # a caption with reStructuredText errors renders as docutils' system messages
-    assert "System Message" not in html and "Docutils" not in result.stdout + result.stderr
+    assert "System Message" not in html
 
 
 @pytest.mark.workflow

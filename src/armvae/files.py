@@ -31,7 +31,7 @@ def replacing(path: Path | str, keep_extension: bool = False) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it to ``path`` if the block succeeds, delete
     it if the block fails. Nested blocks rename in reverse order of entry. ``keep_extension``
     ends the temporary name with ``path``'s, for a writer that picks the format by it (Pillow's,
-    which matplotlib's GIF writer calls without a format)."""
+    which matplotlib's animation writer calls without a format)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp{path.suffix if keep_extension else ''}")

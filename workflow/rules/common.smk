@@ -80,7 +80,7 @@ def figure(name, ext="png", **fields):
 
 def animation(name):
     """An animation drawn by a notebook, by its module's NAME (armvae.report.figures)."""
-    return f"{FIGURES_DIR}/{ANIMATIONS[name]}.gif"
+    return f"{FIGURES_DIR}/{ANIMATIONS[name]}.png"  # animated: armvae.report.figures
 
 
 # Every notebook rule runs this script, its params the notebook's parameters (only its own, so that

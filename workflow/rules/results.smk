@@ -211,7 +211,7 @@ rule trajectories_notebook:
             category="Figure 5",
             labels=lambda wildcards: {
                 "model": selected_label(wildcards.model),
-                "figure": "animated (GIF)",
+                "figure": "animated",
             },
         ),
     log:

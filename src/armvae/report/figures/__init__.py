@@ -37,7 +37,7 @@ SAVED = (
     budget,
     families,
 )
-ANIMATED = (traversal_animation,)  # saved as a .gif
+ANIMATED = (traversal_animation,)  # saved as an animated PNG
 SHOWN = (trajectory_panels,)  # only shown, in the explore notebook: no FILE
 FIGURES: dict[str, str] = {m.NAME: m.FILE for m in SAVED}
 ANIMATIONS: dict[str, str] = {m.NAME: m.FILE for m in ANIMATED}

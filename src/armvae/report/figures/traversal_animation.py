@@ -1,5 +1,6 @@
-"""The animated traversal (a GIF per selected model): a panel per variant, a frame per value of
-its highest-scoring latent, the arm posed by the decoded joint angles following the decoded path."""
+"""The animated traversal (an animated PNG per selected model, which the report and browsers play
+inline): a panel per variant, a frame per value of its highest-scoring latent, the arm posed by
+the decoded joint angles following the decoded path."""
 
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -24,7 +25,8 @@ if TYPE_CHECKING:  # the 3D panels' axes, which matplotlib makes for projection=
     from mpl_toolkits.mplot3d import Axes3D
 
 NAME = "traversal_animation"
-FILE = "traversal_{model}"  # below the results' figures/ too, a .gif
+FILE = "traversal_{model}"  # below the results' figures/ too
+EXTENSION = "png"  # an animated PNG (APNG): shown and played where a PNG is, the report's pane too
 # The arm at ARM_POSES time steps of each decoded trajectory, light to dark from start to end;
 # small enough to keep (700 x 340 px)
 ARM_POSES, ARM_SHADES = 6, (0.78, 0.1)
@@ -160,11 +162,12 @@ def common_limits(paths: Iterable[np.ndarray]) -> tuple[float, float]:
 
 @styled  # the frames are drawn as they are written: in the style too
 def save_animation(animation: FuncAnimation, stem: Path | str | None) -> Path | None:
-    """Save ``animation`` as ``stem.gif`` by Pillow's writer (no ffmpeg), written whole then
-    renamed; nothing where ``stem`` is None (a notebook run by hand)."""
+    """Save ``animation`` as ``stem.png``, an animated PNG looping forever, by Pillow's writer
+    (no ffmpeg), written whole then renamed; nothing where ``stem`` is None (a notebook run by
+    hand)."""
     if stem is None:
         return None
-    path = Path(f"{stem}.gif")
+    path = Path(f"{stem}.{EXTENSION}")
     with replacing(path, keep_extension=True) as tmp:
         animation.save(tmp, writer=PillowWriter(fps=ANIMATION_FPS), dpi=ANIMATION_DPI)
     return path
