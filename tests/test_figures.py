@@ -29,6 +29,7 @@ from armvae.report.figures import (
     arm,
     correlations,
     metric_curves,
+    reconstructions,
     sensitivity,
     style,
     sweeps,
@@ -212,6 +213,28 @@ def test_figure_5_draws_every_model_on_the_same_scale():
     assert limits[0] == limits[1]
     both = [ax for f in (small, large) for ax in f.axes if ax.name == "3d"]
     assert {ax.get_zlim() for ax in both} == {(-1.05, 1.05)}
+
+
+def test_the_reconstructions_draw_each_test_trajectory_and_its_reconstruction_and_error():
+    """A row per variant, a panel per trajectory: its path and its reconstruction's, each with
+    its two ends; the error is the mean absolute difference of the paths, in metres."""
+    t = np.linspace(0, 1, 20)
+    blocks = {}
+    for variant, dims in (("2d", 2), ("3d", 3)):
+        data = np.stack([np.stack([t * k / 3] * dims, axis=-1) for k in (1, 2, 3)])
+        blocks[variant] = reconstructions.reconstructed(np.array([4, 9, 11]), data, data + 0.1)
+    assert blocks["2d"].errors == pytest.approx([0.1, 0.1, 0.1])
+    fig = reconstructions.draw(blocks, (0.5, 0.5), "VAE (1, 0), seed 0")
+    panels = [ax for ax in fig.axes if ax.get_title()]
+    assert [ax.get_title() for ax in panels] == [
+        f"{v} #{i}\nMAE 0.100 m" for v in ("2d", "3d") for i in (4, 9, 11)
+    ]
+    assert [ax.name for ax in panels] == ["rectilinear"] * 3 + ["3d"] * 3
+    for ax in panels:  # the data, its ends, the reconstruction, its ends
+        assert len(ax.get_lines()) == 6 and ax.get_xlim() == (-1.05, 1.05)
+        assert [line.get_linestyle() for line in ax.get_lines()[::3]] == ["-", "--"]
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert labels == ["test trajectory", "reconstruction", "start", "end"]
 
 
 def planted_traversal(variant: str, values: np.ndarray) -> traversal_animation.ArmTraversal:

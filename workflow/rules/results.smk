@@ -205,6 +205,13 @@ rule trajectories_notebook:
             },
         ),
         fig5_pdf=figure("traversals", "pdf"),
+        reconstructions=report(
+            figure("reconstructions"),
+            caption="../report/reconstructions.rst",
+            category="Reconstructions",
+            labels=lambda wildcards: {"model": selected_label(wildcards.model)},
+        ),
+        reconstructions_pdf=figure("reconstructions", "pdf"),
         animation=report(
             animation("traversal_animation"),
             caption="../report/traversal_animation.rst",
@@ -234,6 +241,7 @@ rule trajectories_notebook:
         traversal_values=config["evaluation"]["traversal_values"],
         traversal_range=config["evaluation"]["traversal_range"],
         width=config["figures"]["width"],
+        seed=config["figures"]["seed"],
     script:
         NOTEBOOK_SCRIPT
 
