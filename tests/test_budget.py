@@ -224,6 +224,29 @@ def test_the_budget_figure_leaves_out_the_configurations_without_a_trend():
     assert "AE" in names and "VAE (1, 0)" in names and "beta-VAE (5, 0)" not in names
     styles = [line.get_linestyle() for line in fig.axes[0].get_lines()]
     assert styles.count("-") == 2  # not in the figure
+    assert fig.get_suptitle() == "studies planted"  # the study of its points alone
+
+
+def test_a_budget_figure_without_a_trend_says_so_and_names_no_study():
+    """The 3d variant has only the default study's points: no trend, no empty frame."""
+    curve = budget.points(planted_metrics(), "small", N_TRAIN // 1000)
+    fig = budget_figure.draw(curve, budget.budget_table(curve, "2d"), budget.PAPER_BUDGET, "3d")
+    (ax,) = fig.axes
+    (text,) = ax.texts
+    assert not ax.axison and text.get_text().startswith("3d\nno configuration was trained")
+    assert "small" not in text.get_text()
+
+
+def test_the_studies_named_are_those_with_points_of_the_variant():
+    curve = pd.concat(
+        [
+            budget.points(planted_metrics(), "both", N_TRAIN),
+            budget.points(planted_metrics(), "only2d", N_TRAIN),
+            budget.points(planted_metrics().assign(variant="3d"), "both", N_TRAIN),
+        ]
+    )
+    assert budget.studies_of(curve, "2d") == "both, only2d"
+    assert budget.studies_of(curve, "3d") == "both"
 
 
 def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):

@@ -84,7 +84,7 @@ def budget_of(
     training = training_choices(load_study(folder).config)
     alike = [a for a in archives if budget.trained_alike(a, training)]
     curve = budget.archive_points(alike)
-    studies = ", ".join(dict.fromkeys(curve["study"]))
+    studies = budget.studies_of(curve, variant)
     spread = [a for a in archives if load_study(a).name == budget.SPREAD_STUDY]
     spreads = budget.spreads_of(load_metrics(spread[0])) if spread else {}
     return curve, budget.budget_table(curve, variant, spreads), studies
@@ -112,7 +112,7 @@ def render_budget(
         curve[curve["variant"] == variant],
         table,
         budget.PAPER_BUDGET,
-        title=f"{variant}, config {name}; studies {studies}",
+        title=f"{variant}, config {name}",
     )
     save_figure(fig, out / "figures" / f"budget_{variant}", formats=("png",))
 

@@ -296,6 +296,12 @@ def join_points(parts: Sequence[pd.DataFrame]) -> pd.DataFrame:
     return curve[~curve[same].duplicated()].reset_index(drop=True)
 
 
+def studies_of(curve: pd.DataFrame, variant: str) -> str:
+    """The studies with points of ``variant`` in the joined ``curve``, in its order: what its
+    table and figure name (a study of 2d alone adds nothing to 3d's)."""
+    return ", ".join(dict.fromkeys(curve.loc[curve["variant"] == variant, "study"]))
+
+
 def points_frame() -> pd.DataFrame:
     """No points, with the columns of some."""
     keys = ["variant", "model", "beta", "gamma", "seed", "epoch", "study", "seen"]

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..budget import CURVE_METRICS
-from .style import AXIS_LABELS, MARKERS, WIDTHS, foot_legend, plain_log_y, styled
+from .style import AXIS_LABELS, MARKERS, WIDTHS, foot_legend, message, plain_log_y, styled
 
 NAME = "budget"
 FILE = "budget_{variant}"
@@ -26,11 +26,16 @@ def draw(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float, title: s
     trend's value at the paper's budget with its 95 % interval, and the paper's value as a
     dashed line in the configuration's colour.
     Only the configurations with a trend are drawn (armvae.report.budget.trend: those trained
-    near enough to the paper's budget); the table holds the others."""
+    near enough to the paper's budget), and ``title`` is followed by the studies that have
+    points of them; the table holds the others. Without a trend, a figure that says so."""
     metrics = [m for m in CURVE_METRICS if m in set(table["metric"])]
     table = table[table.groupby("model")["at_paper_budget"].transform("count") > 0]
     labels = list(dict.fromkeys(table["label"]))
-    studies = list(dict.fromkeys(curve["study"]))
+    studies = list(dict.fromkeys(curve.loc[curve["model"].isin(table["model"]), "study"]))
+    heading = "; ".join(filter(None, [title, f"studies {', '.join(studies)}" if studies else ""]))
+    if not labels:
+        why = "no configuration was trained near enough to the paper's budget for a trend"
+        return message([heading, f"{why}: the budget table lists its points"])
     palette = dict(zip(labels, sns.color_palette("colorblind", len(labels)), strict=True))
     rows = -(-len(metrics) // COLUMNS)
     fig, axes = plt.subplots(
@@ -55,8 +60,7 @@ def draw(curve: pd.DataFrame, table: pd.DataFrame, paper_budget: float, title: s
         metric_axes(ax, metric, paper_budget)
     name_lowest(axes, len(metrics))
     legend(fig, labels, palette, studies)
-    if title:
-        fig.suptitle(title, fontsize=8)
+    fig.suptitle(heading, fontsize=8)
     return fig
 
 
