@@ -646,3 +646,19 @@ def test_a_3d_panel_names_its_axes_off_their_tick_labels_and_labels_z():
         for axis in (labelled.xaxis, labelled.yaxis, labelled.zaxis):
             name = axis.label.get_window_extent()
             assert not any(name.overlaps(tick) for tick in ticks), axis.label.get_text()
+
+
+def test_a_panel_that_draws_nothing_of_the_data_is_refused_by_name(tmp_path):
+    """An empty frame shows nothing: the budget figure of a variant without a trend drew only
+    its reference lines. A panel with data, a message or a hidden panel is fine."""
+    fig, (drawn, empty, hidden) = plt.subplots(1, 3)
+    drawn.plot([0, 1], [0, 1])
+    empty.axhline(0.5)  # a reference line across the panel: not data
+    empty.axvline(0.5)
+    empty.set_ylabel("latent KL (nats)")
+    hidden.set_visible(False)
+    assert style.empty_panels(fig) == ["latent KL (nats)"]
+    with pytest.raises(ValueError, match=r"nothing drawn in latent KL \(nats\)"):
+        style.save_figure(fig, tmp_path / "budget_3d")
+    assert not list(tmp_path.iterdir())
+    assert style.empty_panels(style.message(["3d", "no trend"])) == []

@@ -117,7 +117,7 @@ FIGURES = [
     for figure in ("fig1_trajectories", "fig2_arm", "fig3_correlations")
     + ("training_curves", "metric_curves")
     for v in VARIANTS
-] + [f"fig5_traversals_{m}" for m in SELECTED]
+] + [f"{figure}_{m}" for figure in ("fig5_traversals", "reconstructions") for m in SELECTED]
 SWEEPS = [  # figure 4, a figure per family of two or more configurations
     f"fig4_sweeps_{v}_{family_slug(f)}"
     for v in VARIANTS

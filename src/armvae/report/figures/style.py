@@ -105,6 +105,20 @@ def wrapped_label(label: str, width: float) -> str:
     )
 
 
+def empty_panels(fig: Figure) -> list[str]:
+    """The panels of ``fig`` that are shown with their axes yet draw nothing of the data: no
+    line in data coordinates (a reference line across the panel, axhline's, is not data), no
+    points, image, patch or text. Each named by its title or axis label, else its place."""
+    empty = []
+    for k, ax in enumerate(fig.axes):
+        lines = [line for line in ax.get_lines() if line.get_transform() is ax.transData]
+        if ax.get_visible() and ax.axison and not (
+            lines or ax.collections or ax.images or ax.patches or ax.texts
+        ):
+            empty.append(ax.get_title() or ax.get_ylabel() or f"panel {k + 1}")
+    return empty
+
+
 @styled  # matplotlib makes some artists (ticks) only when it draws: in the style too
 def save_figure(
     fig: Figure, stem: Path | str | None, formats: Sequence[str] = ("png", "pdf")
@@ -112,7 +126,12 @@ def save_figure(
     """Save ``fig`` as ``stem.<format>`` for each format, each written whole then renamed;
     cropped to what is drawn, except a figure drawn to its size (at_size), saved as it is.
     Nothing is saved where ``stem`` is None (a notebook run by hand: armvae.layout.output_stem).
-    The files carry no date, so that the same figure is the same bytes."""
+    The files carry no date, so that the same figure is the same bytes. A figure with a panel
+    that draws nothing is refused (empty_panels): an empty frame shows nothing; draw a message
+    saying what is missing instead."""
+    empty = empty_panels(fig)
+    if empty:
+        raise ValueError(f"{stem}: nothing drawn in {', '.join(empty)}: a message says why")
     if stem is None:
         return []
     paths = [Path(f"{stem}.{fmt}") for fmt in formats]
