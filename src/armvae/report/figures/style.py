@@ -112,8 +112,10 @@ def empty_panels(fig: Figure) -> list[str]:
     empty = []
     for k, ax in enumerate(fig.axes):
         lines = [line for line in ax.get_lines() if line.get_transform() is ax.transData]
-        if ax.get_visible() and ax.axison and not (
-            lines or ax.collections or ax.images or ax.patches or ax.texts
+        if (
+            ax.get_visible()
+            and ax.axison
+            and not (lines or ax.collections or ax.images or ax.patches or ax.texts)
         ):
             empty.append(ax.get_title() or ax.get_ylabel() or f"panel {k + 1}")
     return empty
