@@ -3,7 +3,9 @@
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import ROOT
 
+from armvae.evaluate.catalogue import LABELS
 from armvae.report import render, summary, table1
 from armvae.study import model_name
 
@@ -170,3 +172,15 @@ def test_columns_that_share_a_label_are_grouped_under_it_in_the_html():
     assert '<th colspan="3" halign="left">MAE</th>' in render.html_table(text, "c")
     plain = pd.DataFrame([["1"]], columns=["Model"])
     assert render.grouped_columns(plain) is plain
+
+
+def test_the_standard_scores_table_has_table_1_s_rows_with_the_field_s_scores(tmp_path):
+    runs = pd.read_csv(ROOT / "docs" / "results" / "default" / "metrics.csv")
+    runs = runs[runs["final"]]
+    standard = table1.write_standard(runs, "2d", tmp_path / "standard_2d")
+    rows = table1.table1(runs, "2d")
+    assert list(standard["model"]) == list(rows["model"])  # Table 1's selections
+    assert [c for c in standard.columns if c in LABELS] == list(table1.STANDARD)
+    assert standard["mig_std"].notna().sum() > 0  # a spread where a configuration has seeds
+    text = (tmp_path / "standard_2d.md").read_text()
+    assert "| MIG | SAP |" in text

@@ -24,7 +24,7 @@ from .figures import budget as budget_figure
 from .figures.style import save_figure
 from .kl_matched import write_kl_matched
 from .paper import write_paper_table
-from .table1 import write_table1
+from .table1 import write_standard, write_table1
 
 SENSITIVITY_METRICS = "sensitivity_metrics.csv"
 
@@ -62,6 +62,7 @@ def render_tables(folder: Path, archives: list[Path], out: Path, figures: bool =
     (out / "figures").mkdir(exist_ok=True)
     for variant in config["variants"]:
         write_table1(runs, variant, tables / f"table1_{variant}")
+        write_standard(runs, variant, tables / f"standard_{variant}")
         write_paper_table(runs, variant, tables / f"paper_{variant}")
         write_claims(runs, variant, tables / f"claims_{variant}")
         write_kl_matched(runs, variant, tables / f"kl_matched_{variant}")
@@ -119,17 +120,20 @@ def render_budget(
 
 def render_archive(folder: Path | str, root: Path | str, check: bool = False) -> list[str]:
     """Render the archive's tables (its Markdown, as the archive keeps them) and budget figures
-    again; with ``check``, write nothing. Returns the tables that were (or would be) changed."""
+    again, a table today's code adds among them; with ``check``, write nothing. Returns the
+    tables that were (or would be) changed or added."""
     folder, archives = Path(folder), archives_in(root)
     changed = []
     with tempfile.TemporaryDirectory() as scratch:
         out = Path(scratch)
         render_tables(folder, archives, out, figures=not check)
+        rendered = {p.name for p in (out / "tables").glob("*.md")}
         for kept in sorted((folder / "tables").glob("*.md")):
-            new = out / "tables" / kept.name
-            if not new.exists():
+            if kept.name not in rendered:
                 raise FileNotFoundError(f"{kept}: today's code renders no such table")
-            if new.read_text() != kept.read_text():
+        for name in sorted(rendered):
+            new, kept = out / "tables" / name, folder / "tables" / name
+            if not kept.exists() or new.read_text() != kept.read_text():
                 changed.append(str(kept))
                 if not check:
                     shutil.copyfile(new, kept)

@@ -16,6 +16,8 @@ TABLE_METRICS = ("recon_mae", "kl_latent", "mean_corr")  # the criteria's column
 # many latents the model uses
 SHOWN = ("probe_corr", "mean_corr_active", "active_units")
 DIGITS = {"active_units": ".3g"}  # a count: "5", or "5.33 ± 0.577" over seeds
+# The field's standard scores (disentanglement_lib's) of Table 1's rows: a table of their own
+STANDARD = ("mig", "sap", "dci_disentanglement", "dci_completeness", "dci_informativeness")
 REFERENCE_SELECTION = "reference"  # the selection column of the reference encoders' rows
 SELECTIONS = {
     "mean_corr": "best mean corr.",
@@ -37,8 +39,11 @@ def reference_picks(summary: pd.DataFrame) -> list[tuple[str, str, pd.Series | N
     ]
 
 
-def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
-    """Table 1 of one variant: the baselines, then each family's best under each criterion."""
+def table1(
+    table: pd.DataFrame, variant: str, metrics: tuple[str, ...] = (*TABLE_METRICS, *SHOWN)
+) -> pd.DataFrame:
+    """Table 1 of one variant: the baselines, then each family's best under each criterion,
+    with ``metrics`` (Table 1's own, or STANDARD's) as mean and sd over seeds."""
     summary = by_configuration(table[table["variant"] == variant])
     families = paper_families(table)
     picks = [("baseline", f, best(summary, f, "mean_corr")) for f in BASELINES]
@@ -55,15 +60,15 @@ def table1(table: pd.DataFrame, variant: str) -> pd.DataFrame:
             rows.append({**entry, "note": "no completed run"})
             continue
         entry.update({"beta": row["beta"], "gamma": row["gamma"], "seeds": int(row["seeds"])})
-        for metric in (*TABLE_METRICS, *SHOWN):
-            entry[metric], entry[f"{metric}_std"] = row[metric], row[f"{metric}_std"]
+        for metric in metrics:
+            entry[metric], entry[f"{metric}_std"] = row.get(metric), row.get(f"{metric}_std")
         rows.append(entry)
     columns = [
         "selection",
         "model",
         "beta",
         "gamma",
-        *[f"{m}{s}" for m in (*TABLE_METRICS, *SHOWN) for s in ("", "_std")],
+        *[f"{m}{s}" for m in metrics for s in ("", "_std")],
         "seeds",
         "note",
     ]
@@ -78,7 +83,7 @@ def best_cells(t1: pd.DataFrame) -> dict[str, int]:
     models = t1[t1["selection"] != REFERENCE_SELECTION]
     cells = {}
     for m in TABLE_METRICS:
-        if models[m].notna().any():
+        if m in models and models[m].notna().any():
             best = models[m].max() if CRITERIA[m] == "max" else models[m].min()
             tied = models[models[m] == best]
             own = tied[tied["selection"] == SELECTIONS[m]]
@@ -99,7 +104,7 @@ def formatted(t1: pd.DataFrame, latex: bool = False) -> pd.DataFrame:
             "gamma": [number(g, latex) for g in t1["gamma"]],
         }
     )
-    for metric in (*TABLE_METRICS, *SHOWN):
+    for metric in (c for c in t1.columns if c in LABELS):
         out[LABELS[metric]] = [
             cell(v, s, highlight.get(metric) == i, latex, DIGITS.get(metric, ".3f"))
             for i, v, s in zip(t1.index, t1[metric], t1[f"{metric}_std"], strict=True)
@@ -131,4 +136,19 @@ def write_table1(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.DataF
         "each factor's |r| with its linear prediction from all latents."
     )
     write_table(stem, table, formatted(table), caption, to_latex(table, caption))
+    return table
+
+
+def write_standard(runs: pd.DataFrame, variant: str, stem: Path | str) -> pd.DataFrame:
+    """Table 1's rows with the field's standard scores (STANDARD: MIG, SAP, DCI's three), as
+    ``stem``.csv, .md and .html; returns it."""
+    table = table1(runs, variant, STANDARD)
+    config_name = runs["config"].iloc[0]
+    table.insert(0, "config", config_name)
+    caption = (
+        f"Table 1's rows with the field's standard scores ({variant} variant, config "
+        f"{config_name}): MIG, SAP and DCI's disentanglement, completeness and informativeness "
+        "(docs/method.md section 6); mean ± sd over seeds where a configuration has several."
+    )
+    write_table(stem, table, formatted(table), caption)
     return table
