@@ -13,11 +13,12 @@ import pytest
 import torch
 from helpers import assert_same_weights, run_in_process
 
-from armvae.data.dataset import flat_normalised, load
+from armvae.data.dataset import EVAL_BATCH, flat_normalised, load
 from armvae.families import VAE
 from armvae.layout import TERMS, RunFiles
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder
 from armvae.model.checkpoint import load_trained
+from armvae.train import loop
 from armvae.train.loop import epoch_line, make_optimizer, make_step, train, train_epoch
 from armvae.train.optim import FusedAdam
 from armvae.train.precision import autocast, fast_bf16, fp32_terms
@@ -213,3 +214,26 @@ def test_an_epoch_line_of_a_log_has_its_time_and_the_time_the_run_has_left(make_
         "about 60 s left"
     )
     assert epoch_line(run, {**row, "epoch": 8}, 10.0, 80.0, now).endswith("about 0 s left")
+
+
+@pytest.mark.parametrize(
+    ("objective", "hyper", "per_batch"), [("tcvae", (5.0,), True), ("vae", (1.0, 0.0), False)]
+)
+def test_a_batch_estimate_is_read_on_the_test_split_in_batches_of_the_training_size(
+    data_dir, tmp_path, make_run, monkeypatch, objective, hyper, per_batch
+):
+    """The TC's minibatch-weighted estimate depends on the batch's size: its test value is read
+    on training-size batches (and M^2 x D densities at 4,096 rows would cost far more than the
+    training); the other objectives' test terms on EVAL_BATCH's."""
+    seen, evaluate = [], loop.evaluate_loss
+
+    def recording(*args, **kwargs):
+        seen.append(args[4] if len(args) > 4 else kwargs.get("batch_size", EVAL_BATCH))
+        return evaluate(*args, **kwargs)
+
+    monkeypatch.setattr("armvae.train.loop.evaluate_loss", recording)
+    run = make_run(objective=objective, hyper=hyper, epochs=1)
+    files = RunFiles.in_folder(tmp_path / "run")
+    files.model.parent.mkdir()
+    train(run, load(data_dir), files, config_name="test", progress=False)
+    assert seen == [run.batch_size if per_batch else EVAL_BATCH]

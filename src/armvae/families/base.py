@@ -74,6 +74,10 @@ class Objective:
     variational: bool = True
     extra_terms: tuple[str, ...] = field(default=())  # its own terms, after layout.TERMS
     reads_decov_on: bool = False  # whether DeCov enters its loss (with a nonzero weight)
+    # whether its own terms are estimates over the batch at hand, whose value depends on the
+    # batch's size (the TC's minibatch-weighted sampling): its test terms are read on batches of
+    # the training's size, not on EVAL_BATCH's (M^2 x D densities at M = 4096)
+    estimated_per_batch: bool = False
 
     def values(self, point: Mapping[str, float]) -> tuple[float, ...]:
         """A point's values in ``hyper`` order, checking that it names each exactly."""

@@ -51,5 +51,7 @@ class TotalCorrelation(Objective):
         return {"tc": total_correlation(code.z, code.mu, code.logvar)}
 
 
-TCVAE = TotalCorrelation("tcvae", "beta-TCVAE", (Hyper("beta", "beta"),), extra_terms=("tc",))
+TCVAE = TotalCorrelation(
+    "tcvae", "beta-TCVAE", (Hyper("beta", "beta"),), extra_terms=("tc",), estimated_per_batch=True
+)
 FAMILIES = (Family("beta-TCVAE", TCVAE, paper=False, reference="Chen et al. 2018"),)

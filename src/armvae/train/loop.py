@@ -19,7 +19,7 @@ import torch
 from tqdm import tqdm
 
 from ..clock import duration, stamp
-from ..data.dataset import Dataset, chunked, flat_normalised
+from ..data.dataset import EVAL_BATCH, Dataset, chunked, flat_normalised
 from ..files import replacing, write_json
 from ..layout import RunFiles
 from ..model.autoencoder import Loss, TrajectoryAutoencoder
@@ -115,13 +115,17 @@ def train_epoch(
 
 @torch.no_grad()
 def evaluate_loss(
-    model: torch.nn.Module, x: torch.Tensor, loss: Loss, precision: str = "fp32"
+    model: torch.nn.Module,
+    x: torch.Tensor,
+    loss: Loss,
+    precision: str = "fp32",
+    batch_size: int = EVAL_BATCH,
 ) -> torch.Tensor:
     """Mean loss terms over ``x`` in eval mode (BatchNorm running statistics), z still sampled,
-    in the precision the model trains in."""
+    in the precision the model trains in, over batches of ``batch_size`` rows."""
     model.eval()
     sums = torch.zeros(len(loss.terms), device=x.device)
-    for batch in chunked(x):
+    for batch in chunked(x, batch_size):
         with autocast(x.device, precision):
             out = model(batch)
         sums += fp32_terms(batch, out, loss) * len(batch)
@@ -223,11 +227,14 @@ def train_epochs(
         mininterval=2.0,
         ascii=True,
     )
+    # an objective whose terms are estimates over a batch reads the test split on batches of
+    # the training's size, so that its test terms estimate what its training terms do
+    test_batch = run.batch_size if setup.loss.objective.estimated_per_batch else EVAL_BATCH
     for epoch in bar:
         start = time.perf_counter()
         order = torch.randperm(len(x_train), generator=setup.order_rng).to(x_train.device)
         train_terms = train_epoch(setup.model, setup.step, x_train, run.batch_size, order)
-        test_terms = evaluate_loss(setup.model, x_test, setup.loss, setup.precision)
+        test_terms = evaluate_loss(setup.model, x_test, setup.loss, setup.precision, test_batch)
         seconds = time.perf_counter() - start
         record.seconds += seconds
         row = history_row(epoch, setup.loss, train_terms, test_terms, record.seconds)
