@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from armvae.families import FAMILIES
 from armvae.records.process import Usage, watch
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,6 +58,25 @@ def job_seconds(results: Path) -> pd.DataFrame:
         for tsv in sorted(root.rglob("*.tsv"))
     ]
     return pd.DataFrame(rows, columns=["stage", "seconds"])
+
+
+# The run names of the field's families (beta-TCVAE, DIP-VAE), beside the paper's
+FIELD_PREFIXES = tuple(sorted({f.objective.prefix + "_" for f in FAMILIES if not f.paper}))
+
+
+def field_share(results: Path) -> tuple[int, float] | None:
+    """The field's families' training and evaluation jobs: how many, and their CPU seconds over
+    every other job's, what they add to the study (the ``cpu_time`` of the benchmark files: what
+    the cores spent, which other work on the machine inflates less than wall seconds); None
+    where there are none."""
+    cpu = {
+        tsv: pd.read_csv(tsv, sep="\t")["cpu_time"].iloc[0]
+        for tsv in (results / "benchmarks").rglob("*.tsv")
+    }
+    field = [tsv for tsv in cpu if any(p.startswith(FIELD_PREFIXES) for p in tsv.parts)]
+    theirs = sum(cpu[t] for t in field)
+    rest = sum(cpu.values()) - theirs
+    return (len(field), theirs / rest) if field and rest else None
 
 
 def training_loop_seconds(results: Path) -> float:
@@ -159,6 +179,12 @@ def main() -> None:
         runs = int(table.loc["train", "jobs"])
         figure("training loops, seconds", round(loop))
         figure("training loops, seconds per run", round(loop / runs, 1), f"{runs} runs")
+    field = field_share(args.results)
+    if field:
+        count, added = field
+        print(f"the field's families: {count} jobs, adding {added:.1%} to the others' CPU seconds")
+        what = "the field's families' jobs, CPU seconds over the others'"
+        figure(what, round(added, 3), f"{count} jobs", "x")
     split = evaluation_split(args.results)
     if split:
         per_scoring, besides = split
