@@ -90,3 +90,17 @@ def test_the_readme_shows_an_archived_figure_and_table_before_its_prose():
         cells = [c.strip() for c in row.strip("|").split("|")][1:]
         assert all(FACT.fullmatch(c) for c in cells), row
     assert fill(head, DOCS / "results") == head, "run: python -m armvae results-page"
+
+
+def test_a_families_fact_reads_the_row_a_selection_picked():
+    page = (
+        "<!-- fact families default 2d beta-VAE 'best mean corr.' configuration --><!-- /fact -->"
+        ', <!-- fact families default 2d VAE "nearest the VAE\'s KL" seeds --><!-- /fact -->'
+    )
+    assert outside_facts(fill(page, DOCS / "results")) == " ,  "
+    assert ">beta 100, gamma 0<" in fill(page, DOCS / "results")
+    with pytest.raises(ValueError, match="which the table lacks"):
+        fill(
+            "<!-- fact families default 2d AE 'best mean corr.' mig --><!-- /fact -->",
+            DOCS / "results",
+        )

@@ -16,6 +16,10 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
   archived study's final models (mean over seeds), or in the paper's Table 1 (STUDY ``paper``);
 - ``claim STUDY VARIANT CLAIM FIELD``: a claim judged on an archived study (armvae.report.claims);
   FIELD ``verdict``, ``margin``, ``spread``, ``measured``;
+- ``families STUDY VARIANT FAMILY SELECTION FIELD``: the families table of an archived study
+  (armvae.report.families), the row of FAMILY its SELECTION picked (``best mean corr.``,
+  ``nearest the VAE's KL``); FIELD a compared metric (mean ± sd over seeds), ``configuration``
+  or ``seeds``;
 - ``prediction MODEL METRIC FIELD``: the committed prediction judged (armvae.report.prediction);
   FIELD ``predicted`` (with its hit interval), ``measured``, ``outcome``; ``prediction hits`` says
   how many of the predictions hit ("not yet run" before the study that tests them).
@@ -23,7 +27,7 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
 
 import shlex
 from collections.abc import Callable
-from functools import cache
+from functools import cache, partial
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +36,8 @@ import pandas as pd
 from . import archived, prediction
 from .budget import budget_text
 from .claims import claims
+from .families import COMPARED as FAMILY_METRICS
+from .families import families_table
 from .paper import COMPARED, comparison, paper_table1
 from .render import cell, interval_text
 
@@ -117,6 +123,20 @@ class Facts:
         }
         return pick(fields, field)
 
+    def fact_families(self, study: str, variant: str, name: str, selection: str, field: str) -> str:
+        table = families_table(self.runs(study), variant)
+        chosen = table["selection"].str.split(", ").map(lambda picked: selection in picked)
+        rows = table[(table["family"] == name) & chosen]
+        if rows.empty:
+            raise ValueError(f"a fact names {name}'s {selection!r}, which the table lacks")
+        row = rows.iloc[0]
+        fields: dict[str, Callable[[], str]] = {
+            m: partial(plus_minus, row[m], row[f"{m}_std"]) for m in FAMILY_METRICS
+        }
+        fields |= {"configuration": lambda: str(row["configuration"])}
+        fields |= {"seeds": lambda: f"{row['seeds']:.0f}"}
+        return pick(fields, field)
+
     @cache  # noqa: B019
     def judged(self) -> pd.DataFrame:
         return prediction.judged(self.root)
@@ -148,7 +168,7 @@ class Facts:
             raise ValueError(f"the fact {key!r} has the wrong number of arguments") from err
 
 
-KINDS = ("budget", "paper", "ratio", "claim", "prediction")
+KINDS = ("budget", "paper", "ratio", "claim", "families", "prediction")
 
 
 def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
