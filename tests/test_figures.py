@@ -475,8 +475,9 @@ def test_trajectory_panels_draw_each_trajectory_s_path_and_joint_angles():
     angles = angle_ax.get_lines()
     assert len(angles) == 2 * 3  # three joints each
     np.testing.assert_allclose(angles[4].get_ydata(), b[:, 3])  # b's q2
-    assert [t.get_text() for t in path_ax.get_legend().get_texts()] == ["a", "b"]
-    assert [t.get_text() for t in angle_ax.get_legend().get_texts()] == ["q1", "q2", "q3"]
+    (legend,) = fig.legends  # under the panels, over no path
+    assert [t.get_text() for t in legend.get_texts()] == ["a", "b", "q1", "q2", "q3"]
+    assert path_ax.get_legend() is None and angle_ax.get_legend() is None
     assert (angle_ax.get_ylabel(), fig.get_suptitle()) == ("joint angle [rad]", "run")
     three_d = trajectory_panels.draw({"a": planted_trajectories(1, CHANNELS_3D)[0]}, CHANNELS_3D)
     assert three_d.axes[0].name == "3d" and three_d.axes[0].get_zlabel() == "z [m]"

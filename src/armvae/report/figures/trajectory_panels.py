@@ -13,7 +13,7 @@ from matplotlib.lines import Line2D
 
 from ...data.dataset import spatial_channels
 from .panels import END, START
-from .style import WIDTHS, styled
+from .style import WIDTHS, foot_legend, styled
 
 if TYPE_CHECKING:  # the 3D path's axes, which matplotlib makes for projection="3d"
     from mpl_toolkits.mplot3d import Axes3D
@@ -27,7 +27,8 @@ LINE_STYLES = ("-", "--", ":", "-.")  # one per trajectory, in turn
 def draw(trajectories: dict[str, np.ndarray], channels: Sequence[str], title: str = "") -> Figure:
     """Whole trajectories (label -> (T, D) in metres and radians) as an arm would do them: the
     end-effector path (equal axes; 3D for the 3d variant) and every joint angle against time,
-    one line style per trajectory, one colour per joint."""
+    one line style per trajectory, one colour per joint; the legend of both under the panels,
+    where it covers no path."""
     channels = list(channels)
     spatial = spatial_channels(channels)
     joints = [i for i in range(len(channels)) if i not in spatial]
@@ -43,19 +44,23 @@ def draw(trajectories: dict[str, np.ndarray], channels: Sequence[str], title: st
             angle_ax.plot(trajectory[:, j], style, color=colour, linewidth=1.2)
     path_axes(path_ax, [f"{channels[i]} [m]" for i in spatial])
     angle_ax.set(xlabel="time step t", ylabel="joint angle [rad]", title="joint angles")
-    joint_handles = [
+    handles = [
+        Line2D([], [], color="0.3", linestyle=style, label=label)
+        for label, style in zip(trajectories, LINE_STYLES * 4, strict=False)
+    ]
+    handles += [
         Line2D([], [], color=c, label=channels[j])
         for c, j in zip(sns.color_palette("deep"), joints, strict=False)
     ]
-    angle_ax.legend(handles=joint_handles, loc="best", fontsize=7)
+    foot_legend(fig, handles, ncols=len(handles))
     if title:
         fig.suptitle(title, fontsize=9)
     return fig
 
 
 def path_axes(ax: Axes, names: list[str]) -> None:
-    """The path's axes, named by the observed channels, equal in every direction (a cube in 3D),
-    with the trajectories' legend."""
+    """The path's axes, named by the observed channels, equal in every direction (a cube in
+    3D)."""
     ax.set(xlabel=names[0], ylabel=names[1], title="end-effector path (start green, end red)")
     if len(names) == 3:
         path_3d = cast("Axes3D", ax)
@@ -63,4 +68,3 @@ def path_axes(ax: Axes, names: list[str]) -> None:
         path_3d.set_box_aspect((1, 1, 1))
     else:
         ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(loc="best", fontsize=7)
