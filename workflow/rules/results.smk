@@ -123,12 +123,11 @@ rule paper_tables:
 
 
 rule report_landing:
-    """The report's landing page: the description, then the claims' verdicts and the baselines'
-    numbers beside the paper's, with the commit and date."""
+    """The report's landing page: the description with one paragraph of findings, the claims'
+    verdicts per variant, and the config, commit and date."""
     input:
         description=DESCRIPTION,
         claims=[paper_table("claims", v, "csv") for v in config["variants"]],
-        paper=[paper_table("paper", v, "csv") for v in config["variants"]],
     output:
         page=LANDING,
     log:
