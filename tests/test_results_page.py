@@ -3,9 +3,11 @@
 import re
 from pathlib import Path
 
+import pandas as pd
 import pytest
 from test_budget import archive
 
+from armvae.report.facts import against
 from armvae.report.results_page import FACT, fill, outside_facts
 
 DOCS = Path(__file__).parents[1] / "docs"
@@ -104,3 +106,14 @@ def test_a_families_fact_reads_the_row_a_selection_picked():
             "<!-- fact families default 2d AE 'best mean corr.' mig --><!-- /fact -->",
             DOCS / "results",
         )
+
+
+def test_a_row_is_judged_against_the_vae_by_its_seed_spread():
+    vae = pd.Series({"mig": 0.010, "mig_std": 0.002})
+    assert against(pd.Series({"mig": 0.013}), vae, "mig") == "within 2 seed sds of the VAE's"
+    assert against(pd.Series({"mig": 0.015}), vae, "mig") == (
+        "above the VAE's by more than 2 seed sds"
+    )
+    assert against(pd.Series({"mig": 0.004}), vae, "mig").startswith("below")
+    no_spread = pd.Series({"mig": 0.010, "mig_std": float("nan")})
+    assert against(pd.Series({"mig": 0.5}), no_spread, "mig") == "not resolved (no seed spread)"

@@ -18,8 +18,9 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
   FIELD ``verdict``, ``margin``, ``spread``, ``measured``;
 - ``families STUDY VARIANT FAMILY SELECTION FIELD``: the families table of an archived study
   (armvae.report.families), the row of FAMILY its SELECTION picked (``best mean corr.``,
-  ``nearest the VAE's KL``); FIELD a compared metric (mean ± sd over seeds), ``configuration``
-  or ``seeds``;
+  ``nearest the VAE's KL``); FIELD a compared metric (mean ± sd over seeds), ``configuration``,
+  ``seeds``, or ``against-VAE:METRIC``: whether the row's METRIC lies within RESOLVE of the
+  VAE's seed standard deviations of the VAE's (its row nearest its own KL), or above or below;
 - ``prediction MODEL METRIC FIELD``: the committed prediction judged (armvae.report.prediction);
   FIELD ``predicted`` (with its hit interval), ``measured``, ``outcome``; ``prediction hits`` says
   how many of the predictions hit ("not yet run" before the study that tests them).
@@ -35,7 +36,7 @@ import pandas as pd
 
 from . import archived, prediction
 from .budget import budget_text
-from .claims import claims
+from .claims import RESOLVE, claims
 from .families import COMPARED as FAMILY_METRICS
 from .families import families_table
 from .paper import COMPARED, comparison, paper_table1
@@ -123,18 +124,23 @@ class Facts:
         }
         return pick(fields, field)
 
-    def fact_families(self, study: str, variant: str, name: str, selection: str, field: str) -> str:
+    def families_row(self, study: str, variant: str, name: str, selection: str) -> pd.Series:
         table = families_table(self.runs(study), variant)
         chosen = table["selection"].str.split(", ").map(lambda picked: selection in picked)
         rows = table[(table["family"] == name) & chosen]
         if rows.empty:
             raise ValueError(f"a fact names {name}'s {selection!r}, which the table lacks")
-        row = rows.iloc[0]
+        return rows.iloc[0]
+
+    def fact_families(self, study: str, variant: str, name: str, selection: str, field: str) -> str:
+        row = self.families_row(study, variant, name, selection)
         fields: dict[str, Callable[[], str]] = {
             m: partial(plus_minus, row[m], row[f"{m}_std"]) for m in FAMILY_METRICS
         }
         fields |= {"configuration": lambda: str(row["configuration"])}
         fields |= {"seeds": lambda: f"{row['seeds']:.0f}"}
+        vae = self.families_row(study, variant, "VAE", "nearest the VAE's KL")
+        fields |= {f"against-VAE:{m}": partial(against, row, vae, m) for m in FAMILY_METRICS}
         return pick(fields, field)
 
     @cache  # noqa: B019
@@ -175,6 +181,19 @@ def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
     if field not in fields:
         raise ValueError(f"a fact's field {field!r}: expected one of {', '.join(fields)}")
     return fields[field]()
+
+
+def against(row: pd.Series, reference: pd.Series, metric: str) -> str:
+    """``row``'s ``metric`` beside ``reference``'s, judged by the reference's seed spread as the
+    claims are (RESOLVE standard deviations): within it, above or below; unresolved without a
+    spread."""
+    spread = reference[f"{metric}_std"]
+    if pd.isna(spread):
+        return "not resolved (no seed spread)"
+    margin = row[metric] - reference[metric]
+    if abs(margin) <= RESOLVE * spread:
+        return f"within {RESOLVE:g} seed sds of the VAE's"
+    return f"{'above' if margin > 0 else 'below'} the VAE's by more than {RESOLVE:g} seed sds"
 
 
 def plus_minus(value: float, spread: float) -> str:
