@@ -128,3 +128,13 @@ def test_the_sensitivity_table_divides_each_setting_by_the_paper_exactly():
     corr = summary.loc[("reconstruction-mean", "mean_corr")]
     assert corr["ratio"] == pytest.approx(1.0) and corr["distance"] == pytest.approx(np.log(2))
     assert summary.loc[("reconstruction-mean", "kl_latent"), "configurations"] == 1
+
+
+def test_the_claims_are_judged_on_the_paper_s_families_alone():
+    """The field's beta-TCVAE reconstructing below the AE does not make "the AE has the lowest
+    MAE" fail: the claims are the paper's, on its families."""
+    runs = grid([(0, 0.099), (1, 0.100), (2, 0.101)])
+    field = {**run(1.0, 0.0, 0, 0.05, 25.0, 0.9), "model": "tcvae_beta1", "families": "beta-TCVAE"}
+    judged = claims.claims(pd.concat([runs, pd.DataFrame([field])]), "2d").set_index("claim")
+    assert judged.loc["c: AE lowest MAE", "verdict"] == "holds"
+    assert "tcvae" not in " ".join(judged["measured"])

@@ -13,10 +13,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..evaluate.metrics_table import REFERENCE_FAMILY
 from ..study import model_name
 from .render import cell, latex_table, stamp_config, tex, write_table
-from .summary import best, by_configuration, members
+from .summary import best, by_configuration, members, of_the_paper
 
 BEST_MEAN_CORR = 0.64  # the paper's best mean correlation (its beta-Decorr VAE and its AE)
 ABOUT = 0.05  # "about 0.64": within this of it
@@ -184,10 +183,10 @@ def judge(claim: Claim, trained: pd.DataFrame) -> dict:
 
 
 def claims(runs: pd.DataFrame, variant: str) -> pd.DataFrame:
-    """Every claim of ``CLAIMS`` judged on the variant's trained configurations."""
+    """Every claim of ``CLAIMS`` judged on the variant's configurations of the paper's families
+    (a claim on "the best VAE" is on the paper's VAEs, not the field's beta-TCVAE)."""
     summary = by_configuration(runs[runs["variant"] == variant])
-    trained = summary[summary["families"] != REFERENCE_FAMILY]
-    return pd.DataFrame([judge(claim, trained) for claim in CLAIMS])
+    return pd.DataFrame([judge(claim, of_the_paper(summary)) for claim in CLAIMS])
 
 
 def formatted_claims(table: pd.DataFrame, latex: bool = False) -> pd.DataFrame:

@@ -55,6 +55,15 @@ def paper_families(table: pd.DataFrame) -> list[str]:
     return [f for f in family_names(table) if f not in BASELINES and family(f).paper]
 
 
+def of_the_paper(summary: pd.DataFrame) -> pd.DataFrame:
+    """The configurations of the paper's families, the AE's among them: what its claims are
+    judged on (the field's are set beside them in the families table, not in its findings)."""
+    ours = summary["families"].map(
+        lambda cell: any(f != REFERENCE_FAMILY and family(f).paper for f in decode_families(cell))
+    )
+    return summary[ours]
+
+
 def members(summary: pd.DataFrame, family: str) -> pd.DataFrame:
     """The configurations that belong to ``family``."""
     return summary[summary["families"].map(lambda cell: family in decode_families(cell))]
