@@ -51,6 +51,7 @@ from armvae.report.figures import correlations, sweeps
 from armvae.report.results_page import fill
 from armvae.report.table1 import write_table1
 from armvae.study import expand_runs
+from armvae.study_files import history_damage
 from armvae.train import loop
 from armvae.train import precision as train_precision
 from armvae.train.loop import resume_identity, train
@@ -1147,3 +1148,91 @@ def test_a_training_choice_re_trains_every_run_it_changes_and_regenerates_no_dat
 def test_completed_run_has_nothing_left_to_do(smoke_run):
     result = snakemake(smoke_run.parents[1], "-n", "--configfile", str(SMOKE))
     assert result.returncode == 0 and "Nothing to be done" in result.stdout + result.stderr
+
+
+# --- a study's files: checked, repaired before Snakemake plans, kept for the variants not run ---
+
+
+@pytest.fixture
+def finished_study(smoke_run, tmp_path) -> Path:
+    """A copy of the finished smoke study's working folder, Snakemake's records with it, for a
+    test to damage: its results folder."""
+    shutil.copytree(smoke_run.parents[1], tmp_path / "study", symlinks=True)
+    return tmp_path / "study" / "results" / "smoke"
+
+
+def status_of(workdir: Path, *overlays: str, prefix: tuple = ()) -> subprocess.CompletedProcess:
+    """``python -m armvae status`` of the smoke study in ``workdir`` (after a command prefix)."""
+    command = [sys.executable, "-m", "armvae", "status", "--configfile", str(SMOKE), *overlays]
+    return subprocess.run([*prefix, *command], capture_output=True, text=True, cwd=workdir)
+
+
+def cut_to(path: Path, size: int) -> int:
+    """Cut a file to its first ``size`` bytes; its size before."""
+    before = path.stat().st_size
+    path.write_bytes(path.read_bytes()[:size])
+    return before
+
+
+def test_status_says_a_study_not_started_is_not_started(tmp_path):
+    result = status_of(tmp_path)
+    assert result.returncode == 0
+    said = result.stdout.splitlines()[-1]
+    assert said == "results/smoke: not started (no dataset, run or table yet)"
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_status_names_each_missing_or_damaged_file_with_what_it_belongs_to(finished_study):
+    workdir = finished_study.parents[1]
+    intact = status_of(workdir)
+    assert intact.returncode == 0, intact.stdout + intact.stderr
+    assert intact.stdout.splitlines()[-1] == "every file of the study is there and readable"
+    runs = finished_study / "runs"
+    history = runs / "2d/vae_beta1_gamma0/seed0/history.csv"
+    history.write_text(history.read_text().splitlines()[0] + "\n")
+    size = cut_to(finished_study / "data/2d/train.npy", 1000)
+    cut_to(runs / "3d/ae/seed0/model.pt", 2000)
+    (runs / "3d/ae/seed1/metrics.json").write_text('{"run": ')
+    (finished_study / "references/3d/pca/metrics.json").unlink()
+    shutil.rmtree(runs / "3d/vae_beta5_gamma0/seed0")
+    table = finished_study / "metrics.csv"
+    table.write_text(table.read_text().splitlines()[0] + "\n")
+    result = status_of(workdir)
+    assert result.returncode == 1, result.stdout + result.stderr
+    said = result.stdout.splitlines()
+    files = said[said.index("files: 2 missing, 5 damaged") + 1 :]
+    assert sorted(files) == sorted(
+        f"  results/smoke/{line}"
+        for line in [
+            f"data/2d/train.npy: cut short (1000 of {size} bytes) (dataset 2d)",
+            "runs/2d/vae_beta1_gamma0/seed0/history.csv: cut to its header "
+            "(run 2d/vae_beta1_gamma0/seed0)",
+            "runs/3d/ae/seed0/model.pt: not a whole checkpoint (cut short or overwritten) "
+            "(run 3d/ae/seed0)",
+            "runs/3d/ae/seed1/metrics.json: not valid JSON (cut short or overwritten) "
+            "(run 3d/ae/seed1)",
+            "metrics.csv: cut to its header (the metrics table)",
+            "runs/3d/vae_beta5_gamma0/seed0: missing (run 3d/vae_beta5_gamma0/seed0)",
+            "references/3d/pca/metrics.json: missing (reference encoder 3d/pca)",
+        ]
+    )
+
+
+@pytest.mark.parametrize(
+    "rows, epochs, says",
+    [
+        (0, 0, None),  # diverged in its first epoch: no row, as run.json records
+        (2, 2, None),
+        (2, None, None),  # still training: no run.json yet
+        (0, 2, "cut to its header"),
+        (0, None, "cut to its header"),
+        (1, 2, "1 rows where its run.json records 2 epochs"),
+    ],
+)
+def test_a_history_is_judged_by_the_epochs_its_run_records(tmp_path, rows, epochs, says):
+    files = RunFiles.in_folder(tmp_path)
+    files.history.write_text("epoch,seconds\n" + "".join(f"{e},1.0\n" for e in range(rows)))
+    if epochs is not None:
+        write_json({"epochs_completed": epochs}, files.summary)
+    assert history_damage(files.history, files.summary) == says

@@ -3,7 +3,8 @@
 ``python -m armvae results-page`` (docs/results.md's tables from the study archives);
 ``python -m armvae render-archives`` (every archive's tables and budget figures from its data);
 ``python -m armvae predict`` (docs/predictions/weight-2.csv from the archives, before its runs);
-``python -m armvae status [--configfile configs/budget.yaml]`` (how far a study is).
+``python -m armvae status [--configfile configs/budget.yaml]`` (how far a study is, and each of its
+files that is missing or damaged).
 """
 
 import argparse
@@ -20,6 +21,7 @@ from .config import ConfigError, load_config
 from .records import measurements
 from .report import archived, prediction, results_page
 from .report.leaderboard import formatted, heading, notes, per_variant, read_table
+from .study_files import status_lines
 
 
 class Parser(argparse.ArgumentParser):
@@ -84,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     predict.add_argument("--out", type=Path, default=prediction.PREDICTION, help="the file")
     predict.add_argument("--archives", type=Path, default=Path("docs/results"), help="archives")
     predict.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
-    state = commands.add_parser("status", help="how far a study is: runs done, running, left")
+    state = commands.add_parser("status", help="how far a study is: runs done and left, files lost")
     state.add_argument("--configfile", nargs="*", default=[], help="the study's scale file(s)")
     state.add_argument("--cores", type=int, default=2, help="the cores it runs on (for the time)")
     args = parser.parse_args(argv)
@@ -98,7 +100,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: {err}", file=sys.stderr)
             return 2
         print(status.report(status.study_state(config), config, args.cores))
-        return 0
+        lines, code = status_lines(config)
+        print("\n".join(lines))
+        return code
     if args.command == "results-page":
         try:
             stale = 0

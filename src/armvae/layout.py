@@ -11,6 +11,10 @@ DATASET_META = "meta.json"  # a dataset's description, beside its arrays
 DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + (DATASET_META,)
 RUN_FOLDER = "{variant}/{model}/seed{seed}"  # a run's folder, below the results' runs/
 REFERENCE_METRICS = "{variant}/{reference}/metrics.json"  # below the results' references/
+# The tables that gather every run's metrics, in the results folder: the study's (a CSV of the
+# scalars, a JSON list of all), and the sensitivity study's
+METRICS_TABLE, METRICS_JSON = "metrics.csv", "metrics.json"
+SENSITIVITY_TABLE, SENSITIVITY_JSON = "sensitivity_metrics.csv", "sensitivity_metrics.json"
 # An archived study (armvae.records.archive): its record, and its metrics table beside it
 STUDY_FILE, ARCHIVED_METRICS = "study.json", "metrics.csv"
 # The loss terms by name: the keys of model.autoencoder.loss_terms, and history.csv's

@@ -4,6 +4,7 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
+from armvae import layout
 from armvae.config import split_sizes
 from armvae.layout import (
     ARCHIVED_METRICS,
@@ -183,8 +184,8 @@ def sensitivity_files():
     return files
 
 
-SENSITIVITY_TABLE = f"{RESULTS}/sensitivity_metrics.csv"  # every setting's rows
-SENSITIVITY_JSON = f"{RESULTS}/sensitivity_metrics.json"
+SENSITIVITY_TABLE = f"{RESULTS}/{layout.SENSITIVITY_TABLE}"  # every setting's rows
+SENSITIVITY_JSON = f"{RESULTS}/{layout.SENSITIVITY_JSON}"
 
 
 # --- reference encoders (armvae.references): one job per variant and encoder ---
@@ -217,8 +218,8 @@ def metrics_files():
     return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCE_ENCODERS]
 
 
-METRICS_TABLE = f"{RESULTS}/metrics.csv"  # scalar metrics: a row per run, snapshot and reference
-METRICS_JSON = f"{RESULTS}/metrics.json"  # every run's metrics.json in one list
+METRICS_TABLE = f"{RESULTS}/{layout.METRICS_TABLE}"  # scalars: a row per run, snapshot, reference
+METRICS_JSON = f"{RESULTS}/{layout.METRICS_JSON}"  # every run's metrics.json in one list
 ALL_RUNS = f"{TABLES_DIR}/all_runs"  # every run with every metric, browsable: .csv, .html
 
 
