@@ -32,7 +32,8 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import torch  # noqa: E402
 
 from armvae.data.dataset import CHANNELS  # noqa: E402
-from armvae.model.autoencoder import Objective, TrajectoryAutoencoder  # noqa: E402
+from armvae.families import VAE  # noqa: E402
+from armvae.model.autoencoder import Loss, TrajectoryAutoencoder  # noqa: E402
 from armvae.train.loop import make_optimizer, make_step, train_epoch  # noqa: E402
 from armvae.train.precision import resolve_precision  # noqa: E402
 
@@ -78,7 +79,7 @@ def training_setup(input_dim: int, compile: bool = False, precision: str = "fp32
     x = torch.randn(BATCH * 40, input_dim)
     model = TrajectoryAutoencoder(input_dim)
     optimizer = make_optimizer(model, 1e-3)
-    step = make_step(model, optimizer, Objective(1.0, 1.0), compile=compile, precision=precision)
+    step = make_step(model, optimizer, Loss(VAE, (1.0, 1.0)), compile=compile, precision=precision)
 
     def epoch() -> float:
         start = time.perf_counter()
