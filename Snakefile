@@ -16,6 +16,8 @@ sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
 from armvae.config import ConfigError, check_config, read_config_file, replace_families
+from armvae.repair import repair
+from armvae.study_files import study_problems
 
 
 configfile: os.path.join(workflow.basedir, "config.yaml")
@@ -42,6 +44,11 @@ include: "workflow/rules/results.smk"
 include: "workflow/rules/archive.smk"
 
 
+# Before Snakemake plans (in its own process only, not a job's): each missing or damaged file of
+# the study is made to be built again, with everything made from it (armvae.repair)
+LOST = repair(study_problems(config)) if workflow.is_main_process else []
+
+
 # the landing page with the findings where the study has made it, else the description alone
 report: os.path.abspath(LANDING) if os.path.exists(LANDING) else DESCRIPTION
 
@@ -50,6 +57,7 @@ rule all:
     default_target: True
     input:
         final_outputs(),
+        LOST,
 
 
 onsuccess:

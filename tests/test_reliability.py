@@ -1236,3 +1236,80 @@ def test_a_history_is_judged_by_the_epochs_its_run_records(tmp_path, rows, epoch
     if epochs is not None:
         write_json({"epochs_completed": epochs}, files.summary)
     assert history_damage(files.history, files.summary) == says
+
+
+def delete_dataset(study: Path) -> Path:
+    shutil.rmtree(study / "data/2d")
+    return study / "data/2d"
+
+
+def delete_run(study: Path) -> Path:
+    shutil.rmtree(study / "runs/2d/vae_beta5_gamma0/seed0")  # a run no figure draws
+    return study / "runs/2d/vae_beta5_gamma0/seed0"
+
+
+def cut_history(study: Path) -> Path:
+    history = study / "runs/2d/vae_beta5_gamma0/seed0/history.csv"
+    history.write_text(history.read_text().splitlines()[0] + "\n")
+    return history
+
+
+def delete_reference(study: Path) -> Path:
+    (study / "references/2d/pca/metrics.json").unlink()
+    return study / "references/2d/pca/metrics.json"
+
+
+def runs_of(variant: str) -> int:
+    return sum(run.variant == variant for run in expand_runs(SMOKE_CONFIG))
+
+
+UPSTREAM = ("dataset", "reference", "train", "evaluate", "aggregate")  # what the tables read
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "damage, says, jobs",
+    [
+        (
+            delete_dataset,
+            "data/2d: missing (dataset 2d)",
+            {"dataset": 1, "reference": 5, "train": runs_of("2d"), "evaluate": runs_of("2d")},
+        ),
+        (
+            delete_run,
+            "runs/2d/vae_beta5_gamma0/seed0: missing (run 2d/vae_beta5_gamma0/seed0)",
+            {"train": 1, "evaluate": 1},
+        ),
+        (
+            cut_history,
+            "runs/2d/vae_beta5_gamma0/seed0/history.csv: cut to its header "
+            "(run 2d/vae_beta5_gamma0/seed0)",
+            {"train": 1, "evaluate": 1},
+        ),
+        (
+            delete_reference,
+            "references/2d/pca/metrics.json: missing (reference encoder 2d/pca)",
+            {"reference": 1},
+        ),
+    ],
+    ids=["dataset-folder", "run-folder", "history-cut", "reference-metrics"],
+)
+def test_the_study_command_rebuilds_what_is_missing_or_damaged_and_what_reads_it(
+    finished_study, damage, says, jobs
+):
+    """Snakemake by itself rebuilds neither a missing file whose readers are up to date nor a
+    file cut short; the Snakefile asks for the one and marks the other out of date (its
+    modification time), so that a dry run shows exactly that work and deletes nothing."""
+    path = damage(finished_study)
+    before = sorted(p for p in finished_study.rglob("*") if p.is_file())
+    content = path.read_bytes() if path.is_file() else None
+    result = snakemake(finished_study.parents[1], "-n", "--configfile", str(SMOKE))
+    repairs = [line for line in result.stdout.splitlines() if line.startswith("repairing")]
+    assert repairs == [f"repairing results/smoke/{says}: built again, with everything made from it"]
+    planned = planned_jobs(result)
+    assert {rule: planned.get(rule, 0) for rule in UPSTREAM} == {
+        rule: jobs.get(rule, 0) for rule in UPSTREAM
+    } | {"aggregate": 1}
+    assert sorted(p for p in finished_study.rglob("*") if p.is_file()) == before
+    assert content is None or path.read_bytes() == content
