@@ -45,7 +45,7 @@ from armvae.data.dataset import Dataset, DatasetSpec, generate, load
 from armvae.evaluate.metrics_table import aggregate, load_runs, runs_frame
 from armvae.evaluate.scoring import evaluate
 from armvae.files import write_json
-from armvae.layout import RunFiles, output_stem
+from armvae.layout import VARIANTS, RunFiles, output_stem
 from armvae.model.checkpoint import load_trained
 from armvae.report.figures import correlations, sweeps
 from armvae.report.results_page import fill
@@ -1313,3 +1313,30 @@ def test_the_study_command_rebuilds_what_is_missing_or_damaged_and_what_reads_it
     } | {"aggregate": 1}
     assert sorted(p for p in finished_study.rglob("*") if p.is_file()) == before
     assert content is None or path.read_bytes() == content
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_a_run_of_one_variant_keeps_the_other_variants_rows(finished_study):
+    """After a study of both variants, ``variants=[3d]`` leaves metrics.csv as it is; gathered
+    again, the table keeps the 2d rows, each read from its metrics.json, where it dropped them."""
+    assert SCHEMA_DATA["properties"]["variants"]["items"]["enum"] == list(VARIANTS)
+    workdir, table = finished_study.parents[1], finished_study / "metrics.csv"
+    rows = pd.read_csv(table)
+    only_3d = ["--configfile", str(SMOKE), "--config", "variants=[3d]"]
+    result = snakemake(workdir, "-n", *only_3d)
+    assert "aggregate" not in planned_jobs(result)
+    files = runs_of("2d") + len(SMOKE_CONFIG["references"]["encoders"])
+    assert (
+        f"keeping the rows of 2d (not among this run's variants) in results/smoke/metrics.csv: "
+        f"{files} metrics files of {files}"
+    ) in result.stdout.splitlines()
+    table.unlink()
+    gathered = snakemake(workdir, "results/smoke/metrics.csv", "--cores", "1", *only_3d)
+    assert gathered.returncode == 0, gathered.stdout + gathered.stderr
+    key = ["variant", "model", "seed", "epoch"]
+    pd.testing.assert_frame_equal(
+        pd.read_csv(table).sort_values(key, ignore_index=True),
+        rows.sort_values(key, ignore_index=True),
+        check_like=True,  # the columns of the variant gathered first come first
+    )

@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 from typing import NamedTuple
 
+VARIANTS = ("2d", "3d")  # the trajectory variants a config may name (its schema's)
 DATASET_ARRAYS = ("train", "test", "train_factors", "test_factors")  # each a .npy file
 DATASET_META = "meta.json"  # a dataset's description, beside its arrays
 DATASET_FILES = tuple(f"{name}.npy" for name in DATASET_ARRAYS) + (DATASET_META,)

@@ -218,6 +218,26 @@ def metrics_files():
     return runs + [reference_file(v, r) for v in config["variants"] for r in REFERENCE_ENCODERS]
 
 
+def kept_metrics_files():
+    """The metrics of the variants this run leaves out (``--config 'variants=[3d]'`` after a study
+    of both) that are there: the grid's runs and reference encoders of those variants, so that the
+    metrics table keeps their rows, each still read from its file, rather than drop them."""
+    others = [v for v in layout.VARIANTS if v not in config["variants"]]
+    grid = expand_runs({**config, "variants": others}) if others else {}
+    files = [run_file("metrics", *run.key) for run in grid if run.setting == BASELINE]
+    files += [reference_file(v, r) for v in others for r in REFERENCE_ENCODERS]
+    kept = [f for f in files if os.path.exists(f)]
+    if kept and workflow.is_main_process:
+        print(
+            f"keeping the rows of {', '.join(others)} (not among this run's variants) in "
+            f"{RESULTS}/{layout.METRICS_TABLE}: {len(kept)} metrics files of {len(files)}"
+        )
+    return kept
+
+
+KEPT_METRICS = kept_metrics_files()
+
+
 METRICS_TABLE = f"{RESULTS}/{layout.METRICS_TABLE}"  # scalars: a row per run, snapshot, reference
 METRICS_JSON = f"{RESULTS}/{layout.METRICS_JSON}"  # every run's metrics.json in one list
 ALL_RUNS = f"{TABLES_DIR}/all_runs"  # every run with every metric, browsable: .csv, .html

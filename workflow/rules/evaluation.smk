@@ -42,9 +42,11 @@ rule reference:
 
 
 rule aggregate:
-    """Gather every run's metrics: all of them as JSON, the scalars as one CSV table."""
+    """Gather every run's metrics: all of them as JSON, the scalars as one CSV table (keeping the
+    rows of variants this run leaves out, read from their files)."""
     input:
         metrics_files(),
+        KEPT_METRICS,
     output:
         table=METRICS_TABLE,
         runs=METRICS_JSON,
