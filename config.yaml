@@ -47,9 +47,10 @@ families:
   Decorr VAE:      {beta: [1], gamma: [0, 0.01, 0.1, 1, 5, 10, 50, 100]}
   beta-Decorr VAE: {beta: [0.1, 5, 10, 50, 100], gamma: [0.01, 0.1, 1, 5, 10, 50, 100]}
   # the field's answers to the same problem, beside the paper's (armvae.families): beta-TCVAE's
-  # beta on the total correlation; DIP-VAE's lambda_d = lambda_d_factor * lambda_od, 10 for I and
-  # 1 for II as Kumar et al. chose
-  beta-TCVAE:      {beta: [1, 5, 10]}
+  # beta on the total correlation (beta 1 is the VAE (1, 0), weight for weight: not trained
+  # twice); DIP-VAE's lambda_d = lambda_d_factor * lambda_od, 10 for I and 1 for II as Kumar et
+  # al. chose
+  beta-TCVAE:      {beta: [5, 10]}
   DIP-VAE-I:       {lambda_od: [1, 10], lambda_d_factor: [10]}
   DIP-VAE-II:      {lambda_od: [1, 10], lambda_d_factor: [1]}
 

@@ -31,8 +31,8 @@ def test_model_names():
 def test_default_grid_trains_each_shared_pair_once(default_config):
     models = model_families(default_config["families"])
     # AE + VAE (1,0) + 4 more beta-VAE + 7 more Decorr VAE + 5 x 7 beta-Decorr VAE, then the
-    # field's: 3 beta-TCVAE, 2 of each DIP-VAE
-    assert len(models) == 1 + 1 + 4 + 7 + 35 + 3 + 2 + 2
+    # field's: 2 beta-TCVAE (its beta 1 is the VAE (1, 0)), 2 of each DIP-VAE
+    assert len(models) == 1 + 1 + 4 + 7 + 35 + 2 + 2 + 2
     assert models[paper_point(1.0, 0.0)] == ("VAE", "beta-VAE", "Decorr VAE")
     assert models[paper_point(None, None)] == ("AE",)
     assert models[paper_point(100.0, 10.0)] == ("beta-Decorr VAE",)
@@ -42,7 +42,7 @@ def test_runs_cover_variants_and_seeds(config):
     config["training"]["seeds"] = [0, 1]
     config["training"]["extra_seeds"]["seeds"] = []
     runs = expand_runs(config)
-    assert len(runs) == 2 * 2 * 55
+    assert len(runs) == 2 * 2 * 54
     assert len({run.key for run in runs}) == len(runs)
     ae = [r for r in runs if r.model == "ae"]
     assert {(r.variant, r.seed) for r in ae} == {("2d", 0), ("2d", 1), ("3d", 0), ("3d", 1)}

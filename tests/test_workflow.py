@@ -52,7 +52,7 @@ def test_default_dry_run_shows_the_dag(tmp_path, default_config):
     jobs = planned_jobs(snakemake(tmp_path, "-n"))
     assert jobs["dataset"] == jobs["dataset_notebook"] == variants and jobs["all"] == 1
     extra = default_config["training"]["extra_seeds"]
-    per_variant = 55 + len(extra["models"]) * len(extra["seeds"])  # configurations, extra seeds
+    per_variant = 54 + len(extra["models"]) * len(extra["seeds"])  # configurations, extra seeds
     assert jobs["train"] == jobs["evaluate"] == runs == variants * per_variant  # one job per run
     assert jobs["reference"] == variants * len(default_config["references"]["encoders"])
     assert jobs["aggregate"] == 1
