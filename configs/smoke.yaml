@@ -2,6 +2,7 @@
 #   snakemake --cores 2 --configfile configs/smoke.yaml
 name: smoke
 results: results/smoke
+archives: none       # joins no archived study: the tests' smoke studies stand alone
 dataset:
   n_trajectories: 400
 training:

@@ -1340,3 +1340,45 @@ def test_a_run_of_one_variant_keeps_the_other_variants_rows(finished_study):
         rows.sort_values(key, ignore_index=True),
         check_like=True,  # the columns of the variant gathered first come first
     )
+
+
+# --- the archives the budget curves join ---
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["missing", "a-file", "unreadable"])
+def test_an_archives_folder_that_cannot_be_read_is_refused_by_name(tmp_path, kind):
+    """Joined as none, it would shrink the budget tables silently; the same words from
+    ``python -m armvae status``."""
+    instead = "give the folder of the archived studies, or archives: none to join none"
+    says = {
+        "missing": f"archives: nowhere is in neither {tmp_path} nor {ROOT}: {instead}",
+        "a-file": f"archives: nowhere is a file, not a folder: {instead}",
+        "unreadable": f"archives: nowhere cannot be read (Permission denied): {instead}",
+    }[kind]
+    if kind == "a-file":
+        (tmp_path / "nowhere").write_text("")
+    if kind == "unreadable":
+        (tmp_path / "nowhere").mkdir(mode=0o000)
+    path = overlay(tmp_path, "archives: nowhere\n")
+    cmd, env = snakemake_command(tmp_path, "-n", "--configfile", str(SMOKE), path)
+    result = subprocess.run(unprivileged() + cmd, env=env, capture_output=True, text=True)
+    assert refused_before_any_job(result, tmp_path) == f"config 'smoke' cannot run: {says}"
+    status = status_of(tmp_path, path, prefix=tuple(unprivileged()))
+    assert (status.returncode, status.stderr) == (2, f"error: config 'smoke' cannot run: {says}\n")
+
+
+@pytest.mark.slow
+def test_archives_none_joins_none_and_says_so(tmp_path):
+    result = snakemake(tmp_path, "-n", "--configfile", str(SMOKE))
+    assert "archives: none: the budget curves join no archived study" in result.stdout.splitlines()
+    assert planned_jobs(result)["budget_notebook"] == len(SMOKE_CONFIG["variants"])
+
+
+@pytest.mark.slow
+def test_a_study_in_another_working_folder_joins_the_checkouts_archives(tmp_path):
+    """``archives: docs/results`` found from the checkout where the working folder has none."""
+    result = snakemake(tmp_path, "-n", "results/tables/budget_2d.md")
+    archives = re.escape(str(ROOT / "docs" / "results"))
+    archived = re.findall(rf"{archives}/([^/]+)/study\.json", result.stdout)
+    assert planned_jobs(result)["budget_notebook"] == 1 and "budget" in archived

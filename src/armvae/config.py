@@ -299,15 +299,50 @@ def raise_if(problems: list[str], config_name: str) -> None:
         )
 
 
+NO_ARCHIVES = "none"  # the value of ``archives`` that joins no archived study
+
+
+def archives_folder(config: dict, root: Path = ROOT) -> Path | None:
+    """The folder of archived studies that the budget curves join (None for ``archives: none``):
+    ``archives`` as found from the working folder, or else from the checkout ``root``, which
+    keeps them, so that a study run in another working folder joins them too."""
+    name = config["archives"]
+    if name == NO_ARCHIVES:
+        return None
+    path = Path(name)
+    return next((p for p in (path, root / path) if p.exists()), path)
+
+
+def archive_problems(config: dict, root: Path = ROOT) -> list[str]:
+    """An ``archives`` folder that is missing, not a folder, or unreadable: joined silently as
+    none, it would shrink the budget tables."""
+    folder = archives_folder(config, root)
+    if folder is None:
+        return []
+    instead = f"give the folder of the archived studies, or archives: {NO_ARCHIVES} to join none"
+    if not folder.exists():
+        where = "is not there" if folder.is_absolute() else f"is in neither {Path.cwd()} nor {root}"
+        return [f"archives: {config['archives']} {where}: {instead}"]
+    if not folder.is_dir():
+        return [f"archives: {folder} is a file, not a folder: {instead}"]
+    try:
+        next(folder.iterdir(), None)
+    except OSError as err:
+        return [f"archives: {folder} cannot be read ({err.strerror}): {instead}"]
+    return []
+
+
 def check_config(config: dict) -> None:
     """The one check of a merged config, the Snakefile's and ``status``'s alike: single values
     first (a number that YAML read as text gets its hint before the schema calls it text), then
-    the schema, then the sizes the config implies (which need the schema's keys)."""
+    the schema, then the sizes the config implies (which need the schema's keys) and the
+    archives folder it names."""
     schema = read_config_file(SCHEMA)
     name = config.get("name", "")
     raise_if(value_problems(config, schema), name)
     raise_if(schema_problems(config, schema), name)
-    raise_if(size_problems(config) + sensitivity_problems(config) + family_problems(config), name)
+    problems = size_problems(config) + sensitivity_problems(config) + family_problems(config)
+    raise_if(problems + archive_problems(config), name)
 
 
 def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:

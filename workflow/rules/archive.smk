@@ -9,6 +9,7 @@ rule archive:
         **archived_outputs(),
         metrics=METRICS_TABLE,
         sensitivity=[SENSITIVITY_TABLE] if len(SETTINGS) > 1 else [],
+        folder=archive_into,
     output:
         directory(f"{ARCHIVES}/{config['name']}"),
     log:

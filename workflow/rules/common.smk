@@ -5,7 +5,7 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 
 from armvae import layout
-from armvae.config import split_sizes
+from armvae.config import NO_ARCHIVES, archives_folder, split_sizes
 from armvae.layout import (
     ARCHIVED_METRICS,
     DATASET_FILES,
@@ -312,13 +312,17 @@ def selected_label(model):
 
 # --- the archives (armvae.archive): finished studies kept in the repository, joined by the
 # budget curves; this study's own archive is left out (its live results supersede it) ---
-ARCHIVES = config["archives"]
+ARCHIVE_FOLDER = archives_folder(config)  # checked before any job (armvae.config); None: none
+ARCHIVES = str(ARCHIVE_FOLDER or NO_ARCHIVES)
+if ARCHIVE_FOLDER is None and workflow.is_main_process:
+    print(f"archives: {NO_ARCHIVES}: the budget curves join no archived study")
 
 
 def archived_studies():
     """Every study archived under ``archives`` but this config's own, by name."""
-    folder = Path(ARCHIVES)
-    found = folder.glob(f"*/{STUDY_FILE}") if folder.is_dir() else []
+    if ARCHIVE_FOLDER is None:
+        return []
+    found = ARCHIVE_FOLDER.glob(f"*/{STUDY_FILE}")
     return sorted(str(p.parent) for p in found if p.parent.name != config["name"])
 
 
@@ -328,8 +332,20 @@ def spread_metrics():
     archive's; none where it is not archived."""
     if config["name"] == SPREAD_STUDY:
         return [METRICS_TABLE]
-    archived = Path(ARCHIVES) / SPREAD_STUDY / ARCHIVED_METRICS
+    if ARCHIVE_FOLDER is None:
+        return []
+    archived = ARCHIVE_FOLDER / SPREAD_STUDY / ARCHIVED_METRICS
     return [str(archived)] if archived.exists() else []
+
+
+def archive_into(wildcards):
+    """Nothing to read: refuses to archive a study whose config joins no archives."""
+    if ARCHIVE_FOLDER is None:
+        raise WorkflowError(
+            f"config {config['name']!r} says archives: {NO_ARCHIVES}: name the folder to archive "
+            "into (archives: docs/results)"
+        )
+    return []
 
 
 def archived_outputs():

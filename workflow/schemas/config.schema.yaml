@@ -23,9 +23,10 @@ properties:
     type: string
     minLength: 1
     description: >
-      Folder (relative to the working directory) of the studies archived as data (rule archive
-      writes <archives>/<name>/); the budget curves join every study archived there that
-      trained with the same training choices.
+      Folder of the studies archived as data (rule archive writes <archives>/<name>/), as found
+      from the working directory or else from the checkout; the budget curves join every study
+      archived there that trained with the same training choices. A folder missing or unreadable
+      is refused before any job; `none` joins none (and cannot be archived into).
   variants:
     type: array
     minItems: 1
