@@ -16,6 +16,7 @@ sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
 from armvae.config import ConfigError, check_config, read_config_file, replace_families
+from armvae.recovery import mark_snakemake, remove_stale_locks, sole_instance
 from armvae.repair import repair
 from armvae.study_files import study_problems
 
@@ -34,6 +35,13 @@ try:
     check_config(config)
 except ConfigError as error:
     raise ConfigError(error) from None
+
+# After a killed Snakemake (docs/reliability.md): its jobs can tell it is gone, and a real run
+# that no other Snakemake of this workflow runs beside removes the lock it left, as --unlock does
+if workflow.is_main_process:
+    mark_snakemake()
+    if not workflow.output_settings.dryrun and sole_instance() and remove_stale_locks():
+        print("unlocked the working folder: the Snakemake that had locked it is gone")
 
 
 include: "workflow/rules/common.smk"

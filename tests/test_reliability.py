@@ -24,6 +24,7 @@ from helpers import (
     SMOKE,
     SMOKE_CONFIG,
     assert_same_weights,
+    job_counts,
     merged_config,
     planned_jobs,
     run_in_process,
@@ -55,6 +56,7 @@ from armvae.study_files import history_damage
 from armvae.train import loop
 from armvae.train import precision as train_precision
 from armvae.train.loop import resume_identity, train
+from armvae.workflow import process_log
 
 SCHEMA_DATA = yaml.safe_load(SCHEMA.read_text())
 
@@ -975,8 +977,9 @@ def test_table1_is_a_job_of_its_own_that_no_figure_can_fail(tmp_path):
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "killed"])
 def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_path, stop):
     """Ctrl-C, or a lost terminal (SIGKILL), while a training job runs: the job stops with nothing
-    half-written; after a kill `--unlock` first; then the same command (with --rerun-incomplete)
-    continues that run from its resume checkpoint."""
+    half-written; the same command (which after a kill removes the lock Snakemake left, and
+    reruns what it never saw end: profiles/default) continues that run from its resume
+    checkpoint."""
     longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
     folder = tmp_path / "results/smoke/runs/3d/vae_beta1_gamma0/seed0"
     args = [
@@ -1007,10 +1010,11 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
     assert not (folder / "model.pt").exists() and (folder / "resume.pt").exists()
     assert not list(folder.glob(".*.tmp"))
 
-    if stop == signal.SIGKILL:  # Snakemake had no time to release its lock on the directory
-        assert snakemake(tmp_path, *args, "--unlock").returncode == 0
-    rerun = snakemake(tmp_path, *args, "--rerun-incomplete")
+    rerun = snakemake(tmp_path, *args)
     assert rerun.returncode == 0, rerun.stderr
+    # Snakemake had no time to release its lock on the directory
+    unlocked = "unlocked the working folder: the Snakemake that had locked it is gone"
+    assert (unlocked in rerun.stdout.splitlines()) == (stop == signal.SIGKILL)
     log = (tmp_path / "results/smoke/logs/train/3d/vae_beta1_gamma0/seed0.log").read_text()
     assert re.search(r"resuming 3d/vae_beta1_gamma0/seed0 after epoch \d+", log)
     history = pd.read_csv(folder / "history.csv")
@@ -1382,3 +1386,103 @@ def test_a_study_in_another_working_folder_joins_the_checkouts_archives(tmp_path
     archives = re.escape(str(ROOT / "docs" / "results"))
     archived = re.findall(rf"{archives}/([^/]+)/study\.json", result.stdout)
     assert planned_jobs(result)["budget_notebook"] == 1 and "budget" in archived
+
+
+# --- after the Snakemake process alone was killed, its jobs left running ---
+
+# Three runs of 30 epochs on one variant, gathered: long enough to kill Snakemake mid-training
+ORPHANS = """
+variants: [2d]
+dataset: {n_trajectories: 2000}
+training: {epochs: 30}
+references: {encoders: []}
+families: {VAE: {beta: [1], gamma: [0]}}
+figures: {selected: [[1, 0]]}
+"""
+
+
+def wait_for(condition, what: str, seconds: float = 300) -> None:
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, what
+        time.sleep(0.2)
+
+
+@pytest.mark.slow
+def test_after_snakemake_alone_is_killed_the_same_command_keeps_the_run_its_job_finished(
+    tmp_path,
+):
+    """SIGKILL to Snakemake alone: the training job it had started runs on and finishes the run
+    by itself, keeping its final resume checkpoint (its Snakemake is gone). The same command
+    removes the lock Snakemake left, reruns the job it never saw end, which resumes after the
+    last epoch and trains nothing, and trains the runs not started; the study is complete."""
+    args = ["results/smoke/metrics.csv", "--cores", "1", "--configfile", str(SMOKE)]
+    args.append(overlay(tmp_path, ORPHANS))
+    cmd, env = snakemake_command(tmp_path, *args)
+    first = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    runs = tmp_path / "results/smoke/runs/2d"
+    wait_for(lambda: list(runs.glob("*/seed*/resume.pt")), "no run began training")
+    folder = next(runs.glob("*/seed*/resume.pt")).parent
+    orphan = (folder / "train.lock").read_text().strip()
+    first.kill()  # Snakemake alone: its training job goes on
+    first.wait()
+    wait_for(lambda: not (folder / "train.lock").exists(), "the orphaned job did not finish")
+    assert (folder / "model.pt").is_file() and (folder / "resume.pt").is_file()
+    finished = {name: (folder / name).read_bytes() for name in ("history.csv", "run.json")}
+    shutil.copy2(folder / "model.pt", tmp_path / "orphans_model.pt")
+
+    again = snakemake(tmp_path, *args)
+    assert again.returncode == 0, again.stdout + again.stderr
+    said = again.stdout.splitlines()
+    assert "unlocked the working folder: the Snakemake that had locked it is gone" in said
+    study = merged_config(SMOKE, Path(args[-1]))
+    assert job_counts(again.stderr)["train"] == len(expand_runs(study))  # one resumed, not trained
+    run = f"2d/{folder.parent.name}/{folder.name}"
+    log = (tmp_path / f"results/smoke/logs/train/{run}.log").read_text()
+    assert f"resuming {run} after epoch 30" in log and not re.search(r" epoch \d+/30:", log)
+    # the orphan's own log, which Snakemake deleted under the job's name, under its process id
+    theirs = process_log(tmp_path / f"results/smoke/logs/train/{run}.log", orphan).read_text()
+    assert f"{run} epoch 30/30:" in theirs and f"kept {folder.relative_to(tmp_path)}" in theirs
+    assert {name: (folder / name).read_bytes() for name in finished} == finished
+    assert_same_weights(folder / "model.pt", tmp_path / "orphans_model.pt")
+    assert not list(runs.glob("*/seed*/resume.pt"))
+    status = status_of(tmp_path, args[-1])
+    assert status.returncode == 0, status.stdout
+    assert status.stdout.splitlines()[-1] == "every file of the study is there and readable"
+
+
+# a training process left by a killed Snakemake: it writes its log and holds its run's lock
+TRAIN_ON = """
+import sys, time
+from pathlib import Path
+from armvae.model.checkpoint import exclusive
+from armvae.workflow import logged
+with logged(sys.argv[1]), exclusive(Path(sys.argv[2]), "2d/ae/seed0"):
+    print("the other process's epochs", flush=True)
+    time.sleep(60)
+"""
+
+
+@pytest.mark.slow
+def test_a_job_refused_while_another_process_trains_its_run_writes_its_own_log(tmp_path):
+    """Snakemake deletes a job's log before it runs the job again: the log of the process still
+    doing the job stays under its second name, by its process id, as that process writes it."""
+    folder = tmp_path / "results/smoke/runs/2d/ae/seed0"
+    log = tmp_path / "results/smoke/logs/train/2d/ae/seed0.log"
+    for parent in (folder, log.parent):
+        parent.mkdir(parents=True)
+    other = subprocess.Popen([sys.executable, "-c", TRAIN_ON, str(log), str(folder / "train.lock")])
+    try:
+        wait_for(lambda: log.is_file() and "epochs" in log.read_text(), "no log was written", 60)
+        target = "results/smoke/runs/2d/ae/seed0/model.pt"
+        result = snakemake(tmp_path, target, "--cores", "1", "--configfile", str(SMOKE))
+        theirs = process_log(log, other.pid).read_text()
+    finally:
+        other.kill()
+        other.wait()
+    assert result.returncode != 0
+    assert theirs == "the other process's epochs\n"
+    assert f"2d/ae/seed0 is being trained by process {other.pid}, which holds " in log.read_text()
+    assert "error: see results/smoke/logs/train/2d/ae/seed0.log" in result.stderr

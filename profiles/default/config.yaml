@@ -8,3 +8,8 @@
 # same rate over a window ten times as long fires those timers ten times less often. The price: a
 # run returns up to one window after its last job, while the last timers run out.
 max-jobs-per-timespan: 1000/10s
+
+# After the Snakemake process itself was killed, the same command goes on (docs/reliability.md):
+# a job it never saw end is run again (a training job resumes from its checkpoint, after its
+# last epoch where the job had ended by itself), and the Snakefile removes the lock it left.
+rerun-incomplete: true

@@ -1,4 +1,8 @@
-"""Glue for the Snakemake scripts: logging into the job's log file."""
+"""Glue for the Snakemake scripts: logging into the job's log file.
+
+Snakemake deletes a job's log before it runs the job again, so that of a job still running when
+its Snakemake was killed (armvae.recovery) would be lost, written on under no name: while a job
+runs, its log has a second name by its process, kept where the job outlives its Snakemake."""
 
 import contextlib
 import os
@@ -6,6 +10,29 @@ import sys
 import traceback
 from collections.abc import Iterator
 from pathlib import Path
+
+from .recovery import snakemake_gone
+
+
+def process_log(log: Path | str, pid: int | str | None = None) -> Path:
+    """The second name of a job's log by the process that writes it (``seed0.log`` ->
+    ``seed0.pid123.log``)."""
+    return Path(log).with_suffix(f".pid{pid or os.getpid()}.log")
+
+
+@contextlib.contextmanager
+def second_name(log: Path | str) -> Iterator[None]:
+    """Give ``log`` its ``process_log`` name while the block runs, and after it where this
+    process has outlived its Snakemake (or where it is killed: nothing removes it then)."""
+    name = process_log(log)
+    name.unlink(missing_ok=True)  # an earlier process's of the same id
+    with contextlib.suppress(OSError):  # a file system without hard links: it keeps one name
+        os.link(log, name)
+    try:
+        yield
+    finally:
+        if not snakemake_gone():
+            name.unlink(missing_ok=True)
 
 
 @contextlib.contextmanager
@@ -15,7 +42,7 @@ def logged(path: Path | str) -> Iterator[None]:
     sys.stdout.flush()
     sys.stderr.flush()
     terminal = {fd: os.dup(fd) for fd in (1, 2)}
-    with open(path, "w", buffering=1) as log:
+    with open(path, "w", buffering=1) as log, second_name(path):
         for fd in terminal:
             os.dup2(log.fileno(), fd)
         try:

@@ -33,6 +33,7 @@ from ..model.checkpoint import (
     save_checkpoint,
     save_resume,
 )
+from ..recovery import snakemake_gone
 from ..study import Run
 from .optim import FusedAdam
 from .precision import autocast, fp32_terms, pick_device, resolve_precision
@@ -317,10 +318,17 @@ def train(
     """Train one run and write its model, history and summary files; return the summary.
 
     One process at a time: a second one for the same run (say, a job left running by a killed
-    Snakemake) is refused while the first holds the run's lock.
+    Snakemake) is refused while the first holds the run's lock. The resume checkpoint goes
+    when the run is done, unless the Snakemake that started this job is gone by then
+    (armvae.recovery): the job it never saw end, run again, resumes after the last epoch.
     """
     with exclusive(files.lock, run.folder):
-        return _train(run, data, files, config_name, threads, device or pick_device(), progress)
+        summary = _train(run, data, files, config_name, threads, device or pick_device(), progress)
+        if summary["status"] == "completed" and snakemake_gone():
+            print(f"kept {files.resume}: the Snakemake that started this job is gone")
+        else:
+            files.resume.unlink(missing_ok=True)
+        return summary
 
 
 def _train(
@@ -354,7 +362,6 @@ def _train(
     kwargs = model_kwargs(run, x_train.shape[1])
     checkpoint = model_record(summary, kwargs, weights, record.snapshots, data.meta, normalisation)
     write_outputs(files, checkpoint, record.history, summary, setup.loss)
-    files.resume.unlink(missing_ok=True)
     return summary
 
 
