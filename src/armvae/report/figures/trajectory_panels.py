@@ -10,6 +10,7 @@ import seaborn as sns
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.typing import LineStyleType
 
 from ...data.dataset import spatial_channels
 from .panels import END, START
@@ -20,7 +21,7 @@ if TYPE_CHECKING:  # the 3D path's axes, which matplotlib makes for projection="
 
 NAME = "trajectory_panels"
 FILE = None  # shown in the notebook only: the workflow saves no such file
-LINE_STYLES = ("-", "--", ":", "-.")  # one per trajectory, in turn
+LINE_STYLES: tuple[LineStyleType, ...] = ("-", "--", ":", "-.")  # one per trajectory, in turn
 
 
 @styled
