@@ -353,7 +353,7 @@ def archived_outputs():
     variants = config["variants"]
     notebook_tables = ["budget"] + (["sensitivity"] if len(SETTINGS) > 1 else [])
     tables = [table1(v, "md") for v in variants]
-    compared = ("paper", "claims", "kl_matched", "families")
+    compared = ("paper", "claims", "kl_matched", "families", "standard")
     tables += [paper_table(n, v, "md") for n in compared for v in variants]
     tables += [notebook_table(n, "md").format(variant=v) for n in notebook_tables for v in variants]
     per_variant = ["trajectories", "arm", "correlations", "families", "training_curves"]
@@ -374,7 +374,7 @@ def final_outputs():
         f"{ALL_RUNS}.html",
         *[
             paper_table(n, v, e)
-            for n in ("paper", "claims", "kl_matched", "families")
+            for n in ("paper", "claims", "kl_matched", "families", "standard")
             for v in variants
             for e in ("md", "html")
         ],

@@ -2,8 +2,8 @@
 
 
 rule results_table:
-    """Table 1 of one variant (CSV, Markdown, LaTeX): a job of its own, so that a figure that
-    fails cannot take the table with it."""
+    """Table 1 of one variant (CSV, Markdown, LaTeX), and its rows with the field's standard
+    scores: a job of its own, so that a figure that fails cannot take the table with it."""
     input:
         runs=METRICS_JSON,
     output:
@@ -15,6 +15,14 @@ rule results_table:
             caption="../report/table1.rst",
             category=TABLES_CATEGORY,
             labels={"variant": "{variant}", "table": "Table 1"},
+        ),
+        standard=paper_table("standard", "{variant}", "csv"),
+        standard_md=paper_table("standard", "{variant}", "md"),
+        standard_html=report(
+            paper_table("standard", "{variant}", "html"),
+            caption="../report/standard.rst",
+            category=TABLES_CATEGORY,
+            labels={"variant": "{variant}", "table": "standard scores"},
         ),
     log:
         f"{RESULTS}/logs/tables/table1_{{variant}}.log",
