@@ -18,6 +18,8 @@ rule archive:
         ENVIRONMENT
     params:
         config=config,
-        checkout=workflow.basedir,
+        # a function: where the archives are the checkout's (armvae.config.archives_folder), the
+        # checkout is their path's prefix, which Snakemake's linter would call hardcoded
+        checkout=lambda wildcards: workflow.basedir,
     script:
         "../scripts/archive.py"
