@@ -2,6 +2,7 @@
 
 import itertools
 import json
+import re
 import subprocess
 import sys
 import time
@@ -200,7 +201,8 @@ def test_a_log_gets_one_line_per_epoch_and_no_progress_bar(data_dir, tmp_path, r
     out, err = capfd.readouterr()
     lines = [line for line in out.splitlines() if " epoch " in line]
     assert [line.split(" epoch ")[1].split(":")[0] for line in lines] == ["1/2", "2/2"]
-    assert lines[0].startswith(run.folder) and "loss train" in lines[0]
+    assert re.match(rf"\d{{4}}-\d\d-\d\d \d\d:\d\d:\d\d {re.escape(run.folder)} ", lines[0])
+    assert "loss train" in lines[0] and lines[-1].endswith("about 0 s left")
     assert "\r" not in out + err
 
 
