@@ -1101,6 +1101,7 @@ def test_extending_the_grid_trains_only_the_new_runs(smoke_run, tmp_path, extens
         "results_table": len(SMOKE_CONFIG["variants"]),
         "paper_tables": len(SMOKE_CONFIG["variants"]),
         "families_table": len(SMOKE_CONFIG["variants"]),
+        "all_runs_table": 1,
         "results_notebook": len(SMOKE_CONFIG["variants"]),
         "budget_notebook": len(SMOKE_CONFIG["variants"]),
         "report_landing": 1,  # the findings read the tables
