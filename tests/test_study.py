@@ -185,7 +185,7 @@ def own_imports(path: Path) -> set[str]:
 
 # What each part of the library may import besides itself: earlier stages, the shared modules at
 # the top (SHARED) and the trained run (model); never a later stage
-SHARED = ("config", "layout", "study", "files", "families", "clock")
+SHARED = ("config", "layout", "study", "files", "families", "clock", "recovery")
 MAY_IMPORT = {
     "data": set(),
     "model": {"data"},
