@@ -69,10 +69,10 @@ def field_share(results: Path) -> tuple[int, float] | None:
     every other job's, what they add to the study (the ``cpu_time`` of the benchmark files: what
     the cores spent, which other work on the machine inflates less than wall seconds); None
     where there are none."""
-    cpu = {
-        tsv: pd.read_csv(tsv, sep="\t")["cpu_time"].iloc[0]
-        for tsv in (results / "benchmarks").rglob("*.tsv")
-    }
+    tables = {tsv: pd.read_csv(tsv, sep="\t") for tsv in (results / "benchmarks").rglob("*.tsv")}
+    if not all("cpu_time" in table for table in tables.values()):
+        return None  # Snakemake's benchmark files have it; a file of another kind does not
+    cpu = {tsv: table["cpu_time"].iloc[0] for tsv, table in tables.items()}
     field = [tsv for tsv in cpu if any(p.startswith(FIELD_PREFIXES) for p in tsv.parts)]
     theirs = sum(cpu[t] for t in field)
     rest = sum(cpu.values()) - theirs
