@@ -124,8 +124,12 @@ class Facts:
         }
         return pick(fields, field)
 
+    @cache  # noqa: B019
+    def families(self, study: str, variant: str) -> pd.DataFrame:
+        return families_table(self.runs(study), variant)
+
     def families_row(self, study: str, variant: str, name: str, selection: str) -> pd.Series:
-        table = families_table(self.runs(study), variant)
+        table = self.families(study, variant)
         chosen = table["selection"].str.split(", ").map(lambda picked: selection in picked)
         rows = table[(table["family"] == name) & chosen]
         if rows.empty:
