@@ -4,7 +4,7 @@
 #   snakemake -n                                          what would run, and why
 import sys
 
-from snakemake.utils import min_version
+from snakemake.utils import min_version, update_config
 
 min_version("9.0")
 
@@ -15,7 +15,13 @@ LIBRARY = os.path.join(workflow.basedir, "src")
 sys.path.insert(0, LIBRARY)
 os.environ.update(PYTHONPATH=os.pathsep.join(filter(None, [LIBRARY, os.getenv("PYTHONPATH")])))
 
-from armvae.config import ConfigError, check_config, read_config_file, replace_families
+from armvae.config import (
+    ConfigError,
+    check_config,
+    command_line_settings,
+    read_config_file,
+    replace_families,
+)
 from armvae.recovery import mark_snakemake, remove_stale_locks, sole_instance
 from armvae.repair import repair
 from armvae.study_files import study_problems
@@ -30,6 +36,8 @@ configfile: os.path.join(workflow.basedir, "config.yaml")
 # own words with this line's place alone, not with the frames that found it
 try:
     READ = {str(path): read_config_file(path) for path in workflow.configfiles}
+    # --config values as an overlay gives them, numbers as numbers (Snakemake's are text)
+    update_config(config, command_line_settings(workflow.config_settings.config_args))
     # a scale file names its families: they replace config.yaml's
     replace_families(config, [READ[str(path)] for path in workflow.config_settings.configfiles])
     check_config(config)

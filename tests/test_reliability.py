@@ -276,6 +276,19 @@ def test_the_snakefile_refuses_a_key_an_overlay_gives_twice(tmp_path, text, says
 
 
 @pytest.mark.slow
+def test_a_number_nested_in_config_settings_is_a_number(tmp_path):
+    """Snakemake reads ``--config 'training={epochs: 3}'`` as the text '3', which the schema
+    refused as not a number; the Snakefile reads it as an overlay would (and a value that is not
+    a number still is refused, by key)."""
+    settings = ("--configfile", str(SMOKE), "--config", "training={epochs: 3, batch_size: 32}")
+    assert planned_jobs(snakemake(tmp_path, "-n", *settings))["train"] > 0
+    result = snakemake(tmp_path, "-n", *settings[:-1], "training={learning_rate: 1e-3}")
+    assert refused_before_any_job(result, tmp_path).startswith(
+        "config 'smoke' cannot run: training.learning_rate: '1e-3' is text, not a number"
+    )
+
+
+@pytest.mark.slow
 def test_the_snakefile_refuses_a_key_config_yaml_gives_twice(tmp_path):
     checkout = checkout_copy(tmp_path)
     lines = (checkout / "config.yaml").read_text().splitlines(keepends=True)

@@ -92,3 +92,22 @@ def test_the_command_refuses_a_bad_config_in_one_line(tmp_path, capsys, text, sa
     assert main(["status", "--configfile", str(path)]) == 2
     said = capsys.readouterr()
     assert said.err == f"error: {says.format(path=path)}\n" and said.out == ""
+
+
+def test_the_command_reads_snakemakes_config_settings(tmp_path, monkeypatch, capsys):
+    """``status --config 'variants=[3d]'`` is the study ``snakemake --config 'variants=[3d]'``
+    runs, refused in the same words where it cannot run (not read as ``--configfile``)."""
+    monkeypatch.chdir(tmp_path)
+    runs = {}
+    for settings in ([], ["variants=[3d]", "training={epochs: 5}"]):
+        assert main(["status", "--config", *settings]) == 0
+        runs[len(settings)] = int(capsys.readouterr().out.split(": ")[1].split()[0])
+    assert runs[0] == 2 * runs[2] > 0
+    assert main(["status", "--config", "variants=[4d]"]) == 2
+    said = capsys.readouterr().err
+    assert (
+        said
+        == "error: config 'default' cannot run: variants[0]: '4d', expected one of '2d', '3d'\n"
+    )
+    assert main(["status", "--config", "variants"]) == 2
+    assert capsys.readouterr().err.startswith("error: --config variants: expected KEY=VALUE")

@@ -11,13 +11,13 @@ import argparse
 import os
 import sys
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import pandas as pd
 import yaml
 
 from . import status
-from .config import ConfigError, load_config
+from .config import ConfigError, command_line_settings, load_config
 from .records import measurements
 from .report import archived, prediction, results_page
 from .report.leaderboard import formatted, heading, notes, per_variant, read_table
@@ -26,7 +26,12 @@ from .study_files import status_lines
 
 class Parser(argparse.ArgumentParser):
     """Refuses bad arguments in one line, naming the value and what is expected (``--help``
-    gives the usage)."""
+    gives the usage); an option is taken only by its whole name, so that ``status --config`` is
+    not read as ``--configfile``."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")
@@ -88,6 +93,9 @@ def main(argv: list[str] | None = None) -> int:
     predict.add_argument("--check", action="store_true", help="only check, exit 1 if stale")
     state = commands.add_parser("status", help="how far a study is: runs done and left, files lost")
     state.add_argument("--configfile", nargs="*", default=[], help="the study's scale file(s)")
+    state.add_argument(
+        "--config", nargs="*", default=[], metavar="KEY=VALUE", help="as given to snakemake"
+    )
     state.add_argument("--cores", type=int, default=2, help="the cores it runs on (for the time)")
     args = parser.parse_args(argv)
     if args.command == "status":
@@ -95,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: --cores {args.cores}: expected at least 1", file=sys.stderr)
             return 2
         try:
-            config = load_config(*args.configfile)
+            config = load_config(*args.configfile, settings=command_line_settings(args.config))
         except (FileNotFoundError, ConfigError, yaml.YAMLError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2

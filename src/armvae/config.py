@@ -14,6 +14,7 @@ brings (YAML, jsonschema, its config merge), like everything the Snakefile impor
 """
 
 import copy
+import io
 import math
 import re
 import reprlib
@@ -67,6 +68,31 @@ def read_config_file(path: Path | str) -> dict:
             f"but this one is {found}"
         )
     return data
+
+
+SETTING_KEY = re.compile(r"[a-zA-Z_][\w-]*\w$")  # Snakemake's own rule for a --config key
+
+
+def command_line_settings(entries: Iterable[str]) -> dict:
+    """``--config KEY=VALUE ...`` as a ``--configfile`` overlay would give the same values.
+    Snakemake reads a value nested in one (``training={epochs: 3}``) as text, which the schema then
+    refuses as not a number; here each value is read as YAML, strictly (``StrictLoader``)."""
+    settings: dict = {}
+    for entry in entries:
+        key, equals, text = entry.partition("=")
+        if not (equals and SETTING_KEY.match(key)):
+            raise ConfigError(
+                f"--config {entry}: expected KEY=VALUE, a key of the config (e.g. "
+                f"'variants=[3d]' or 'training={{epochs: 3}}')"
+            )
+        stream = io.StringIO(text)
+        stream.name = f"--config {entry}"  # what a key given twice names as its file
+        try:
+            value = yaml.load(stream, Loader=StrictLoader) if text else None
+        except yaml.YAMLError as err:
+            raise ConfigError(f"--config {entry}: the value is not YAML ({err.problem})") from None
+        update_config(settings, {key: value})
+    return settings
 
 
 def replace_families(config: dict, overlays: list[dict]) -> None:
@@ -345,10 +371,11 @@ def check_config(config: dict) -> None:
     raise_if(problems + archive_problems(config), name)
 
 
-def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
-    """config.yaml with the ``--configfile`` overlays merged in, as the Snakefile sees it, and
-    checked as it checks it (``check_config``), so that what reads it (``python -m armvae
-    status``) refuses what the workflow refuses, in the same words."""
+def load_config(*overlays: Path | str, settings: dict | None = None, root: Path = ROOT) -> dict:
+    """config.yaml with the ``--configfile`` overlays and then the ``--config`` ``settings``
+    merged in, as the Snakefile sees it, and checked as it checks it (``check_config``), so that
+    what reads it (``python -m armvae status``) refuses what the workflow refuses, in the same
+    words."""
     config = read_config_file(root / "config.yaml")
     loaded = []
     for overlay in overlays:
@@ -357,7 +384,7 @@ def load_config(*overlays: Path | str, root: Path = ROOT) -> dict:
                 f"--configfile {overlay}: no such file (e.g. configs/budget.yaml)"
             )
         loaded.append(read_config_file(overlay))
-    for values in loaded:
+    for values in [*loaded, settings or {}]:
         update_config(config, values)
     replace_families(config, loaded)
     check_config(config)
