@@ -1219,7 +1219,7 @@ def test_status_names_each_missing_or_damaged_file_with_what_it_belongs_to(finis
     result = status_of(workdir)
     assert result.returncode == 1, result.stdout + result.stderr
     said = result.stdout.splitlines()
-    files = said[said.index("files: 2 missing, 5 damaged") + 1 :]
+    files = said[said.index("files: 5 damaged, 2 lost, 0 not made yet") + 1 :]
     assert sorted(files) == sorted(
         f"  results/smoke/{line}"
         for line in [

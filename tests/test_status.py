@@ -1,5 +1,7 @@
 """How far a study is, from its files (armvae.status, ``python -m armvae status``)."""
 
+from pathlib import Path
+
 import pandas as pd
 import pytest
 from helpers import ROOT
@@ -9,6 +11,7 @@ from armvae.clock import duration
 from armvae.config import load_config
 from armvae.layout import RunFiles
 from armvae.status import report, study_state
+from armvae.study_files import SHOWN, status_lines, study_problems
 
 
 @pytest.fixture
@@ -45,7 +48,7 @@ def test_trained_running_and_waiting_runs_are_told_apart(config):
     assert f"epoch 1/{going.run.epochs}" in text and "last epoch 30 s ago" in text
     # the waiting runs at the median pace of the two timed ones, 3 s per epoch, on 2 cores
     left = ((going.run.epochs - 1) * 4.0 + sum(s.run.epochs * 3.0 for s in rest)) / 2
-    assert f"training left: about {duration(left)} on 2 cores (3.0 s per epoch" in text
+    assert f"training left: about {duration(left)} on 2 cores (3 s per epoch" in text
     assert f"still to score: {len(states) - 1} runs" in text
 
 
@@ -111,3 +114,19 @@ def test_the_command_reads_snakemakes_config_settings(tmp_path, monkeypatch, cap
     )
     assert main(["status", "--config", "variants"]) == 2
     assert capsys.readouterr().err.startswith("error: --config variants: expected KEY=VALUE")
+
+
+def test_a_study_under_way_counts_what_is_not_made_yet_and_names_what_is_lost(config):
+    """Files a study has still to make are counted (the first few named), not listed as lost:
+    a file is lost where what is made from it is there."""
+    results = Path(config["results"])
+    (results / "runs").mkdir(parents=True)
+    lines, code = status_lines(config)
+    count = len(study_problems(config))
+    assert code == 1 and lines[0] == f"files: 0 damaged, 0 lost, {count} not made yet"
+    assert lines[-1] == f"  ... and {count - SHOWN} more not made yet"
+    assert len(lines) == 2 + SHOWN and "not made yet (dataset 2d)" in lines[1]
+    (results / "metrics.csv").write_text("variant\n2d\n")  # what a finished study made of them
+    lines, _ = status_lines(config)
+    assert lines[0].startswith("files: 0 damaged, ") and ", 0 lost," not in lines[0]
+    assert f"  {results / 'runs/2d/ae/seed0'}: missing (run 2d/ae/seed0)" in lines

@@ -80,7 +80,7 @@ def report(states: list[RunState], config: dict, cores: int, now: float | None =
             ago = f", last epoch {duration(now - s.updated)} ago" if s.updated else ""
             lines.append(
                 f"  {s.run.folder:<{width}}  epoch {s.epochs_done}/{s.run.epochs}  "
-                f"{s.last_epoch_seconds:.1f} s/epoch  about {duration(left)} left{ago}"
+                f"{s.last_epoch_seconds:.3g} s/epoch  about {duration(left)} left{ago}"
             )
     paces = [s.last_epoch_seconds for s in states if s.last_epoch_seconds is not None]
     if waiting or going:
@@ -90,7 +90,7 @@ def report(states: list[RunState], config: dict, cores: int, now: float | None =
             work += sum(s.run.epochs * pace for s in waiting)
             lines.append(
                 f"training left: about {duration(work / cores)} on {cores} cores "
-                f"({pace:.1f} s per epoch, the median so far)"
+                f"({pace:.3g} s per epoch, the median so far)"
             )
         else:
             lines.append("training left: no epoch has finished yet to time the rest by")

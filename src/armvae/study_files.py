@@ -239,16 +239,25 @@ def begun(config: dict) -> bool:
     return any((results / name).exists() for name in ("data", "runs", "references", METRICS_TABLE))
 
 
+SHOWN = 5  # files not made yet named by status; a study under way has many
+
+
 def status_lines(config: dict) -> tuple[list[str], int]:
     """What ``python -m armvae status`` says of a study's files, and its exit status: 1 where a
-    study that has begun misses a file or holds a damaged one (each named, the damaged first,
-    then those lost from a finished part, then those not made yet), else 0."""
+    study that has begun misses a file or holds a damaged one, else 0. The damaged and the lost
+    (missing while what is made from it is there) are each named; of the files not made yet,
+    which a study under way has many of and the runs' line above counts, the first few."""
     if not begun(config):
         return [f"{config['results']}: not started (no dataset, run or table yet)"], 0
     problems = study_problems(config)
     if not problems:
         return ["every file of the study is there and readable"], 0
-    ordered = sorted(problems, key=lambda p: (p.missing, not p.lost))
-    damaged = sum(not p.missing for p in problems)
-    head = f"files: {len(problems) - damaged} missing, {damaged} damaged"
-    return [head, *(f"  {p}" for p in ordered)], 1
+    damaged = [p for p in problems if not p.missing]
+    lost = [p for p in problems if p.lost]
+    to_make = [p for p in problems if p.missing and not p.lost]
+    head = f"files: {len(damaged)} damaged, {len(lost)} lost, {len(to_make)} not made yet"
+    lines = [head, *(f"  {p}" for p in damaged + lost)]
+    lines += [f"  {p.path}: not made yet ({p.owner})" for p in to_make[:SHOWN]]
+    if len(to_make) > SHOWN:
+        lines.append(f"  ... and {len(to_make) - SHOWN} more not made yet")
+    return lines, 1
