@@ -37,7 +37,9 @@ import numpy as np
 import pandas as pd
 
 from armvae.families import FAMILIES
+from armvae.layout import METRICS_TABLE, SENSITIVITY_TABLE
 from armvae.records.process import Usage, watch
+from armvae.study import BASELINE
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -50,39 +52,85 @@ def stage(path: Path) -> str:
     return parts[0] if len(parts) > 1 else path.stem
 
 
-def job_seconds(results: Path) -> pd.DataFrame:
+def study_models(results: Path) -> set[tuple[str, ...]] | None:
+    """The study's runs and reference encoders, from its tables (metrics.csv, and the sensitivity
+    study's): (variant, model folder, seed folder) and (variant, model folder) each, a setting's
+    model under both its folders (its own where the setting re-trains it); None where the study
+    has no table yet."""
+    tables = [results / name for name in (METRICS_TABLE, SENSITIVITY_TABLE)]
+    if not any(table.exists() for table in tables):
+        return None
+    columns = ["variant", "model", "seed", "setting"]
+    rows = pd.concat(pd.read_csv(t, usecols=columns, dtype=str) for t in tables if t.exists())
+    runs = set()
+    for row in rows.itertuples():
+        for model in {
+            row.model,
+            row.model if row.setting == BASELINE else f"{row.model}_{row.setting}",
+        }:
+            runs |= {(row.variant, model, f"seed{row.seed}"), (row.variant, model)}
+    return runs
+
+
+def in_study(path: Path, models: set[tuple[str, ...]] | None) -> bool:
+    """Whether a benchmark file (below benchmarks/) is of a run or reference encoder the study
+    still has: one that a grid no longer holds left its files behind."""
+    if models is None or path.parts[0] not in ("train", "evaluate", "references"):
+        return True
+    if path.parts[0] == "references":
+        return (path.parts[1], path.stem) in models
+    seed = path.stem.split("_", 1)[0]  # evaluate/<run>_<setting>.tsv: a setting's scores
+    return (*path.parts[1:-1], seed) in models
+
+
+def benchmark_files(results: Path) -> list[Path]:
+    """The benchmark files of the study's jobs, below benchmarks/; says how many it leaves out."""
+    root, models = results / "benchmarks", study_models(results)
+    files = sorted(tsv.relative_to(root) for tsv in root.rglob("*.tsv"))
+    kept = [path for path in files if in_study(path, models)]
+    if len(kept) < len(files):
+        print(
+            f"left out {len(files) - len(kept)} benchmark files of runs that are not in "
+            f"{results / METRICS_TABLE} (a grid that held them before)"
+        )
+    return kept
+
+
+def job_seconds(results: Path, files: list[Path]) -> pd.DataFrame:
     """One row per job: its stage and wall seconds."""
-    root = results / "benchmarks"
     rows = [
-        {"stage": stage(tsv.relative_to(root)), "seconds": pd.read_csv(tsv, sep="\t")["s"].iloc[0]}
-        for tsv in sorted(root.rglob("*.tsv"))
+        {"stage": stage(path), "seconds": seconds(results / "benchmarks" / path)} for path in files
     ]
     return pd.DataFrame(rows, columns=["stage", "seconds"])
+
+
+def seconds(tsv: Path) -> float:
+    """A job's wall seconds, from its benchmark file."""
+    return float(pd.read_csv(tsv, sep="\t")["s"].iloc[0])
 
 
 # The run names of the field's families (beta-TCVAE, DIP-VAE), beside the paper's
 FIELD_PREFIXES = tuple(sorted({f.objective.prefix + "_" for f in FAMILIES if not f.paper}))
 
 
-def field_share(results: Path) -> tuple[int, float] | None:
-    """The field's families' training and evaluation jobs: how many, and their CPU seconds over
-    every other job's, what they add to the study (the ``cpu_time`` of the benchmark files: what
-    the cores spent, which other work on the machine inflates less than wall seconds); None
-    where there are none."""
-    tables = {tsv: pd.read_csv(tsv, sep="\t") for tsv in (results / "benchmarks").rglob("*.tsv")}
-    if not all("cpu_time" in table for table in tables.values()):
-        return None  # Snakemake's benchmark files have it; a file of another kind does not
-    cpu = {tsv: table["cpu_time"].iloc[0] for tsv, table in tables.items()}
-    field = [tsv for tsv in cpu if any(p.startswith(FIELD_PREFIXES) for p in tsv.parts)]
-    theirs = sum(cpu[t] for t in field)
-    rest = sum(cpu.values()) - theirs
+def field_share(results: Path, files: list[Path]) -> tuple[int, float] | None:
+    """The field's families' training and evaluation jobs: how many, and their wall seconds over
+    every other job's, what they add to the study (Snakemake's ``cpu_time`` is sampled, and
+    misses most of a job shorter than its interval); None where there are none."""
+    field = [path for path in files if any(p.startswith(FIELD_PREFIXES) for p in path.parts)]
+    theirs = sum(seconds(results / "benchmarks" / path) for path in field)
+    rest = sum(seconds(results / "benchmarks" / path) for path in files) - theirs
     return (len(field), theirs / rest) if field and rest else None
 
 
 def training_loop_seconds(results: Path) -> float:
-    """The training loops' own seconds, summed over every run."""
+    """The training loops' own seconds, summed over the study's runs."""
+    models = study_models(results)
     runs = (results / "runs").glob("*/*/seed*/run.json")
-    return sum(json.loads(path.read_text())["train_seconds"] for path in runs)
+    kept = [
+        p for p in runs if in_study(Path("train", *p.parts[-4:-2], f"{p.parts[-2]}.tsv"), models)
+    ]
+    return sum(json.loads(path.read_text())["train_seconds"] for path in kept)
 
 
 def evaluation_split(results: Path) -> tuple[float, float] | None:
@@ -145,7 +193,8 @@ def main() -> None:
     if args.run:
         cores_of(args.run)  # before the study, not after it
         run_study(args.run, args.results)
-    jobs = job_seconds(args.results)
+    files = benchmark_files(args.results)
+    jobs = job_seconds(args.results, files)
     if jobs.empty:
         raise SystemExit(f"{args.results / 'benchmarks'} holds no benchmark files: run the study")
     table = jobs.groupby("stage")["seconds"].agg(jobs="count", seconds="sum", mean="mean")
@@ -179,11 +228,11 @@ def main() -> None:
         runs = int(table.loc["train", "jobs"])
         figure("training loops, seconds", round(loop))
         figure("training loops, seconds per run", round(loop / runs, 1), f"{runs} runs")
-    field = field_share(args.results)
+    field = field_share(args.results, files)
     if field:
         count, added = field
-        print(f"the field's families: {count} jobs, adding {added:.1%} to the others' CPU seconds")
-        what = "the field's families' jobs, CPU seconds over the others'"
+        print(f"the field's families: {count} jobs, adding {added:.1%} to the others' job-seconds")
+        what = "the field's families' jobs, job-seconds over the others'"
         figure(what, round(added, 3), f"{count} jobs", "x")
     split = evaluation_split(args.results)
     if split:

@@ -882,6 +882,32 @@ def test_the_study_breakdown_names_a_snakemake_log_in_which_no_job_ran(tmp_path)
     )
 
 
+def test_the_study_breakdown_leaves_out_the_files_of_runs_no_longer_in_the_study(tmp_path):
+    """A configuration taken out of the grid leaves its benchmark files behind: they are not
+    counted as the study's (its field share included), and the breakdown says so."""
+    results = tmp_path / "results"
+    benchmarks = results / "benchmarks"
+    jobs = {"train/2d/vae_beta1_gamma0/seed0": 10, "train/2d/tcvae_beta5/seed0": 4,
+            "train/2d/tcvae_beta1/seed0": 100, "references/2d/pca": 1}  # fmt: skip
+    for job, seconds in jobs.items():
+        (benchmarks / job).parent.mkdir(parents=True, exist_ok=True)
+        (benchmarks / f"{job}.tsv").write_text(f"s\th:m:s\n{seconds}\t0:00:00\n")
+    rows = "variant,model,seed,setting\n" + "".join(
+        f"2d,{model},0,baseline\n" for model in ("vae_beta1_gamma0", "tcvae_beta5", "pca")
+    )
+    (results / "metrics.csv").write_text(rows)
+    script = ROOT / "benchmarks" / "study_breakdown.py"
+    said = subprocess.run([sys.executable, script, results], capture_output=True, text=True)
+    assert said.returncode == 0, said.stderr
+    lines = said.stdout.splitlines()
+    assert lines[0] == (
+        f"left out 1 benchmark files of runs that are not in {results}/metrics.csv (a grid that "
+        "held them before)"
+    )
+    assert f"{results}: 3 jobs, 15 job-seconds" in lines
+    assert "the field's families: 1 jobs, adding 36.4% to the others' job-seconds" in lines
+
+
 def metrics_row(model: str, completed: bool = True) -> dict:
     """The final row of one run's metrics.json as evaluation writes it (planted values)."""
     beta, gamma = (None, None) if model == "ae" else map(float, model[8:].split("_gamma"))
