@@ -29,9 +29,10 @@ def test_a_key_given_twice_is_refused_naming_the_file_the_key_and_both_lines(
     path.write_text(text)
     with pytest.raises(ConfigError) as error:
         read_config_file(path)
+    where = f"on line {lines[0]}" if lines[0] == lines[1] else f"at lines {lines[0]} and {lines[1]}"
     assert str(error.value) == (
-        f"{path}: key {key!r} is given twice in one mapping, at lines {lines[0]} and {lines[1]}; "
-        "YAML would keep the last silently"
+        f"{path}: key {key!r} is given twice in one mapping, {where}; YAML would keep the last "
+        "silently"
     )
 
 

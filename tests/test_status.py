@@ -112,6 +112,11 @@ def test_the_command_reads_snakemakes_config_settings(tmp_path, monkeypatch, cap
         said
         == "error: config 'default' cannot run: variants[0]: '4d', expected one of '2d', '3d'\n"
     )
+    assert main(["status", "--config", "training={epochs: 3, epochs: 4}"]) == 2
+    assert capsys.readouterr().err == (
+        "error: --config training={epochs: 3, epochs: 4}: key 'epochs' is given twice in one "
+        "mapping, on line 1; YAML would keep the last silently\n"
+    )
     assert main(["status", "--config", "variants"]) == 2
     assert capsys.readouterr().err.startswith("error: --config variants: expected KEY=VALUE")
 

@@ -48,9 +48,12 @@ class StrictLoader(yaml.SafeLoader):
                 continue  # a merged key may be overridden; YAML itself refuses unhashable keys
             key, line = self.construct_object(key_node), key_node.start_mark.line + 1
             if key in first:
+                where = (
+                    f"on line {line}" if first[key] == line else f"at lines {first[key]} and {line}"
+                )
                 raise ConfigError(
-                    f"{key_node.start_mark.name}: key {key!r} is given twice in one mapping, at "
-                    f"lines {first[key]} and {line}; YAML would keep the last silently"
+                    f"{key_node.start_mark.name}: key {key!r} is given twice in one mapping, "
+                    f"{where}; YAML would keep the last silently"
                 )
             first[key] = line
         return super().construct_mapping(node, deep)
