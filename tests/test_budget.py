@@ -19,7 +19,7 @@ from armvae.records.archive import (
     load_study,
     write_archive,
 )
-from armvae.report import budget
+from armvae.report import budget, trends
 from armvae.report.figures import budget as budget_figure
 from armvae.report.figures import style
 from armvae.study import model_name, training_choices
@@ -33,7 +33,7 @@ def planted_metrics(epochs=BUDGETS) -> pd.DataFrame:
     """An AE whose MAE follows a power law that reaches the paper's 0.022 at its budget, and a
     VAE (1, 0) whose mean correlation stays at 0.3 whatever the budget (the paper: 0.39)."""
     seen = np.array(epochs, dtype=float) * N_TRAIN
-    mae = 0.022 * (seen / budget.PAPER_BUDGET) ** -0.3 * WOBBLE[: len(epochs)]
+    mae = 0.022 * (seen / trends.PAPER_BUDGET) ** -0.3 * WOBBLE[: len(epochs)]
     rows = []
     for e, m, w in zip(epochs, mae, WOBBLE, strict=False):
         base = {
@@ -90,7 +90,7 @@ def test_a_power_law_that_reaches_the_paper_closes_and_a_flat_metric_does_not():
     table = table_of(planted_metrics())
     mae = table.loc[("ae", "recon_mae")]
     assert mae["at_paper_budget"] == pytest.approx(0.022, rel=0.03)
-    assert mae["low"] < 0.022 < mae["high"] and mae["fit_points"] == budget.FIT_POINTS
+    assert mae["low"] < 0.022 < mae["high"] and mae["fit_points"] == trends.FIT_POINTS
     assert mae["all_fit_points"] == len(BUDGETS) and mae["seeds"] == 1
     assert mae["verdict"] == "closes by 7e7"
     corr = table.loc[("vae_beta1_gamma0", "mean_corr")]
@@ -111,11 +111,11 @@ def test_with_too_few_budgets_there_is_no_trend_and_no_verdict():
 
 
 def test_the_trend_verdict_rule():
-    fitted = budget.Trend(slope=-1.0, at_paper=1.0, low=0.5, high=1.5, points=5, seeds=1)
-    assert budget.trend_verdict(1.2, 3.0, fitted) == "closes by 7e7"
-    assert budget.trend_verdict(2.0, 3.0, fitted) == "does not close by 7e7"
-    assert budget.trend_verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
-    assert budget.trend_verdict(1.2, 3.0, None) == "not resolved"
+    fitted = trends.Trend(slope=-1.0, at_paper=1.0, low=0.5, high=1.5, points=5, seeds=1)
+    assert trends.trend_verdict(1.2, 3.0, fitted) == "closes by 7e7"
+    assert trends.trend_verdict(2.0, 3.0, fitted) == "does not close by 7e7"
+    assert trends.trend_verdict(1.2, 1.4, fitted) == "not resolved"  # measured already inside
+    assert trends.trend_verdict(1.2, 3.0, None) == "not resolved"
 
 
 SEEN = np.array([7e5, 1.4e6, 2.1e6, 3.5e6, 4.9e6, 7e6])
@@ -125,36 +125,36 @@ def test_a_value_already_past_the_papers_in_the_budgets_direction_has_passed():
     """A VAE's MAE below the paper's at every budget and falling: more budget takes it further,
     so no trend can "close" or "not close" it."""
     mae = 0.09 * (SEEN / SEEN[0]) ** -0.1
-    said = budget.verdict(0.097, SEEN, mae, "recon_mae", np.nan, {w: None for w in budget.WINDOWS})
+    said = trends.verdict(0.097, SEEN, mae, "recon_mae", np.nan, {w: None for w in trends.WINDOWS})
     assert said == "passed at 7e5"
     # one that crosses the paper's on the way passes where it stays beyond
     crossing = 0.12 * (SEEN / SEEN[0]) ** -0.2
-    assert budget.measured_verdict(0.097, SEEN, crossing, "recon_mae", np.nan) == "passed at 2.1e6"
+    assert trends.measured_verdict(0.097, SEEN, crossing, "recon_mae", np.nan) == "passed at 2.1e6"
     # still on the paper's far side, moving towards it: not passed
-    assert budget.measured_verdict(0.05, SEEN, crossing, "recon_mae", np.nan) is None
+    assert trends.measured_verdict(0.05, SEEN, crossing, "recon_mae", np.nan) is None
 
 
 def test_a_flat_metric_has_no_direction_and_noise_passes_nothing():
     flat = 0.41 * np.array([1.01, 0.99, 1.0, 1.01, 0.99, 1.002])
-    assert budget.direction(SEEN, flat, "probe_corr") == 0
-    assert budget.measured_verdict(0.49, SEEN, flat, "probe_corr", np.nan) is None
+    assert trends.direction(SEEN, flat, "probe_corr") == 0
+    assert trends.measured_verdict(0.49, SEEN, flat, "probe_corr", np.nan) is None
 
 
 def test_a_value_within_two_seed_spreads_of_the_papers_is_matched():
     kl = 28.5 * np.ones(len(SEEN))
     spread = 0.035  # of the log KL
-    assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread) == "matched at 7e6"
-    assert budget.measured_verdict(30.09, SEEN, kl, "kl_latent", spread / 2) is None
+    assert trends.measured_verdict(30.09, SEEN, kl, "kl_latent", spread) == "matched at 7e6"
+    assert trends.measured_verdict(30.09, SEEN, kl, "kl_latent", spread / 2) is None
 
 
 def test_two_windows_that_disagree_make_a_verdict_fragile():
     """The five largest budgets carry the MAE to the paper's; every budget, with a first point
     far below the others' law, does not."""
-    mae = 0.022 * (SEEN / budget.PAPER_BUDGET) ** -0.3 * np.array([1, 1.01, 0.99, 1.01, 0.99, 1.0])
+    mae = 0.022 * (SEEN / trends.PAPER_BUDGET) ** -0.3 * np.array([1, 1.01, 0.99, 1.01, 0.99, 1.0])
     mae[0] = 0.03
     group = pd.DataFrame({"seed": 0, "seen": SEEN, "recon_mae": mae})
-    fitted = {w: budget.seed_trend(group, "recon_mae", w, np.nan) for w in budget.WINDOWS}
-    said = budget.verdict(0.022, SEEN, mae, "recon_mae", np.nan, fitted)
+    fitted = {w: trends.seed_trend(group, "recon_mae", w, np.nan) for w in trends.WINDOWS}
+    said = trends.verdict(0.022, SEEN, mae, "recon_mae", np.nan, fitted)
     assert said == ("fragile: closes by 7e7 (5 largest budgets), not resolved (every budget)")
 
 
@@ -162,20 +162,20 @@ def test_a_correlation_trend_stays_below_one():
     """A correlation rising fast in log budget: a line on its own scale would pass 1 at the
     paper's budget, one on Fisher's z does not."""
     corr = np.array([0.80, 0.86, 0.89, 0.92, 0.935, 0.95])
-    straight = np.polyval(np.polyfit(np.log10(SEEN), corr, 1), np.log10(budget.PAPER_BUDGET))
+    straight = np.polyval(np.polyfit(np.log10(SEEN), corr, 1), np.log10(trends.PAPER_BUDGET))
     assert straight > 1
-    fitted = budget.combine([budget.fit(SEEN, corr, "probe_corr", "all")], "probe_corr")
+    fitted = trends.combine([trends.fit(SEEN, corr, "probe_corr", "all")], "probe_corr")
     assert 0.95 < fitted.at_paper < 1 and fitted.high < 1
-    assert budget.fit(SEEN, np.full(6, 3.0), "active_units", "all") is None  # a count: no trend
+    assert trends.fit(SEEN, np.full(6, 3.0), "active_units", "all") is None  # a count: no trend
 
 
 def test_seeds_widen_the_interval_and_one_seed_is_held_to_the_seed_spread():
-    one = budget.Fit(centre=0.0, half=0.01, slope=-0.3, points=5)
-    alone = budget.combine([one], "recon_mae", floor=0.05)
+    one = trends.Fit(centre=0.0, half=0.01, slope=-0.3, points=5)
+    alone = trends.combine([one], "recon_mae", floor=0.05)
     assert np.log(alone.high) == pytest.approx(2 * 0.05) and alone.seeds == 1
-    assert np.log(budget.combine([one], "recon_mae").high) == pytest.approx(0.01)
-    seeds = [budget.Fit(c, 0.01, -0.3, 5) for c in (-0.1, 0.0, 0.1)]
-    three = budget.combine(seeds, "recon_mae", floor=0.05)
+    assert np.log(trends.combine([one], "recon_mae").high) == pytest.approx(0.01)
+    seeds = [trends.Fit(c, 0.01, -0.3, 5) for c in (-0.1, 0.0, 0.1)]
+    three = trends.combine(seeds, "recon_mae", floor=0.05)
     between = stats.t.ppf(0.975, 2) * 0.1
     assert np.log(three.high) == pytest.approx(np.sqrt(0.01**2 + between**2))
     assert three.at_paper == pytest.approx(1.0) and three.seeds == 3
@@ -219,7 +219,7 @@ def test_the_budget_figure_leaves_out_the_configurations_without_a_trend():
     curve = pd.concat([near, far], ignore_index=True)
     table = budget.budget_table(curve, "2d")
     assert "beta-VAE (5, 0)" in set(table["label"])  # in the table
-    fig = budget_figure.draw(curve, table, budget.PAPER_BUDGET)
+    fig = budget_figure.draw(curve, table, trends.PAPER_BUDGET)
     names = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "AE" in names and "VAE (1, 0)" in names and "beta-VAE (5, 0)" not in names
     styles = [line.get_linestyle() for line in fig.axes[0].get_lines()]
@@ -230,7 +230,7 @@ def test_the_budget_figure_leaves_out_the_configurations_without_a_trend():
 def test_a_budget_figure_without_a_trend_says_so_and_names_no_study():
     """The 3d variant has only the default study's points: no trend, no empty frame."""
     curve = budget.points(planted_metrics(), "small", N_TRAIN // 1000)
-    fig = budget_figure.draw(curve, budget.budget_table(curve, "2d"), budget.PAPER_BUDGET, "3d")
+    fig = budget_figure.draw(curve, budget.budget_table(curve, "2d"), trends.PAPER_BUDGET, "3d")
     (ax,) = fig.axes
     (text,) = ax.texts
     assert not ax.axison and text.get_text().startswith("3d\nno configuration was trained")
@@ -254,7 +254,7 @@ def test_the_table_has_a_column_per_budget_and_is_written_whole(tmp_path):
     budget.write_budget_table(table, tmp_path / "budget_2d", "caption")
     text = budget.formatted(table)
     assert [c for c in text.columns if c[0].isdigit()] == [
-        budget.budget_text(e * N_TRAIN) for e in BUDGETS
+        trends.budget_text(e * N_TRAIN) for e in BUDGETS
     ]
     markdown = (tmp_path / "budget_2d.md").read_text()
     assert markdown.startswith("caption") and "| closes by 7e7 |" in markdown
@@ -341,7 +341,7 @@ def test_a_studys_archives_at_other_seeds_join_under_its_name(tmp_path):
 
 
 def test_an_archived_figure_keeps_its_size_in_fewer_bytes(tmp_path):
-    fig = budget_figure.draw(*curve_and_table(), budget.PAPER_BUDGET)
+    fig = budget_figure.draw(*curve_and_table(), trends.PAPER_BUDGET)
     (png,) = style.save_figure(fig, tmp_path / "budget", formats=("png",))
     compact_png(png, tmp_path / "kept.png")
     with Image.open(png) as full, Image.open(tmp_path / "kept.png") as kept:
@@ -385,7 +385,7 @@ def curve_and_table():
 
 def test_the_budget_figure_draws_each_configuration_and_the_paper(tmp_path):
     curve, table = curve_and_table()
-    fig = budget_figure.draw(curve, table, budget.PAPER_BUDGET, title="planted")
+    fig = budget_figure.draw(curve, table, trends.PAPER_BUDGET, title="planted")
     panels = [ax for ax in fig.axes if ax.get_visible()]
     drawn = [m for m in budget.CURVE_METRICS if m in set(table["metric"])]
     assert [ax.get_ylabel() for ax in panels] == [style.AXIS_LABELS[m] for m in drawn]

@@ -59,7 +59,7 @@ def closed_figures():
 
 FIGURES = ROOT / "src" / "armvae" / "report" / "figures"
 SHARED = {"style", "panels"}  # what the figures draw alike: no figure of their own
-LONGEST, LARGEST = 60, 400  # lines of a function (its docstring too) and of a module
+LONGEST = 60  # lines of a function, its docstring too
 
 
 def test_every_figure_module_declares_its_name_file_and_drawing_and_is_catalogued_once():
@@ -85,13 +85,12 @@ def test_the_rules_declare_every_saved_figure_by_its_catalogued_name():
     assert set(re.findall(r"\banimation\(\s*\"(\w+)\"", rules)) == set(catalogue.ANIMATIONS)
 
 
-def test_no_function_of_a_figure_is_over_60_lines_nor_a_module_over_400():
-    """A figure reads as its draw() and a few named helpers, each short enough to see whole."""
+def test_no_function_of_a_figure_is_over_60_lines():
+    """A figure reads as its draw() and a few named helpers, each short enough to see whole (no
+    module of the library over 400 lines: tests/test_study.py)."""
     long = []
     for path in sorted(FIGURES.glob("*.py")):
         text = path.read_text()
-        if len(text.splitlines()) > LARGEST:
-            long.append(f"{path.name}: {len(text.splitlines())} lines")
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 lines = node.end_lineno - node.lineno + 1

@@ -210,3 +210,15 @@ def test_no_module_imports_a_later_stage_and_none_after_training_imports_it():
             continue
         assert part == "train" or "train" not in imported, name
         assert imported <= {part, *MAY_IMPORT[part], *SHARED}, (name, imported)
+
+
+MODULE_LINES = 400  # a file a reader holds in their head; past it, a module splits by concept
+
+
+def test_no_module_of_the_library_is_over_400_lines():
+    long = {
+        str(path.relative_to(ROOT)): lines
+        for path in sorted((ROOT / "src" / "armvae").rglob("*.py"))
+        if (lines := len(path.read_text().splitlines())) > MODULE_LINES
+    }
+    assert not long, f"split these by concept: {long}"

@@ -17,7 +17,7 @@ import pandas as pd
 from ..layout import ARCHIVED_METRICS, STUDY_FILE
 from ..records.archive import compact_png, join_seeds, load_metrics, load_study
 from ..study import training_choices
-from . import budget, sensitivity
+from . import budget, sensitivity, trends
 from .claims import write_claims
 from .families import write_families
 from .figures import budget as budget_figure
@@ -112,7 +112,7 @@ def render_budget(
     fig = budget_figure.draw(
         curve[curve["variant"] == variant],
         table,
-        budget.PAPER_BUDGET,
+        trends.PAPER_BUDGET,
         title=f"{variant}, config {name}",
     )
     save_figure(fig, out / "figures" / f"budget_{variant}", formats=("png",))

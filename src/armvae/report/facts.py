@@ -35,12 +35,12 @@ import numpy as np
 import pandas as pd
 
 from . import archived, prediction
-from .budget import budget_text
 from .claims import RESOLVE, claims
 from .families import COMPARED as FAMILY_METRICS
 from .families import families_table
 from .paper import COMPARED, comparison, paper_table1
 from .render import cell, interval_text
+from .trends import budget_text
 
 
 def number(value: float) -> str:
