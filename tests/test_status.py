@@ -1,5 +1,6 @@
 """How far a study is, from its files (armvae.status, ``python -m armvae status``)."""
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -10,7 +11,7 @@ from armvae.__main__ import main
 from armvae.clock import duration
 from armvae.config import load_config
 from armvae.layout import RunFiles
-from armvae.status import report, study_state
+from armvae.status import best_so_far, report, study_state
 from armvae.study_files import SHOWN, status_lines, study_problems
 
 
@@ -135,3 +136,28 @@ def test_a_study_under_way_counts_what_is_not_made_yet_and_names_what_is_lost(co
     lines, _ = status_lines(config)
     assert lines[0].startswith("files: 0 damaged, ") and ", 0 lost," not in lines[0]
     assert f"  {results / 'runs/2d/ae/seed0'}: missing (run 2d/ae/seed0)" in lines
+
+
+def test_the_best_scored_run_so_far_is_told_by_each_of_the_papers_columns(config):
+    """Read from the runs' metrics.json while the study runs, each column's better end as the
+    metric catalogue says; a diverged run and an unreadable file are passed over."""
+    runs = Path(config["results"]) / "runs"
+    ae, vae, other = [s.run for s in study_state(config) if s.run.variant == "2d"][:3]
+    planted = {
+        ae: {"recon_mae": 0.1, "kl_latent": None, "mean_corr": 0.4, "status": "completed"},
+        vae: {"recon_mae": 0.2, "kl_latent": 5.0, "mean_corr": 0.3, "status": "completed"},
+        other: {"recon_mae": 0.01, "kl_latent": 0.1, "mean_corr": 0.9, "status": "diverged"},
+    }
+    for run, values in planted.items():
+        row = {"variant": "2d", "model": run.model, "seed": run.seed, "final": True, **values}
+        metrics = RunFiles.in_folder(runs / run.folder).metrics
+        metrics.parent.mkdir(parents=True)
+        metrics.write_text(json.dumps([{**row, "final": False}, row]))
+    assert best_so_far(study_state(config), runs) == [
+        "best so far in 2d (2 scored):",
+        f"  Recon. MAE (normalised)  0.1  {ae.model} seed {ae.seed}",
+        f"  Latent KL (nats)         5  {vae.model} seed {vae.seed}",
+        f"  Mean corr. (matched)     0.4  {ae.model} seed {ae.seed}",
+    ]
+    RunFiles.in_folder(runs / ae.folder).metrics.write_text('{"cut')
+    assert best_so_far(study_state(config), runs)[0] == "best so far in 2d (1 scored):"

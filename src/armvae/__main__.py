@@ -107,7 +107,10 @@ def main(argv: list[str] | None = None) -> int:
         except (FileNotFoundError, ConfigError, yaml.YAMLError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
-        print(status.report(status.study_state(config), config, args.cores))
+        states = status.study_state(config)
+        print(status.report(states, config, args.cores))
+        for line in status.best_so_far(states, Path(config["results"]) / "runs"):
+            print(line)
         lines, code = status_lines(config)
         print("\n".join(lines))
         return code

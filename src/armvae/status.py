@@ -1,10 +1,13 @@
 """How far a study is, from its files alone (``python -m armvae status``): which runs are trained,
 which are training (epochs done of total, the last epoch's seconds, the time left), which have not
-started, which are scored, and about how long the rest of the training takes. It reads what
+started, which are scored, about how long the rest of the training takes, and the best scored
+run so far by each of the paper's columns. It reads what
 Snakemake's jobs write (history.csv after every epoch, model.pt and metrics.json at the end), so
 it works while the study runs, and on a cluster's shared results folder too.
 """
 
+import json
+import math
 import statistics
 import time
 from dataclasses import dataclass
@@ -13,8 +16,9 @@ from pathlib import Path
 import pandas as pd
 
 from .clock import duration
+from .evaluate.catalogue import METRICS
 from .layout import RunFiles
-from .study import Run, expand_runs
+from .study import BASELINE, Run, expand_runs
 
 
 @dataclass(frozen=True)
@@ -99,3 +103,44 @@ def report(states: list[RunState], config: dict, cores: int, now: float | None =
     elif trained == len(states):
         lines.append("every run is trained and scored")
     return "\n".join(lines)
+
+
+PAPER_COLUMNS = tuple(m for m in METRICS if m.paper == m.name)  # Table 1's, one entry each
+
+
+def final_row(metrics: Path) -> dict | None:
+    """A scored run's final, completed row of its metrics.json (None where it has none, or the
+    file cannot be read: ``python -m armvae status`` names a damaged one below)."""
+    try:
+        rows = json.loads(metrics.read_text())
+    except (OSError, ValueError):
+        return None
+    final = [r for r in rows if isinstance(r, dict) and r.get("final")]
+    return final[-1] if final and final[-1].get("status") == "completed" else None
+
+
+def best_so_far(states: list[RunState], runs_folder: Path) -> list[str]:
+    """Per variant, the best scored run so far by each of the paper's columns, its end as the
+    metric catalogue says: a first look while the study runs, before any table is made."""
+    rows = [
+        row
+        for s in states
+        if s.scored and s.run.setting == BASELINE
+        if (row := final_row(RunFiles.in_folder(runs_folder / s.run.folder).metrics))
+    ]
+    lines = []
+    width = max(len(m.label) for m in PAPER_COLUMNS)
+    for variant in sorted({row["variant"] for row in rows}):
+        mine = [row for row in rows if row["variant"] == variant]
+        lines.append(f"best so far in {variant} ({len(mine)} scored):")
+        for metric in PAPER_COLUMNS:
+            scored = [r for r in mine if isinstance(r.get(metric.name), float | int)]
+            scored = [r for r in scored if math.isfinite(r[metric.name])]
+            if scored:
+                pick = max if metric.higher_is_better else min
+                best = pick(scored, key=lambda r: r[metric.name])
+                lines.append(
+                    f"  {metric.label:<{width}}  {best[metric.name]:.3g}  "
+                    f"{best['model']} seed {best['seed']}"
+                )
+    return lines

@@ -1,7 +1,8 @@
 """Every scalar metric of a scored model, once (docs/method.md §6): its name (the metrics table's
 column), its label in tables and on figure axes (with its unit), which end is better, the function
 that computes it (by name), and the paper's Table 1 column where it has one. The tables, the
-figures, the leaderboard, the claims and the docs' list of metrics read these entries.
+figures, the leaderboard, the claims, ``python -m armvae status`` and the docs' list of metrics
+read these entries.
 """
 
 import importlib
