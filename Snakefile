@@ -36,10 +36,11 @@ configfile: os.path.join(workflow.basedir, "config.yaml")
 # own words with this line's place alone, not with the frames that found it
 try:
     READ = {str(path): read_config_file(path) for path in workflow.configfiles}
-    # --config values as an overlay gives them, numbers as numbers (Snakemake's are text)
-    update_config(config, command_line_settings(workflow.config_settings.config_args))
     # a scale file names its families: they replace config.yaml's
     replace_families(config, [READ[str(path)] for path in workflow.config_settings.configfiles])
+    # then the --config values, last as Snakemake takes them, read as an overlay gives them:
+    # numbers as numbers (Snakemake's nested ones are text)
+    update_config(config, command_line_settings(workflow.config_settings.config_args))
     check_config(config)
 except ConfigError as error:
     raise ConfigError(error) from None

@@ -55,3 +55,12 @@ def test_a_config_file_that_is_not_a_mapping_is_named(tmp_path, text, found):
     path.write_text(text)
     with pytest.raises(ConfigError, match=f"^{path}: a config file must be a mapping .* {found}$"):
         read_config_file(path)
+
+
+def test_config_settings_come_after_the_families_a_scale_file_names(tmp_path):
+    """A scale file's families replace config.yaml's; ``--config`` then overrides both, as
+    Snakemake takes its settings last."""
+    scale = tmp_path / "scale.yaml"
+    scale.write_text("families: {VAE: {beta: [1], gamma: [0]}}\n")
+    settings = {"families": {"VAE": {"beta": [5], "gamma": [0]}}}
+    assert load_config(scale, settings=settings)["families"] == settings["families"]

@@ -387,8 +387,9 @@ def load_config(*overlays: Path | str, settings: dict | None = None, root: Path 
                 f"--configfile {overlay}: no such file (e.g. configs/budget.yaml)"
             )
         loaded.append(read_config_file(overlay))
-    for values in [*loaded, settings or {}]:
+    for values in loaded:
         update_config(config, values)
     replace_families(config, loaded)
+    update_config(config, settings or {})  # last, as Snakemake takes them
     check_config(config)
     return config
