@@ -31,9 +31,9 @@ from armvae.data.dataset import DatasetSpec, flat_normalised, generate, load  # 
 from armvae.families import FAMILIES, OBJECTIVES, family, grid_points  # noqa: E402
 from armvae.model.autoencoder import Loss, TrajectoryAutoencoder  # noqa: E402
 from armvae.study import expand_runs  # noqa: E402
+from armvae.train.loop import make_optimizer, make_step, train_epoch  # noqa: E402
 
 PAPER = {f.objective.prefix for f in FAMILIES if f.paper}  # the paper's objectives: ae, vae
-from armvae.train.loop import make_optimizer, make_step, train_epoch  # noqa: E402
 
 
 def first_points(config: dict) -> dict[str, tuple[float, ...]]:

@@ -64,10 +64,10 @@ def study_models(results: Path) -> set[tuple[str, ...]] | None:
     rows = pd.concat(pd.read_csv(t, usecols=columns, dtype=str) for t in tables if t.exists())
     runs = set()
     for row in rows.itertuples():
-        for model in {
-            row.model,
-            row.model if row.setting == BASELINE else f"{row.model}_{row.setting}",
-        }:
+        folders = (
+            {row.model} if row.setting == BASELINE else {row.model, f"{row.model}_{row.setting}"}
+        )
+        for model in folders:
             runs |= {(row.variant, model, f"seed{row.seed}"), (row.variant, model)}
     return runs
 
@@ -127,9 +127,7 @@ def training_loop_seconds(results: Path) -> float:
     """The training loops' own seconds, summed over the study's runs."""
     models = study_models(results)
     runs = (results / "runs").glob("*/*/seed*/run.json")
-    kept = [
-        p for p in runs if in_study(Path("train", *p.parts[-4:-2], f"{p.parts[-2]}.tsv"), models)
-    ]
+    kept = [path for path in runs if models is None or path.parts[-4:-1] in models]
     return sum(json.loads(path.read_text())["train_seconds"] for path in kept)
 
 
