@@ -147,7 +147,8 @@ def load_metrics(folder: Path | str) -> pd.DataFrame:
 
 
 # What a study's archives at other seeds may differ in: its name, its results folder, its seeds
-SEED_KEYS = (("name",), ("results",), ("training", "seeds"))
+# and its extra seeds (an archive at seed 1 need not train again what another's extra seeds hold)
+SEED_KEYS = (("name",), ("results",), ("training", "seeds"), ("training", "extra_seeds"))
 
 
 def seedless(config: dict) -> dict:
