@@ -5,6 +5,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
+import pytest
+
 from armvae.report import archived
 
 ARCHIVES = Path(__file__).parents[1] / "docs" / "results"
@@ -31,3 +34,29 @@ def test_a_stale_table_is_named_and_rendered_anew(tmp_path):
     subprocess.run(command, check=True, capture_output=True)
     assert (tables / "table1_2d.md").read_text() == kept
     assert (tables / "standard_2d.md").read_text() == standard
+
+
+def test_a_run_two_archives_of_a_study_hold_counts_once_and_only_alike(tmp_path):
+    """The default study's extra seeds hold the AE at seed 1, and so does its archive at seed 1."""
+
+    def run(model, seed, mae):
+        return {"variant": "2d", "model": model, "seed": seed, "setting": "baseline"} | {
+            "epoch": 8.0,
+            "final": True,
+            "recon_mae": mae,
+        }
+
+    def folder(name, rows):
+        (tmp_path / name).mkdir()
+        pd.DataFrame(rows).assign(config=name).to_csv(tmp_path / name / "metrics.csv", index=False)
+        return tmp_path / name
+
+    default = folder("default", [run("ae", 0, 0.19), run("ae", 1, 0.21)])
+    seed1 = folder("default-seed1", [run("ae", 1, 0.21), run("vae", 1, 0.3)])
+    joined = archived.joined_metrics([default, seed1], "default")
+    pairs = sorted(zip(joined["model"], joined["seed"], strict=True))
+    assert pairs == [("ae", 0), ("ae", 1), ("vae", 1)]
+    assert set(joined["config"]) == {"default (seeds 0, 1)"}
+    unlike = folder("default-again", [run("ae", 1, 0.22)])
+    with pytest.raises(ValueError, match="different numbers for the runs 2d/ae/seed1"):
+        archived.joined_metrics([default, unlike], "default")

@@ -42,13 +42,28 @@ def study_of(folder: Path, archives: list[Path]) -> tuple[str, list[Path]]:
     raise ValueError(f"{folder} is not among the archives {', '.join(map(str, archives))}")
 
 
+# What names one scored model of a study: a row each in its metrics table
+RUN_KEYS = ["variant", "model", "seed", "setting", "epoch"]
+
+
 def joined_metrics(members: list[Path], name: str, table: str = ARCHIVED_METRICS) -> pd.DataFrame:
     """A study's metrics over its archives at every seed, the config named ``name`` in every
-    row, with its seeds where it joins several archives."""
+    row, with its seeds where it joins several archives. A run two of them hold (one's extra
+    seeds, another's seed) counts once, and only where both hold the same numbers for it: the
+    same config and seed give the same numbers, so a difference is refused by name."""
     frames = [pd.read_csv(folder / table) for folder in members]
     metrics = pd.concat(frames, ignore_index=True)
     seeds = ", ".join(str(s) for s in sorted(metrics["seed"].unique()))
-    return metrics.assign(config=name if len(members) == 1 else f"{name} (seeds {seeds})")
+    metrics = metrics.assign(config=name if len(members) == 1 else f"{name} (seeds {seeds})")
+    metrics = metrics[~metrics.duplicated()].reset_index(drop=True)
+    differ = metrics[metrics.duplicated(subset=RUN_KEYS, keep=False)]
+    if len(differ):
+        runs = sorted({f"{r.variant}/{r.model}/seed{r.seed}" for r in differ.itertuples()})
+        raise ValueError(
+            f"the archives {', '.join(map(str, members))} of study {name} hold different "
+            f"numbers for the runs {', '.join(runs)}: one config and seed must give one result"
+        )
+    return metrics
 
 
 def render_tables(folder: Path, archives: list[Path], out: Path, figures: bool = True) -> None:
