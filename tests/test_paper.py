@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from armvae.report import claims, paper, sensitivity
+from armvae.report.summary import by_configuration
 from armvae.study import model_name
 
 FAMILIES = {
@@ -91,6 +92,26 @@ def test_a_margin_beyond_twice_the_seed_spread_holds_or_fails_and_within_it_is_n
     assert judged["e: best mean corr about 0.64 (probe)"] == "holds"  # 0.63 is
     noisy = verdicts(grid([(0, 0.08), (1, 0.10), (2, 0.12)]))  # spread 0.02: margin 0.02 is 1
     assert noisy["c: AE lowest MAE"] == "not resolved"
+
+
+def test_a_margin_is_judged_by_the_spread_of_what_it_compares():
+    """A beta-Decorr VAE whose MAE varies by 0.1 over its seeds says nothing of the AE's margin
+    over the VAE (1, 0), measured on the AE's seeds; with no seeds of their own, the claims
+    compare by the spread of any configuration with seeds."""
+    runs = grid([(0, 0.099), (1, 0.100), (2, 0.101)])
+    noisy = runs[runs["model"] == model_name(5.0, 5.0)].iloc[0]
+    runs = pd.concat([runs, pd.DataFrame([noisy] * 2).assign(seed=[1, 2])], ignore_index=True)
+    runs.loc[runs["model"] == model_name(5.0, 5.0), "recon_mae"] = [0.2, 0.3, 0.4]
+    summary = by_configuration(runs)
+    assert claims.seed_spread(summary, "recon_mae", ("ae", model_name(1.0, 0.0))) == pytest.approx(
+        0.001
+    )
+    assert claims.seed_spread(summary, "recon_mae", (model_name(1.0, 5.0),)) == pytest.approx(0.1)
+    judged = claims.claims(runs, "2d").set_index("claim").loc["c: AE lowest MAE"]
+    assert (judged["verdict"], judged["grid_verdict"]) == ("holds", "not resolved")
+    assert claims.verdict_text(judged) == (
+        "holds (fragile: not resolved by the grid's largest spread)"
+    )
 
 
 def test_the_verdict_rule():

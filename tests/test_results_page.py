@@ -108,12 +108,15 @@ def test_a_families_fact_reads_the_row_a_selection_picked():
         )
 
 
-def test_a_row_is_judged_against_the_vae_by_its_seed_spread():
+def test_a_row_is_judged_against_the_vae_by_the_larger_seed_spread():
     vae = pd.Series({"mig": 0.010, "mig_std": 0.002})
     assert against(pd.Series({"mig": 0.013}), vae, "mig") == "within 2 seed sds of the VAE's"
     assert against(pd.Series({"mig": 0.015}), vae, "mig") == (
         "above the VAE's by more than 2 seed sds"
     )
     assert against(pd.Series({"mig": 0.004}), vae, "mig").startswith("below")
+    # the larger spread of the two: a row noisier than the VAE is judged by its own
+    noisy = pd.Series({"mig": 0.015, "mig_std": 0.003})
+    assert against(noisy, vae, "mig") == "within 2 seed sds of the VAE's"
     no_spread = pd.Series({"mig": 0.010, "mig_std": float("nan")})
     assert against(pd.Series({"mig": 0.5}), no_spread, "mig") == "not resolved (no seed spread)"

@@ -35,7 +35,7 @@ import numpy as np
 import pandas as pd
 
 from . import archived, prediction
-from .claims import RESOLVE, claims
+from .claims import RESOLVE, claims, verdict_text
 from .families import COMPARED as FAMILY_METRICS
 from .families import families_table
 from .paper import COMPARED, comparison, paper_table1
@@ -117,7 +117,7 @@ class Facts:
         table = claims(self.runs(study), variant).set_index("claim")
         row = self.row(table, claim, "the claim")
         fields: dict[str, Callable[[], str]] = {
-            "verdict": lambda: str(row["verdict"]),
+            "verdict": lambda: verdict_text(row),
             "margin": lambda: number(row["margin"]),
             "spread": lambda: number(row["spread"]),
             "measured": lambda: str(row["measured"]),
@@ -188,10 +188,10 @@ def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
 
 
 def against(row: pd.Series, reference: pd.Series, metric: str) -> str:
-    """``row``'s ``metric`` beside ``reference``'s, judged by the reference's seed spread as the
-    claims are (RESOLVE standard deviations): within it, above or below; unresolved without a
-    spread."""
-    spread = reference[f"{metric}_std"]
+    """``row``'s ``metric`` beside ``reference``'s, judged as the claims are (RESOLVE standard
+    deviations) by the larger seed spread of the two (the reference's where the row has one
+    seed): within it, above or below; unresolved without a spread."""
+    spread = np.fmax(reference[f"{metric}_std"], row.get(f"{metric}_std", np.nan))
     if pd.isna(spread):
         return "not resolved (no seed spread)"
     margin = row[metric] - reference[metric]
