@@ -17,6 +17,8 @@ families:
   beta-Decorr VAE: {beta: [5], gamma: [1]}
   beta-TCVAE:      {beta: [1, 5]}
   DIP-VAE-II:      {lambda_od: [1], lambda_d_factor: [1]}
+references:
+  encoders: [pca, ica_joints]  # a linear and a non-Gaussian one of the five: fewer jobs
 evaluation:
   metric_samples: 100
   dci_trees: 5
