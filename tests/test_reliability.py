@@ -1434,7 +1434,7 @@ def test_a_study_in_another_working_folder_joins_the_checkouts_archives(tmp_path
 ORPHANS = """
 variants: [2d]
 dataset: {n_trajectories: 2000}
-training: {epochs: 30}
+training: {epochs: 30, extra_seeds: {seeds: [], models: []}}
 references: {encoders: []}
 families: {VAE: {beta: [1], gamma: [0]}}
 figures: {selected: [[1, 0]]}
