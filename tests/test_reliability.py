@@ -1308,6 +1308,7 @@ def runs_of(variant: str) -> int:
 
 
 UPSTREAM = ("dataset", "reference", "train", "evaluate", "aggregate")  # what the tables read
+REFERENCES = len(SMOKE_CONFIG["references"]["encoders"])  # reference encoders per variant
 
 
 @pytest.mark.workflow
@@ -1318,7 +1319,12 @@ UPSTREAM = ("dataset", "reference", "train", "evaluate", "aggregate")  # what th
         (
             delete_dataset,
             "data/2d: missing (dataset 2d)",
-            {"dataset": 1, "reference": 5, "train": runs_of("2d"), "evaluate": runs_of("2d")},
+            {
+                "dataset": 1,
+                "reference": REFERENCES,
+                "train": runs_of("2d"),
+                "evaluate": runs_of("2d"),
+            },
         ),
         (
             delete_run,
