@@ -20,7 +20,8 @@ def test_every_archived_table_is_what_its_data_renders():
 
 def test_a_stale_table_is_named_and_rendered_anew(tmp_path):
     root = tmp_path / "archives"
-    shutil.copytree(ARCHIVES / "default", root / "default")
+    for study in ARCHIVES.glob("default*"):  # the default study at every seed archived
+        shutil.copytree(study, root / study.name)
     tables = root / "default" / "tables"
     kept = (tables / "table1_2d.md").read_text()
     (tables / "table1_2d.md").write_text("typed by hand\n")
