@@ -3,11 +3,14 @@
 import re
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 from test_budget import archive
 
-from armvae.report.facts import against
+from armvae.report.facts import Facts, against
+from armvae.report.kl_matched import kl_matched
+from armvae.report.paper import comparison, paper_table1
 from armvae.report.results_page import FACT, fill, outside_facts
 
 DOCS = Path(__file__).parents[1] / "docs"
@@ -120,3 +123,25 @@ def test_a_row_is_judged_against_the_vae_by_the_larger_seed_spread():
     assert against(noisy, vae, "mig") == "within 2 seed sds of the VAE's"
     no_spread = pd.Series({"mig": 0.010, "mig_std": float("nan")})
     assert against(pd.Series({"mig": 0.5}), no_spread, "mig") == "not resolved (no seed spread)"
+
+
+def test_a_matched_fact_reads_the_kl_matched_table_and_a_distance_the_ratios():
+    runs = Facts(DOCS / "results").runs("default")
+    point = kl_matched(runs, "2d").set_index("beta_paper").loc[5.0]
+    page = "<!-- fact matched default 2d 5 beta_ratio --><!-- /fact -->"
+    assert float(outside_facts_value(fill(page, DOCS / "results"))) == pytest.approx(
+        point["beta_ratio"], rel=5e-3
+    )
+    table = comparison(runs, "2d").assign(run_model=paper_table1()["run_model"])
+    ratios = table.drop_duplicates("run_model")["probe_corr_ratio"].dropna()
+    page = "<!-- fact distance default 2d probe_corr --><!-- /fact -->"
+    assert outside_facts_value(fill(page, DOCS / "results")) == (
+        f"{np.abs(np.log(ratios)).mean():.2f}"
+    )
+    with pytest.raises(ValueError, match="beta-VAE point at beta 7.0"):
+        fill("<!-- fact matched default 2d 7 beta_ratio --><!-- /fact -->", DOCS / "results")
+
+
+def outside_facts_value(filled: str) -> str:
+    """The one fact's value in a filled page."""
+    return FACT.fullmatch(filled)["body"]

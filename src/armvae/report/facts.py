@@ -21,6 +21,11 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
   ``nearest the VAE's KL``); FIELD a compared metric (mean ± sd over seeds), ``configuration``,
   ``seeds``, or ``against-VAE:METRIC``: whether the row's METRIC lies within RESOLVE of the
   VAE's seed standard deviations of the VAE's (its row nearest its own KL), or above or below;
+- ``matched STUDY VARIANT BETA FIELD``: the paper's beta-VAE point at beta BETA matched in latent
+  KL on an archived study (armvae.report.kl_matched); FIELD a column of that table
+  (``beta_ratio``, ``recon_mae_run``, ``probe_corr_run``, ...);
+- ``distance STUDY VARIANT METRIC``: how far an archived study's METRIC lies from the paper's over
+  the paper's Table 1 configurations it trained, each once: the mean of ``|ln(run / paper)|``;
 - ``prediction MODEL METRIC FIELD``: the committed prediction judged (armvae.report.prediction);
   FIELD ``predicted`` (with its hit interval), ``measured``, ``outcome``; ``prediction hits`` says
   how many of the predictions hit ("not yet run" before the study that tests them).
@@ -38,6 +43,7 @@ from . import archived, prediction
 from .claims import RESOLVE, claims, verdict_text
 from .families import COMPARED as FAMILY_METRICS
 from .families import families_table
+from .kl_matched import kl_matched
 from .paper import COMPARED, comparison, paper_table1
 from .render import cell, interval_text
 from .trends import budget_text
@@ -147,6 +153,21 @@ class Facts:
         fields |= {f"against-VAE:{m}": partial(against, row, vae, m) for m in FAMILY_METRICS}
         return pick(fields, field)
 
+    def fact_matched(self, study: str, variant: str, beta: str, field: str) -> str:
+        table = kl_matched(self.runs(study), variant).set_index("beta_paper")
+        row = self.row(table, float(beta), "the paper's beta-VAE point at beta")
+        columns = [c for c in table.columns if c != "extrapolated"]
+        return pick({c: partial(number, row[c]) for c in columns}, field)
+
+    def fact_distance(self, study: str, variant: str, metric: str) -> str:
+        table = comparison(self.runs(study), variant)
+        table = table.assign(run_model=paper_table1()["run_model"]).drop_duplicates("run_model")
+        if f"{metric}_ratio" not in table.columns:
+            raise ValueError(f"a fact names the metric {metric}, which the paper's table lacks")
+        ratios = table[f"{metric}_ratio"].to_numpy(float)
+        ratios = ratios[np.isfinite(ratios) & (ratios > 0)]
+        return f"{np.abs(np.log(ratios)).mean():.2f}"
+
     @cache  # noqa: B019
     def judged(self) -> pd.DataFrame:
         return prediction.judged(self.root)
@@ -178,7 +199,7 @@ class Facts:
             raise ValueError(f"the fact {key!r} has the wrong number of arguments") from err
 
 
-KINDS = ("budget", "paper", "ratio", "claim", "families", "prediction")
+KINDS = ("budget", "paper", "ratio", "claim", "families", "matched", "distance", "prediction")
 
 
 def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
