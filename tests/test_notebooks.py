@@ -3,6 +3,7 @@ run again where the workflow left them, and the explore notebook on a finished s
 
 import hashlib
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -150,8 +151,10 @@ def test_the_budget_notebook_run_by_hand_from_the_root_joins_the_archives(tmp_pa
         tmp_path, {"metrics.csv": ROOT / "docs" / "results" / "default" / "metrics.csv"}
     )
     code = execute(ROOT / "notebooks" / "budget.ipynb", tmp_path / "budget.ipynb", project)
-    # the archived budget study's last budget beside the default study's own
-    assert all(b in json.dumps(code) for b in ("<th>1.12e5</th>", "<th>7e6</th>"))
+    # the archived budget study's last budget beside the default study's own (and its archives
+    # at other seeds, a study apart here: "1.12e5 (default)" where two reach a budget)
+    text = json.dumps(code)
+    assert re.search(r"<th>1.12e5( \(default\))?</th>", text) and "<th>7e6</th>" in text
 
 
 @pytest.mark.workflow
