@@ -76,7 +76,7 @@ class Facts:
     def runs(self, study: str) -> pd.DataFrame:
         return archived.study_runs(self.folder(study), self.archives)
 
-    def row(self, table: pd.DataFrame, key: tuple | str, what: str) -> pd.Series:
+    def row(self, table: pd.DataFrame, key: tuple | str | float, what: str) -> pd.Series:
         if key not in table.index:
             raise ValueError(f"a fact names {what} {key}, which its table does not hold")
         return table.loc[key]
