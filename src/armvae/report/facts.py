@@ -19,8 +19,9 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
 - ``families STUDY VARIANT FAMILY SELECTION FIELD``: the families table of an archived study
   (armvae.report.families), the row of FAMILY its SELECTION picked (``best mean corr.``,
   ``nearest the VAE's KL``); FIELD a compared metric (mean ± sd over seeds), ``configuration``,
-  ``seeds``, or ``against-VAE:METRIC``: whether the row's METRIC lies within RESOLVE of the
-  VAE's seed standard deviations of the VAE's (its row nearest its own KL), or above or below;
+  ``seeds``, or ``against-VAE:METRIC``: whether the row's METRIC lies within RESOLVE times the
+  larger seed standard deviation of the two of the VAE's (its row nearest its own KL), or above
+  or below;
 - ``matched STUDY VARIANT BETA FIELD``: the paper's beta-VAE point at beta BETA matched in latent
   KL on an archived study (armvae.report.kl_matched); FIELD a column of that table
   (``beta_ratio``, ``recon_mae_run``, ``probe_corr_run``, ...);
@@ -95,9 +96,14 @@ class Facts:
         }
         return pick(fields, field)
 
-    def fact_paper(self, study: str, variant: str, model: str, metric: str, field: str) -> str:
+    @cache  # noqa: B019
+    def paper(self, study: str, variant: str) -> pd.DataFrame:
+        """The paper's Table 1 beside the study, one row per configuration it names."""
         table = comparison(self.runs(study), variant)
-        table = table.assign(run_model=paper_table1()["run_model"]).drop_duplicates("run_model")
+        return table.assign(run_model=paper_table1()["run_model"]).drop_duplicates("run_model")
+
+    def fact_paper(self, study: str, variant: str, model: str, metric: str, field: str) -> str:
+        table = self.paper(study, variant)
         row = self.row(table.set_index("run_model"), model, "the paper's row")
         fields: dict[str, Callable[[], str]] = {
             "run": lambda: plus_minus(row[f"{metric}_run"], row[f"{metric}_run_std"]),
@@ -160,8 +166,7 @@ class Facts:
         return pick({c: partial(number, row[c]) for c in columns}, field)
 
     def fact_distance(self, study: str, variant: str, metric: str) -> str:
-        table = comparison(self.runs(study), variant)
-        table = table.assign(run_model=paper_table1()["run_model"]).drop_duplicates("run_model")
+        table = self.paper(study, variant)
         if f"{metric}_ratio" not in table.columns:
             raise ValueError(f"a fact names the metric {metric}, which the paper's table lacks")
         ratios = table[f"{metric}_ratio"].to_numpy(float)
