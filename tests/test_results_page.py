@@ -123,6 +123,13 @@ def test_a_row_is_judged_against_the_vae_by_the_larger_seed_spread():
     assert against(noisy, vae, "mig") == "within 2 seed sds of the VAE's"
     no_spread = pd.Series({"mig": 0.010, "mig_std": float("nan")})
     assert against(pd.Series({"mig": 0.5}), no_spread, "mig") == "not resolved (no seed spread)"
+    # the grid's largest spread reads "within": the verdict says it rests on the yardstick
+    assert against(pd.Series({"mig": 0.015}), vae, "mig", grid=0.004) == (
+        "above the VAE's by more than 2 seed sds"
+        " (fragile: within 2 seed sds of the VAE's by the grid's largest spread)"
+    )
+    assert against(pd.Series({"mig": 0.025}), vae, "mig", grid=0.004).startswith("above")
+    assert "fragile" not in against(pd.Series({"mig": 0.025}), vae, "mig", grid=0.004)
 
 
 def test_a_matched_fact_reads_the_kl_matched_table_and_a_distance_the_ratios():

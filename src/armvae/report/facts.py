@@ -21,7 +21,7 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
   ``nearest the VAE's KL``); FIELD a compared metric (mean ± sd over seeds), ``configuration``,
   ``seeds``, or ``against-VAE:METRIC``: whether the row's METRIC lies within RESOLVE times the
   larger seed standard deviation of the two of the VAE's (its row nearest its own KL), or above
-  or below;
+  or below, marked fragile where the grid's largest spread reads otherwise (as a claim is);
 - ``matched STUDY VARIANT BETA FIELD``: the paper's beta-VAE point at beta BETA matched in latent
   KL on an archived study (armvae.report.kl_matched); FIELD a column of that table
   (``beta_ratio``, ``recon_mae_run``, ``probe_corr_run``, ...);
@@ -41,12 +41,13 @@ import numpy as np
 import pandas as pd
 
 from . import archived, prediction
-from .claims import RESOLVE, claims, verdict_text
+from .claims import RESOLVE, claims, seed_spread, verdict_text
 from .families import COMPARED as FAMILY_METRICS
 from .families import families_table
 from .kl_matched import kl_matched
 from .paper import COMPARED, comparison, paper_table1
 from .render import cell, interval_text
+from .summary import by_configuration
 from .trends import budget_text
 
 
@@ -156,7 +157,11 @@ class Facts:
         fields |= {"configuration": lambda: str(row["configuration"])}
         fields |= {"seeds": lambda: f"{row['seeds']:.0f}"}
         vae = self.families_row(study, variant, "VAE", "nearest the VAE's KL")
-        fields |= {f"against-VAE:{m}": partial(against, row, vae, m) for m in FAMILY_METRICS}
+        summary = by_configuration(self.runs(study).query("variant == @variant"))
+        fields |= {
+            f"against-VAE:{m}": partial(against, row, vae, m, seed_spread(summary, m))
+            for m in FAMILY_METRICS
+        }
         return pick(fields, field)
 
     def fact_matched(self, study: str, variant: str, beta: str, field: str) -> str:
@@ -213,14 +218,25 @@ def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
     return fields[field]()
 
 
-def against(row: pd.Series, reference: pd.Series, metric: str) -> str:
+def against(row: pd.Series, reference: pd.Series, metric: str, grid: float = np.nan) -> str:
     """``row``'s ``metric`` beside ``reference``'s, judged as the claims are (RESOLVE standard
     deviations) by the larger seed spread of the two (the reference's where the row has one
-    seed): within it, above or below; unresolved without a spread."""
+    seed): within it, above or below; unresolved without a spread. Where the ``grid``'s
+    yardstick (the largest spread of any configuration) reads otherwise, it says so (fragile)."""
     spread = np.fmax(reference[f"{metric}_std"], row.get(f"{metric}_std", np.nan))
+    margin = row[metric] - reference[metric]
+    judged = beside_vae(margin, spread)
+    by_grid = judged if pd.isna(grid) else beside_vae(margin, max(grid, spread))
+    return (
+        judged
+        if by_grid == judged
+        else f"{judged} (fragile: {by_grid} by the grid's largest spread)"
+    )
+
+
+def beside_vae(margin: float, spread: float) -> str:
     if pd.isna(spread):
         return "not resolved (no seed spread)"
-    margin = row[metric] - reference[metric]
     if abs(margin) <= RESOLVE * spread:
         return f"within {RESOLVE:g} seed sds of the VAE's"
     return f"{'above' if margin > 0 else 'below'} the VAE's by more than {RESOLVE:g} seed sds"
