@@ -68,14 +68,41 @@ def test_every_figure_module_declares_its_name_file_and_drawing_and_is_catalogue
     for module in modules:
         assert isinstance(module.NAME, str) and callable(module.draw), module.__name__
         assert module.FILE is None or isinstance(module.FILE, str), module.__name__
-    listed = [*catalogue.SAVED, *catalogue.ANIMATED, *catalogue.SHOWN]
-    assert sorted(m.__name__ for m in listed) == sorted(m.__name__ for m in modules)
+    assert sorted((*catalogue.SAVED, *catalogue.ANIMATED, *catalogue.SHOWN)) == names
+    saved, animated, shown = (
+        [getattr(catalogue, name) for name in group]
+        for group in (catalogue.SAVED, catalogue.ANIMATED, catalogue.SHOWN)
+    )
+    listed = [*saved, *animated, *shown]
     assert len({m.NAME for m in listed}) == len(listed)
-    files = [m.FILE for m in (*catalogue.SAVED, *catalogue.ANIMATED)]
+    files = [m.FILE for m in (*saved, *animated)]
     assert None not in files and len(set(files)) == len(files)
-    assert all(m.FILE is None for m in catalogue.SHOWN)  # shown, never saved
-    assert {m.NAME: m.FILE for m in catalogue.SAVED} == catalogue.FIGURES
-    assert {m.NAME: m.FILE for m in catalogue.ANIMATED} == catalogue.ANIMATIONS
+    assert all(m.FILE is None for m in shown)  # shown, never saved
+    # what the catalogue read from the modules' sources is what the modules say
+    assert {m.NAME: m.FILE for m in saved} == catalogue.FIGURES
+    assert {m.NAME: m.FILE for m in animated} == catalogue.ANIMATIONS
+
+
+def test_a_figure_module_without_a_literal_name_is_refused_by_its_file(tmp_path, monkeypatch):
+    (tmp_path / "odd.py").write_text('NAME = "odd"\nFILE = "odd_" + "{variant}"\n')
+    monkeypatch.setattr(catalogue, "__file__", str(tmp_path / "__init__.py"))
+    with pytest.raises(ImportError, match=r"odd\.py: a figure module assigns NAME and FILE"):
+        catalogue.declared("odd")
+
+
+def test_parsing_the_workflow_imports_no_drawing_library(tmp_path):
+    """Snakemake parses the Snakefile for every command, and in every job of a cluster run:
+    the figures' catalogue it reads must not bring matplotlib or seaborn along."""
+    result = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "snakemake", "-n", "--directory", str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    imported = set(re.findall(r"\|\s+([\w.]+)$", result.stderr, re.M))
+    assert "armvae.report.figures" in imported
+    assert not {"matplotlib", "seaborn"} & imported
 
 
 def test_the_rules_declare_every_saved_figure_by_its_catalogued_name():

@@ -18,6 +18,7 @@ METRICS_TABLE, METRICS_JSON = "metrics.csv", "metrics.json"
 SENSITIVITY_TABLE, SENSITIVITY_JSON = "sensitivity_metrics.csv", "sensitivity_metrics.json"
 # An archived study (armvae.records.archive): its record, and its metrics table beside it
 STUDY_FILE, ARCHIVED_METRICS = "study.json", "metrics.csv"
+SPREAD_STUDY = "default"  # the archive whose seeds give the spread where a study has one seed
 # The loss terms by name: the keys of model.autoencoder.loss_terms, and history.csv's
 # train_<term> and test_<term> columns (here, so that what draws them need not import torch)
 TERMS = ("total", "recon", "kl", "decov")

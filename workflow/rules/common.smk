@@ -11,12 +11,12 @@ from armvae.layout import (
     DATASET_FILES,
     REFERENCE_METRICS,
     RUN_FOLDER,
+    SPREAD_STUDY,
     STUDY_FILE,
     TABLES,
     RunFiles,
     family_slug,
 )
-from armvae.report.budget import SPREAD_STUDY
 from armvae.report.figures import ANIMATIONS, FIGURES
 from armvae.study import (
     BASELINE,
@@ -328,7 +328,7 @@ def archived_studies():
 
 def spread_metrics():
     """The metrics whose seeds size the budget curves' intervals where a configuration has one
-    seed (armvae.report.budget.SPREAD_STUDY): this study's own where it is that study, else its
+    seed (armvae.layout.SPREAD_STUDY): this study's own where it is that study, else its
     archive's; none where it is not archived."""
     if config["name"] == SPREAD_STUDY:
         return [METRICS_TABLE]

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..layout import ARCHIVED_METRICS, STUDY_FILE
+from ..layout import ARCHIVED_METRICS, SPREAD_STUDY, STUDY_FILE
 from ..records.archive import compact_png, join_seeds, load_metrics, load_study
 from ..study import training_choices
 from . import budget, sensitivity, trends
@@ -101,7 +101,7 @@ def budget_of(
     alike = [a for a in archives if budget.trained_alike(a, training)]
     curve = budget.archive_points(alike)
     studies = budget.studies_of(curve, variant)
-    spread = [a for a in archives if load_study(a).name == budget.SPREAD_STUDY]
+    spread = [a for a in archives if load_study(a).name == SPREAD_STUDY]
     spreads = budget.spreads_of(load_metrics(spread[0])) if spread else {}
     return curve, budget.budget_table(curve, variant, spreads), studies
 

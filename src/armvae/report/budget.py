@@ -39,7 +39,6 @@ CURVE_METRICS = (
     "mean_corr_active",
     "active_units",
 )
-SPREAD_STUDY = "default"  # the archive whose seeds give the spread where a study has one seed
 
 
 def trained(metrics: pd.DataFrame, final: bool = False) -> pd.DataFrame:

@@ -22,9 +22,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..layout import SPREAD_STUDY
 from ..records.archive import load_metrics
 from ..study import model_name
-from .budget import SPREAD_STUDY, paper_values, seed_spread, trained
+from .budget import paper_values, seed_spread, trained
 from .claims import RESOLVE
 from .render import LABELS, cell, interval_text, markdown_table
 

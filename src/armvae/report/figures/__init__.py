@@ -6,40 +6,62 @@ files apart: the variant, the model, the family), which both the notebook that s
 ``figure(name)``) read from here; and its ``draw(...)``, which returns the figure, drawn in the
 one style of ``style``. What several figures draw alike is in ``panels``.
 
-This module is the catalogue: every figure is listed here, once.
+This module is the catalogue: every figure is listed here, once, by its module's name. Each
+figure's NAME and FILE are the literals its module assigns, read from its source (as setuptools
+reads a version) rather than by importing it: Snakemake reads the catalogue whenever it parses the
+Snakefile, in every job of a cluster run too, and importing the figures would import matplotlib
+and seaborn each time. A figure module is imported when first asked for (``figures.arm``, or
+``from armvae.report.figures import arm``).
 """
 
-from . import (
-    arm,
-    budget,
-    correlations,
-    families,
-    metric_curves,
-    reconstructions,
-    sensitivity,
-    sweeps,
-    training_curves,
-    trajectories,
-    trajectory_panels,
-    traversal_animation,
-    traversals,
-)
+import ast
+import importlib
+from pathlib import Path
+from types import ModuleType
 
 # saved by a notebook as .png and .pdf
 SAVED = (
-    trajectories,
-    arm,
-    correlations,
-    sweeps,
-    traversals,
-    reconstructions,
-    training_curves,
-    metric_curves,
-    sensitivity,
-    budget,
-    families,
+    "trajectories",
+    "arm",
+    "correlations",
+    "sweeps",
+    "traversals",
+    "reconstructions",
+    "training_curves",
+    "metric_curves",
+    "sensitivity",
+    "budget",
+    "families",
 )
-ANIMATED = (traversal_animation,)  # saved as an animated PNG
-SHOWN = (trajectory_panels,)  # only shown, in the explore notebook: no FILE
-FIGURES: dict[str, str] = {m.NAME: m.FILE for m in SAVED}
-ANIMATIONS: dict[str, str] = {m.NAME: m.FILE for m in ANIMATED}
+ANIMATED = ("traversal_animation",)  # saved as an animated PNG
+SHOWN = ("trajectory_panels",)  # only shown, in the explore notebook: no FILE
+SHARED = ("style", "panels")  # what the figures draw alike: no figure of their own
+
+
+def declared(module: str) -> tuple[str, str | None]:
+    """The NAME and FILE a figure module's source assigns, each a literal."""
+    source = Path(__file__).with_name(f"{module}.py")
+    values = {
+        target.id: node.value
+        for node in ast.parse(source.read_text(), str(source)).body
+        if isinstance(node, ast.Assign)
+        for target in node.targets
+        if isinstance(target, ast.Name) and target.id in ("NAME", "FILE")
+    }
+    try:
+        return ast.literal_eval(values["NAME"]), ast.literal_eval(values["FILE"])
+    except (KeyError, ValueError) as err:
+        raise ImportError(
+            f"{source}: a figure module assigns NAME and FILE a literal each (a string; FILE "
+            "None for a figure that is only shown)"
+        ) from err
+
+
+FIGURES: dict[str, str] = {name: file for name, file in map(declared, SAVED) if file}
+ANIMATIONS: dict[str, str] = {name: file for name, file in map(declared, ANIMATED) if file}
+
+
+def __getattr__(name: str) -> ModuleType:
+    if name in (*SAVED, *ANIMATED, *SHOWN, *SHARED):
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
