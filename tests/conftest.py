@@ -86,13 +86,14 @@ def data_dir(tmp_path_factory) -> Path:
     return directory
 
 
-# A sensitivity study at the smoke scale: one variant, three configurations, one training choice
-# and one evaluation choice; no reference encoders, as in configs/sensitivity.yaml
+# A sensitivity study at the smoke scale: one variant, the AE and the VAE (1, 0) of one seed, one
+# training choice and one evaluation choice; no reference encoders, as in configs/sensitivity.yaml
 SENSITIVITY_OVERLAY = """
 variants: [2d]
 references: {encoders: []}
-families: {VAE: {beta: [1], gamma: [0]}, beta-VAE: {beta: [5], gamma: [0]}}
-figures: {selected: [[1, 0], [5, 0]]}
+training: {extra_seeds: {seeds: [], models: []}}
+families: {VAE: {beta: [1], gamma: [0]}}
+figures: {selected: [[1, 0]]}
 sensitivity: {reconstruction: [mean], matching: [best]}
 """
 

@@ -1011,6 +1011,11 @@ def test_table1_is_a_job_of_its_own_that_no_figure_can_fail(tmp_path):
 
 # --- the workflow: Snakemake stopped, its lock, a read-only folder, incremental reruns ---
 
+# One run long enough to stop Snakemake while it trains (an epoch of 6,000 trajectories is a
+# few tenths of a second on the fastest of these CPUs), short enough to finish the rerun soon
+LONGER_EPOCHS = 12
+LONGER = f"dataset: {{n_trajectories: 6000}}\ntraining: {{epochs: {LONGER_EPOCHS}}}\n"
+
 
 @pytest.mark.slow
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "killed"])
@@ -1019,7 +1024,7 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
     half-written; the same command (which after a kill removes the lock Snakemake left, and
     reruns what it never saw end: profiles/default) continues that run from its resume
     checkpoint."""
-    longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
+    longer = overlay(tmp_path, LONGER)
     folder = tmp_path / "results/smoke/runs/3d/vae_beta1_gamma0/seed0"
     args = [
         str(folder.relative_to(tmp_path) / "model.pt"),
@@ -1057,12 +1062,12 @@ def test_after_snakemake_is_stopped_the_same_command_resumes_the_training(tmp_pa
     log = (tmp_path / "results/smoke/logs/train/3d/vae_beta1_gamma0/seed0.log").read_text()
     assert re.search(r"resuming 3d/vae_beta1_gamma0/seed0 after epoch \d+", log)
     history = pd.read_csv(folder / "history.csv")
-    assert list(history["epoch"]) == list(range(1, 31))
+    assert list(history["epoch"]) == list(range(1, LONGER_EPOCHS + 1))
     assert not (folder / "resume.pt").exists() and not (folder / "train.lock").exists()
 
 
 def test_a_second_snakemake_on_the_same_folder_is_refused_naming_the_unlock(tmp_path):
-    longer = overlay(tmp_path, "dataset: {n_trajectories: 6000}\ntraining: {epochs: 30}\n")
+    longer = overlay(tmp_path, LONGER)
     cmd, env = snakemake_command(tmp_path, "--cores", "1", "--configfile", str(SMOKE), longer)
     first = subprocess.Popen(
         cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
@@ -1436,7 +1441,7 @@ def test_a_study_in_another_working_folder_joins_the_checkouts_archives(tmp_path
 
 # --- after the Snakemake process alone was killed, its jobs left running ---
 
-# Three runs of 30 epochs on one variant, gathered: long enough to kill Snakemake mid-training
+# Two runs of 30 epochs on one variant, gathered: long enough to kill Snakemake mid-training
 ORPHANS = """
 variants: [2d]
 dataset: {n_trajectories: 2000}

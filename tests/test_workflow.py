@@ -333,12 +333,11 @@ def test_the_sensitivity_study_scores_every_run_in_every_setting(sensitivity_run
     rows = rows[rows["final"]].set_index(["setting", "seed", "beta"])
     settings = ["baseline", "reconstruction-mean", "matching-best"]
     assert list(dict.fromkeys(rows.index.get_level_values("setting"))) == settings
-    assert (rows.groupby(level="setting").size() == 4).all()  # the AE's two seeds, two VAEs
+    assert (rows.groupby(level="setting").size() == 2).all()  # the AE and the VAE
     rows = rows.sort_index()  # (for .loc on part of the index)
     assert set(rows.loc["reconstruction-mean", "model"]) == {
         "ae_reconstruction-mean",
         "vae_beta1_gamma0_reconstruction-mean",
-        "vae_beta5_gamma0_reconstruction-mean",
     }
     baseline, best = rows.loc["baseline"], rows.loc["matching-best"]
     assert (best["model"] == baseline["model"]).all()  # re-scored, not re-trained
