@@ -132,6 +132,18 @@ def test_a_row_is_judged_against_the_vae_by_the_larger_seed_spread():
     assert "fragile" not in against(pd.Series({"mig": 0.025}), vae, "mig", grid=0.004)
 
 
+def test_a_model_fact_reads_a_final_model_over_its_seeds_and_names_what_it_lacks():
+    runs = Facts(DOCS / "results").runs("default")
+    ae = runs[(runs["variant"] == "3d") & (runs["model"] == "ae")]["mean_corr"]
+    assert len(ae) == 3  # the default study's three seeds, joined
+    filled = fill("<!-- fact model default 3d ae mean_corr --><!-- /fact -->", DOCS / "results")
+    assert f">{ae.mean():.3g} ± {ae.std():.3g}<" in filled
+    pca = fill("<!-- fact model default 2d pca recon_mae --><!-- /fact -->", DOCS / "results")
+    assert "±" not in pca  # a reference encoder is fitted once
+    with pytest.raises(ValueError, match="which default lacks"):
+        fill("<!-- fact model default 2d nosuch mean_corr --><!-- /fact -->", DOCS / "results")
+
+
 def test_a_matched_fact_reads_the_kl_matched_table_and_a_distance_the_ratios():
     runs = Facts(DOCS / "results").runs("default")
     point = kl_matched(runs, "2d").set_index("beta_paper").loc[5.0]

@@ -22,6 +22,8 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
   ``seeds``, or ``against-VAE:METRIC``: whether the row's METRIC lies within RESOLVE times the
   larger seed standard deviation of the two of the VAE's (its row nearest its own KL), or above
   or below, marked fragile where the grid's largest spread reads otherwise (as a claim is);
+- ``model STUDY VARIANT MODEL METRIC``: a final model's METRIC in an archived study, a reference
+  encoder's among them (``pca``, ``ica_joints``, ...), mean ± sd over its seeds;
 - ``matched STUDY VARIANT BETA FIELD``: the paper's beta-VAE point at beta BETA matched in latent
   KL on an archived study (armvae.report.kl_matched); FIELD a column of that table
   (``beta_ratio``, ``recon_mae_run``, ``probe_corr_run``, ...);
@@ -164,6 +166,14 @@ class Facts:
         }
         return pick(fields, field)
 
+    def fact_model(self, study: str, variant: str, model: str, metric: str) -> str:
+        runs = self.runs(study)
+        rows = runs[(runs["variant"] == variant) & (runs["model"] == model)]
+        if rows.empty or metric not in rows.columns:
+            raise ValueError(f"a fact names {model}'s {metric} on {variant}, which {study} lacks")
+        values = rows[metric].astype(float)
+        return plus_minus(values.mean(), values.std() if len(values) > 1 else np.nan)
+
     def fact_matched(self, study: str, variant: str, beta: str, field: str) -> str:
         table = kl_matched(self.runs(study), variant).set_index("beta_paper")
         row = self.row(table, float(beta), "the paper's beta-VAE point at beta")
@@ -209,7 +219,17 @@ class Facts:
             raise ValueError(f"the fact {key!r} has the wrong number of arguments") from err
 
 
-KINDS = ("budget", "paper", "ratio", "claim", "families", "matched", "distance", "prediction")
+KINDS = (
+    "budget",
+    "paper",
+    "ratio",
+    "claim",
+    "families",
+    "model",
+    "matched",
+    "distance",
+    "prediction",
+)
 
 
 def pick(fields: dict[str, Callable[[], str]], field: str) -> str:
