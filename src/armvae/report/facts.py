@@ -23,7 +23,7 @@ The kinds (arguments split as a shell splits them, so that a claim's name can be
   larger seed standard deviation of the two of the VAE's (its row nearest its own KL), or above
   or below, marked fragile where the grid's largest spread reads otherwise (as a claim is);
 - ``model STUDY VARIANT MODEL METRIC``: a final model's METRIC in an archived study, a reference
-  encoder's among them (``pca``, ``ica_joints``, ...), mean ± sd over its seeds;
+  encoder's among them (``pca``, ``ica_joints``, ...), mean ± sd over its completed seeds;
 - ``matched STUDY VARIANT BETA FIELD``: the paper's beta-VAE point at beta BETA matched in latent
   KL on an archived study (armvae.report.kl_matched); FIELD a column of that table
   (``beta_ratio``, ``recon_mae_run``, ``probe_corr_run``, ...);
@@ -159,20 +159,25 @@ class Facts:
         fields |= {"configuration": lambda: str(row["configuration"])}
         fields |= {"seeds": lambda: f"{row['seeds']:.0f}"}
         vae = self.families_row(study, variant, "VAE", "nearest the VAE's KL")
-        summary = by_configuration(self.runs(study).query("variant == @variant"))
+        summary = self.summary(study, variant)
         fields |= {
             f"against-VAE:{m}": partial(against, row, vae, m, seed_spread(summary, m))
             for m in FAMILY_METRICS
         }
         return pick(fields, field)
 
-    def fact_model(self, study: str, variant: str, model: str, metric: str) -> str:
+    @cache  # noqa: B019
+    def summary(self, study: str, variant: str) -> pd.DataFrame:
+        """The variant's completed final models summarised over seeds, as the tables are."""
         runs = self.runs(study)
-        rows = runs[(runs["variant"] == variant) & (runs["model"] == model)]
+        return by_configuration(runs[runs["variant"] == variant])
+
+    def fact_model(self, study: str, variant: str, model: str, metric: str) -> str:
+        summary = self.summary(study, variant)
+        rows = summary[summary["model"] == model]
         if rows.empty or metric not in rows.columns:
             raise ValueError(f"a fact names {model}'s {metric} on {variant}, which {study} lacks")
-        values = rows[metric].astype(float)
-        return plus_minus(values.mean(), values.std() if len(values) > 1 else np.nan)
+        return plus_minus(rows[metric].iloc[0], rows[f"{metric}_std"].iloc[0])
 
     def fact_matched(self, study: str, variant: str, beta: str, field: str) -> str:
         table = kl_matched(self.runs(study), variant).set_index("beta_paper")
@@ -246,7 +251,9 @@ def against(row: pd.Series, reference: pd.Series, metric: str, grid: float = np.
     spread = np.fmax(reference[f"{metric}_std"], row.get(f"{metric}_std", np.nan))
     margin = row[metric] - reference[metric]
     judged = beside_vae(margin, spread)
-    by_grid = judged if pd.isna(grid) else beside_vae(margin, max(grid, spread))
+    if pd.isna(spread) or pd.isna(grid):  # no yardstick to set beside it
+        return judged
+    by_grid = beside_vae(margin, max(grid, spread))
     return (
         judged
         if by_grid == judged
