@@ -58,12 +58,13 @@ def closed_figures():
 
 
 FIGURES = ROOT / "src" / "armvae" / "report" / "figures"
-SHARED = {"style", "panels"}  # what the figures draw alike: no figure of their own
 LONGEST = 60  # lines of a function, its docstring too
 
 
 def test_every_figure_module_declares_its_name_file_and_drawing_and_is_catalogued_once():
-    names = sorted(p.stem for p in FIGURES.glob("*.py") if p.stem not in {"__init__", *SHARED})
+    names = sorted(
+        p.stem for p in FIGURES.glob("*.py") if p.stem not in {"__init__", *catalogue.SHARED}
+    )
     modules = [importlib.import_module(f"armvae.report.figures.{name}") for name in names]
     for module in modules:
         assert isinstance(module.NAME, str) and callable(module.draw), module.__name__

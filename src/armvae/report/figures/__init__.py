@@ -57,11 +57,20 @@ def declared(module: str) -> tuple[str, str | None]:
         ) from err
 
 
-FIGURES: dict[str, str] = {name: file for name, file in map(declared, SAVED) if file}
-ANIMATIONS: dict[str, str] = {name: file for name, file in map(declared, ANIMATED) if file}
+def saved_files(modules: tuple[str, ...]) -> dict[str, str]:
+    """NAME -> FILE of figures the workflow saves, each of which must name its FILE."""
+    files = dict(map(declared, modules))
+    if unnamed := [name for name, file in files.items() if file is None]:
+        raise ImportError(f"the saved figures {unnamed} name no FILE to save to")
+    return {name: file for name, file in files.items() if file is not None}
+
+
+FIGURES = saved_files(SAVED)
+ANIMATIONS = saved_files(ANIMATED)
 
 
 def __getattr__(name: str) -> ModuleType:
+    """A figure module (or a shared one), imported when first asked for."""
     if name in (*SAVED, *ANIMATED, *SHOWN, *SHARED):
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
